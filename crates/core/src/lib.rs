@@ -1,0 +1,12 @@
+#![doc = include_str!("../README.md")]
+
+mod glove;
+mod robot;
+mod tap;
+
+pub use glove::{
+    ALL_FINGERS, ALL_JOINTS, Finger, FingerJoint, GLOVE_CHANNELS, GloveSample, GloveSource, Hand,
+    channel, channel_name,
+};
+pub use robot::{ArmDriver, DriverError, JointState, JointVelocityCommand};
+pub use tap::{NullTap, Stage, Tap};

@@ -1,0 +1,78 @@
+//! Robot joint states, commands and the arm driver trait.
+
+use nalgebra::SVector;
+
+/// Measured state of an `N`-joint robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointState<const N: usize> {
+    /// Time of the measurement, seconds on the scenario clock.
+    pub t: f64,
+    /// Joint positions, rad (m for prismatic joints).
+    pub position: SVector<f64, N>,
+    /// Joint velocities, rad/s.
+    pub velocity: SVector<f64, N>,
+}
+
+impl<const N: usize> JointState<N> {
+    /// A robot at rest at `position`.
+    pub fn at_rest(t: f64, position: SVector<f64, N>) -> Self {
+        Self {
+            t,
+            position,
+            velocity: SVector::zeros(),
+        }
+    }
+}
+
+/// A joint-velocity command for an `N`-joint robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointVelocityCommand<const N: usize> {
+    /// Time the command is issued, seconds on the scenario clock.
+    pub t: f64,
+    /// Time of the oldest operator sample this command was computed from; the supervisor's
+    /// watchdog compares it with `t` (DESIGN.md invariant 3).
+    pub input_t: f64,
+    /// Commanded joint velocities, rad/s.
+    pub velocity: SVector<f64, N>,
+}
+
+/// Errors from a device or robot driver.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DriverError {
+    /// The device stopped answering.
+    #[error("{device}: disconnected ({reason})")]
+    Disconnected {
+        /// Which device.
+        device: String,
+        /// What was observed.
+        reason: String,
+    },
+    /// The device sent something that is not a valid reading.
+    #[error("{device}: bad data: {reason}")]
+    BadData {
+        /// Which device.
+        device: String,
+        /// What was wrong, naming the value.
+        reason: String,
+    },
+    /// A command was refused by the driver.
+    #[error("{device}: command refused: {reason}")]
+    Refused {
+        /// Which device.
+        device: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// A robot arm that takes joint-velocity commands — simulated, UR RTDE, CAN CiA 402.
+///
+/// Safety limits are never implemented inside a driver: they are wrappers around any
+/// `ArmDriver` (see `gauntlet-safety`).
+pub trait ArmDriver<const N: usize>: Send {
+    /// The newest measured joint state.
+    fn state(&self) -> JointState<N>;
+    /// Send a velocity command; the driver's own joint loops track it until the next one.
+    fn command(&mut self, command: &JointVelocityCommand<N>) -> Result<(), DriverError>;
+}
