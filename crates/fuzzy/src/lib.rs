@@ -1,14 +1,14 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
-}
+#![doc = include_str!("../README.md")]
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+mod defuzzify;
+mod engine;
+mod error;
+mod fll;
+mod norm;
+mod term;
 
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
-    }
-}
+pub use defuzzify::Defuzzifier;
+pub use engine::{Engine, Expr, InputVariable, OutputVariable, Rule, RuleBlock};
+pub use error::FuzzyError;
+pub use norm::{Hedge, SNorm, TNorm};
+pub use term::{Shape, Term};

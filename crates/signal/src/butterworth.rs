@@ -132,7 +132,13 @@ fn design(order: usize, wn: f64) -> Vec<Section> {
     let mut remaining: Vec<C64> = poles
         .into_iter()
         .filter(|p| p.im >= 0.0)
-        .map(|p| if p.im.abs() < 1e-300 { C64::new(p.re, 0.0) } else { p })
+        .map(|p| {
+            if p.im.abs() < 1e-300 {
+                C64::new(p.re, 0.0)
+            } else {
+                p
+            }
+        })
         .collect();
     let n_sections = order.div_ceil(2);
     let mut sections = vec![

@@ -173,7 +173,12 @@ impl Calibration {
     pub fn to_toml(&self) -> String {
         let table = |h: &HandCalibration| {
             (0..GLOVE_CHANNELS)
-                .map(|i| (channel_name(i), [h.channels[i].raw_min, h.channels[i].raw_max]))
+                .map(|i| {
+                    (
+                        channel_name(i),
+                        [h.channels[i].raw_min, h.channels[i].raw_max],
+                    )
+                })
                 .collect()
         };
         let file = CalibrationFile {
@@ -226,19 +231,26 @@ mod tests {
 
     #[test]
     fn min_not_below_max_is_rejected_with_place() {
-        let text = uniform(10.0, 20.0)
-            .to_toml()
-            .replacen("index_pip = [10.0, 20.0]", "index_pip = [30.0, 20.0]", 1);
+        let text = uniform(10.0, 20.0).to_toml().replacen(
+            "index_pip = [10.0, 20.0]",
+            "index_pip = [30.0, 20.0]",
+            1,
+        );
         let e = Calibration::from_toml(&text, "cal.toml").unwrap_err();
         let msg = e.to_string();
-        assert!(msg.contains("cal.toml") && msg.contains("index_pip") && msg.contains("30"), "{msg}");
+        assert!(
+            msg.contains("cal.toml") && msg.contains("index_pip") && msg.contains("30"),
+            "{msg}"
+        );
     }
 
     #[test]
     fn unknown_and_missing_channels_are_named() {
         let good = uniform(10.0, 20.0).to_toml();
         let unknown = good.replacen("index_pip", "index_pipp", 1);
-        let e = Calibration::from_toml(&unknown, "c").unwrap_err().to_string();
+        let e = Calibration::from_toml(&unknown, "c")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("index_pipp"), "{e}");
         let extra = format!("{good}\nbogus = 1\n");
         assert!(Calibration::from_toml(&extra, "c").is_err());

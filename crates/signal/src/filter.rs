@@ -57,7 +57,11 @@ impl LowPass {
         let n = self.sections.len();
         for (ch, (xi, yi)) in x.iter().zip(y.iter_mut()).enumerate().take(self.channels) {
             let mut v = *xi;
-            for (s, z) in self.sections.iter().zip(&mut self.state[ch * n..(ch + 1) * n]) {
+            for (s, z) in self
+                .sections
+                .iter()
+                .zip(&mut self.state[ch * n..(ch + 1) * n])
+            {
                 let out = s.b[0] * v + z[0];
                 z[0] = s.b[1] * v - s.a[0] * out + z[1];
                 z[1] = s.b[2] * v - s.a[1] * out;
@@ -80,7 +84,10 @@ mod tests {
         let mut y = [0.0; 2];
         for _ in 0..50 {
             f.step(&[3.0, -7.5], &mut y);
-            assert!((y[0] - 3.0).abs() < 1e-9 && (y[1] + 7.5).abs() < 1e-9, "{y:?}");
+            assert!(
+                (y[0] - 3.0).abs() < 1e-9 && (y[1] + 7.5).abs() < 1e-9,
+                "{y:?}"
+            );
         }
     }
 

@@ -1,0 +1,728 @@
+//! The FuzzyLite Language: reading (with line and column in every error) and writing.
+
+use std::fmt::Write as _;
+
+use crate::defuzzify::DEFAULT_RESOLUTION;
+use crate::engine::Conclusion;
+use crate::{
+    Defuzzifier, Engine, Expr, FuzzyError, Hedge, InputVariable, OutputVariable, Rule, RuleBlock,
+    SNorm, Shape, TNorm, Term,
+};
+
+struct Ctx<'a> {
+    source: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, line: usize, column: usize, message: impl Into<String>) -> FuzzyError {
+        FuzzyError::Parse {
+            source_name: self.source.to_owned(),
+            line,
+            column,
+            message: message.into(),
+        }
+    }
+}
+
+/// A word of a line with its 1-based column.
+#[derive(Clone, Copy)]
+struct Tok<'a> {
+    text: &'a str,
+    col: usize,
+}
+
+fn tokens(s: &str, base_col: usize) -> Vec<Tok<'_>> {
+    let mut out = Vec::new();
+    let mut start: Option<usize> = None;
+    for (i, ch) in s.char_indices() {
+        let split = ch.is_whitespace() || ch == '(' || ch == ')';
+        if split {
+            if let Some(b) = start.take() {
+                out.push(Tok {
+                    text: &s[b..i],
+                    col: base_col + b,
+                });
+            }
+            if ch != ' ' && !ch.is_whitespace() {
+                out.push(Tok {
+                    text: &s[i..i + 1],
+                    col: base_col + i,
+                });
+            }
+        } else if start.is_none() {
+            start = Some(i);
+        }
+    }
+    if let Some(b) = start {
+        out.push(Tok {
+            text: &s[b..],
+            col: base_col + b,
+        });
+    }
+    out
+}
+
+/// Parse an FLL number: decimal, `nan`, `inf`, `-inf`.
+fn number(text: &str) -> Option<f64> {
+    match text {
+        "nan" | "NaN" => Some(f64::NAN),
+        "inf" | "+inf" => Some(f64::INFINITY),
+        "-inf" => Some(f64::NEG_INFINITY),
+        _ => text.parse::<f64>().ok(),
+    }
+}
+
+fn fmt_num(x: f64) -> String {
+    if x.is_nan() {
+        "nan".into()
+    } else if x == f64::INFINITY {
+        "inf".into()
+    } else if x == f64::NEG_INFINITY {
+        "-inf".into()
+    } else {
+        format!("{x}")
+    }
+}
+
+enum Section {
+    None,
+    Engine,
+    Input(usize),
+    Output(usize),
+    Block(usize),
+}
+
+struct PendingRule {
+    block: usize,
+    line: usize,
+    col: usize,
+    text: String,
+}
+
+impl Engine {
+    /// Read an engine from FLL text. `source_name` (usually the path) prefixes errors, which
+    /// carry a line and column.
+    pub fn from_fll(text: &str, source_name: &str) -> Result<Self, FuzzyError> {
+        let cx = Ctx {
+            source: source_name,
+        };
+        let mut engine = Engine {
+            name: String::new(),
+            description: String::new(),
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+            blocks: Vec::new(),
+        };
+        let mut section = Section::None;
+        let mut pending = Vec::new();
+        for (ln, raw_line) in text.lines().enumerate() {
+            let ln = ln + 1;
+            let line = raw_line.split('#').next().unwrap_or("");
+            if line.trim().is_empty() {
+                continue;
+            }
+            let indent = line.len() - line.trim_start().len();
+            let Some((key, value)) = line.trim_start().split_once(':') else {
+                return Err(cx.err(
+                    ln,
+                    indent + 1,
+                    format!("expected `key: value`, found `{}`", line.trim()),
+                ));
+            };
+            let key = key.trim();
+            let vcol = indent + key.len() + 2 + (value.len() - value.trim_start().len());
+            let value = value.trim();
+            let need_name = |what: &str| {
+                if value.is_empty() || value.contains(char::is_whitespace) {
+                    Err(cx.err(
+                        ln,
+                        vcol,
+                        format!("{what} needs a one-word name, found `{value}`"),
+                    ))
+                } else {
+                    Ok(value.to_owned())
+                }
+            };
+            match key {
+                "Engine" => {
+                    engine.name = value.to_owned();
+                    section = Section::Engine;
+                }
+                "InputVariable" => {
+                    engine.inputs.push(InputVariable {
+                        name: need_name("an input variable")?,
+                        description: String::new(),
+                        enabled: true,
+                        range: (f64::NEG_INFINITY, f64::INFINITY),
+                        lock_range: false,
+                        terms: Vec::new(),
+                    });
+                    section = Section::Input(engine.inputs.len() - 1);
+                }
+                "OutputVariable" => {
+                    let mut o = OutputVariable::new(
+                        need_name("an output variable")?,
+                        (f64::NEG_INFINITY, f64::INFINITY),
+                    );
+                    o.aggregation = None;
+                    o.defuzzifier = None;
+                    engine.outputs.push(o);
+                    section = Section::Output(engine.outputs.len() - 1);
+                }
+                "RuleBlock" => {
+                    engine.blocks.push(RuleBlock {
+                        name: value.to_owned(),
+                        description: String::new(),
+                        enabled: true,
+                        conjunction: None,
+                        disjunction: None,
+                        implication: None,
+                        rules: Vec::new(),
+                    });
+                    section = Section::Block(engine.blocks.len() - 1);
+                }
+                _ => {
+                    let at = |m: String| cx.err(ln, vcol, m);
+                    let boolean = || match value {
+                        "true" => Ok(true),
+                        "false" => Ok(false),
+                        _ => Err(at(format!(
+                            "`{key}` must be true or false, found `{value}`"
+                        ))),
+                    };
+                    let num = |t: Tok<'_>| {
+                        number(t.text).ok_or_else(|| {
+                            cx.err(ln, t.col, format!("expected a number, found `{}`", t.text))
+                        })
+                    };
+                    let range = || -> Result<(f64, f64), FuzzyError> {
+                        let t = tokens(value, vcol);
+                        if t.len() != 2 {
+                            return Err(at(format!("`range` needs two numbers, found `{value}`")));
+                        }
+                        let (a, b) = (num(t[0])?, num(t[1])?);
+                        if !(a.is_finite() && b.is_finite() && a < b) {
+                            return Err(at(format!(
+                                "range `{value}` must be finite with minimum below maximum"
+                            )));
+                        }
+                        Ok((a, b))
+                    };
+                    let term = || -> Result<Term, FuzzyError> {
+                        let t = tokens(value, vcol);
+                        let (Some(name), Some(class)) = (t.first(), t.get(1)) else {
+                            return Err(at(format!(
+                                "`term` needs a name, a class and parameters, found `{value}`"
+                            )));
+                        };
+                        let params = t[2..]
+                            .iter()
+                            .map(|p| num(*p))
+                            .collect::<Result<Vec<_>, _>>()?;
+                        if let Some((i, _)) = params.iter().enumerate().find(|(_, p)| p.is_nan()) {
+                            return Err(cx.err(
+                                ln,
+                                t[2 + i].col,
+                                format!("term `{}` has a NaN parameter", name.text),
+                            ));
+                        }
+                        let arity = |n: usize| -> Result<f64, FuzzyError> {
+                            match params.len() {
+                                k if k == n => Ok(1.0),
+                                k if k == n + 1 => Ok(params[n]),
+                                k => Err(cx.err(ln, class.col, format!("{} takes {n} parameters (and an optional height), found {k}", class.text))),
+                            }
+                        };
+                        let (shape, height) = match class.text {
+                            "Triangle" => {
+                                let h = arity(3)?;
+                                (
+                                    Shape::Triangle {
+                                        a: params[0],
+                                        b: params[1],
+                                        c: params[2],
+                                    },
+                                    h,
+                                )
+                            }
+                            "Trapezoid" => {
+                                let h = arity(4)?;
+                                (
+                                    Shape::Trapezoid {
+                                        a: params[0],
+                                        b: params[1],
+                                        c: params[2],
+                                        d: params[3],
+                                    },
+                                    h,
+                                )
+                            }
+                            other => {
+                                return Err(cx.err(ln, class.col, format!("term class `{other}` is not supported (supported: Triangle, Trapezoid)")));
+                            }
+                        };
+                        Ok(Term {
+                            name: name.text.to_owned(),
+                            shape,
+                            height,
+                        })
+                    };
+                    let tnorm = || -> Result<Option<TNorm>, FuzzyError> {
+                        if value == "none" || value.is_empty() {
+                            return Ok(None);
+                        }
+                        TNorm::from_name(value).map(Some).ok_or_else(|| at(format!("unknown T-norm `{value}` (supported: Minimum, AlgebraicProduct, none)")))
+                    };
+                    let snorm = || -> Result<Option<SNorm>, FuzzyError> {
+                        if value == "none" || value.is_empty() {
+                            return Ok(None);
+                        }
+                        SNorm::from_name(value).map(Some).ok_or_else(|| {
+                            at(format!(
+                                "unknown S-norm `{value}` (supported: Maximum, AlgebraicSum, none)"
+                            ))
+                        })
+                    };
+                    let unknown = || at(format!("unknown key `{key}` here"));
+                    match (&section, key) {
+                        (Section::None, _) => {
+                            return Err(cx.err(ln, indent + 1, format!("`{key}` before `Engine:`")));
+                        }
+                        (Section::Engine, "description") => engine.description = value.to_owned(),
+                        (Section::Input(i), _) => {
+                            let v = &mut engine.inputs[*i];
+                            match key {
+                                "description" => v.description = value.to_owned(),
+                                "enabled" => v.enabled = boolean()?,
+                                "range" => v.range = range()?,
+                                "lock-range" => v.lock_range = boolean()?,
+                                "term" => v.terms.push(term()?),
+                                _ => return Err(unknown()),
+                            }
+                        }
+                        (Section::Output(i), _) => {
+                            let v = &mut engine.outputs[*i];
+                            match key {
+                                "description" => v.description = value.to_owned(),
+                                "enabled" => v.enabled = boolean()?,
+                                "range" => v.range = range()?,
+                                "lock-range" => v.lock_range = boolean()?,
+                                "lock-previous" => v.lock_previous = boolean()?,
+                                "term" => v.terms.push(term()?),
+                                "aggregation" => v.aggregation = snorm()?,
+                                "default" => {
+                                    v.default = number(value).ok_or_else(|| {
+                                        at(format!("`default` must be a number, found `{value}`"))
+                                    })?
+                                }
+                                "defuzzifier" => {
+                                    let t = tokens(value, vcol);
+                                    v.defuzzifier = match t.first().map(|t| t.text) {
+                                        None | Some("none") => None,
+                                        Some("Centroid") => {
+                                            let resolution = match t.get(1) {
+                                                None => DEFAULT_RESOLUTION,
+                                                Some(r) => r.text.parse::<usize>().ok().filter(|r| *r > 0).ok_or_else(|| cx.err(ln, r.col, format!("resolution must be a positive integer, found `{}`", r.text)))?,
+                                            };
+                                            Some(Defuzzifier::Centroid { resolution })
+                                        }
+                                        Some(other) => {
+                                            return Err(at(format!(
+                                                "defuzzifier `{other}` is not supported (supported: Centroid)"
+                                            )));
+                                        }
+                                    }
+                                }
+                                _ => return Err(unknown()),
+                            }
+                        }
+                        (Section::Block(b), _) => {
+                            let block = &mut engine.blocks[*b];
+                            match key {
+                                "description" => block.description = value.to_owned(),
+                                "enabled" => block.enabled = boolean()?,
+                                "conjunction" => block.conjunction = tnorm()?,
+                                "disjunction" => block.disjunction = snorm()?,
+                                "implication" => block.implication = tnorm()?,
+                                "activation" => {
+                                    if !(value == "General" || value.is_empty() || value == "none")
+                                    {
+                                        return Err(at(format!(
+                                            "activation `{value}` is not supported (supported: General)"
+                                        )));
+                                    }
+                                }
+                                "rule" => pending.push(PendingRule {
+                                    block: *b,
+                                    line: ln,
+                                    col: vcol,
+                                    text: value.to_owned(),
+                                }),
+                                _ => return Err(unknown()),
+                            }
+                        }
+                        (Section::Engine, _) => return Err(unknown()),
+                    }
+                }
+            }
+        }
+        if matches!(section, Section::None) {
+            return Err(cx.err(1, 1, "no `Engine:` found"));
+        }
+        for (kind, range, name) in engine
+            .inputs
+            .iter()
+            .map(|v| ("input", v.range, &v.name))
+            .chain(engine.outputs.iter().map(|v| ("output", v.range, &v.name)))
+        {
+            if !range.0.is_finite() {
+                return Err(FuzzyError::Invalid {
+                    engine: engine.name.clone(),
+                    message: format!("{kind} `{name}` has no `range`"),
+                });
+            }
+        }
+        for p in pending {
+            let rule = parse_rule(&cx, &engine, &p)?;
+            engine.blocks[p.block].rules.push(rule);
+        }
+        engine.validate()?;
+        Ok(engine)
+    }
+
+    /// The engine as FLL text that [`Engine::from_fll`] (and fuzzylite) read back.
+    pub fn to_fll(&self) -> String {
+        let mut s = String::new();
+        let b = |x: bool| if x { "true" } else { "false" };
+        // Writing to a String cannot fail.
+        let _ = writeln!(s, "Engine: {}", self.name);
+        if !self.description.is_empty() {
+            let _ = writeln!(s, "description: {}", self.description);
+        }
+        let term = |s: &mut String, t: &Term| {
+            let mut params: Vec<String> = t.shape.parameters().into_iter().map(fmt_num).collect();
+            if t.height != 1.0 {
+                params.push(fmt_num(t.height));
+            }
+            let _ = writeln!(
+                s,
+                "  term: {} {} {}",
+                t.name,
+                t.shape.class(),
+                params.join(" ")
+            );
+        };
+        for v in &self.inputs {
+            let _ = writeln!(s, "InputVariable: {}", v.name);
+            let _ = writeln!(s, "  description: {}", v.description);
+            let _ = writeln!(s, "  enabled: {}", b(v.enabled));
+            let _ = writeln!(s, "  range: {} {}", fmt_num(v.range.0), fmt_num(v.range.1));
+            let _ = writeln!(s, "  lock-range: {}", b(v.lock_range));
+            v.terms.iter().for_each(|t| term(&mut s, t));
+        }
+        for v in &self.outputs {
+            let _ = writeln!(s, "OutputVariable: {}", v.name);
+            let _ = writeln!(s, "  description: {}", v.description);
+            let _ = writeln!(s, "  enabled: {}", b(v.enabled));
+            let _ = writeln!(s, "  range: {} {}", fmt_num(v.range.0), fmt_num(v.range.1));
+            let _ = writeln!(s, "  lock-range: {}", b(v.lock_range));
+            let _ = writeln!(
+                s,
+                "  aggregation: {}",
+                v.aggregation.map_or("none", SNorm::name)
+            );
+            let d = match v.defuzzifier {
+                None => "none".to_owned(),
+                Some(Defuzzifier::Centroid { resolution }) => format!("Centroid {resolution}"),
+                Some(Defuzzifier::CentroidExact) => "Centroid".to_owned(),
+            };
+            let _ = writeln!(s, "  defuzzifier: {d}");
+            let _ = writeln!(s, "  default: {}", fmt_num(v.default));
+            let _ = writeln!(s, "  lock-previous: {}", b(v.lock_previous));
+            v.terms.iter().for_each(|t| term(&mut s, t));
+        }
+        for block in &self.blocks {
+            let _ = writeln!(s, "RuleBlock: {}", block.name);
+            let _ = writeln!(s, "  description: {}", block.description);
+            let _ = writeln!(s, "  enabled: {}", b(block.enabled));
+            let _ = writeln!(
+                s,
+                "  conjunction: {}",
+                block.conjunction.map_or("none", TNorm::name)
+            );
+            let _ = writeln!(
+                s,
+                "  disjunction: {}",
+                block.disjunction.map_or("none", SNorm::name)
+            );
+            let _ = writeln!(
+                s,
+                "  implication: {}",
+                block.implication.map_or("none", TNorm::name)
+            );
+            let _ = writeln!(s, "  activation: General");
+            for r in &block.rules {
+                let _ = writeln!(s, "  rule: {}", self.rule_text(r));
+            }
+        }
+        s
+    }
+
+    /// A rule as FLL text.
+    pub fn rule_text(&self, r: &Rule) -> String {
+        let mut s = format!("if {} then ", self.expr_text(&r.antecedent, false));
+        let parts: Vec<String> = r
+            .conclusions
+            .iter()
+            .map(|c| {
+                let o = &self.outputs[c.output];
+                format!(
+                    "{} is {}{}",
+                    o.name,
+                    hedge_text(&c.hedges),
+                    o.terms[c.term].name
+                )
+            })
+            .collect();
+        s.push_str(&parts.join(" and "));
+        if r.weight != 1.0 {
+            let _ = write!(s, " with {}", fmt_num(r.weight));
+        }
+        s
+    }
+
+    fn expr_text(&self, e: &Expr, inside_and: bool) -> String {
+        match e {
+            Expr::Is {
+                variable,
+                hedges,
+                term,
+            } => {
+                let v = &self.inputs[*variable];
+                format!(
+                    "{} is {}{}",
+                    v.name,
+                    hedge_text(hedges),
+                    v.terms[*term].name
+                )
+            }
+            Expr::And(a, b) => format!(
+                "{} and {}",
+                self.expr_text(a, true),
+                self.expr_text(b, true)
+            ),
+            Expr::Or(a, b) => {
+                let t = format!(
+                    "{} or {}",
+                    self.expr_text(a, false),
+                    self.expr_text(b, false)
+                );
+                if inside_and { format!("( {t} )") } else { t }
+            }
+        }
+    }
+}
+
+fn hedge_text(h: &[Hedge]) -> String {
+    h.iter().map(|h| format!("{} ", h.name())).collect()
+}
+
+fn parse_rule(cx: &Ctx<'_>, engine: &Engine, p: &PendingRule) -> Result<Rule, FuzzyError> {
+    let toks = tokens(&p.text, p.col);
+    let err = |col: usize, m: String| cx.err(p.line, col, m);
+    let end_col = p.col + p.text.len();
+    if toks.first().map(|t| t.text) != Some("if") {
+        return Err(err(
+            p.col,
+            format!("a rule starts with `if`, found `{}`", p.text),
+        ));
+    }
+    let then = toks
+        .iter()
+        .position(|t| t.text == "then")
+        .ok_or_else(|| err(end_col, "rule has no `then`".into()))?;
+    let mut pos = 1;
+    let antecedent = parse_or(cx, engine, p, &toks[..then], &mut pos)?;
+    if pos != then {
+        return Err(err(
+            toks[pos].col,
+            format!("unexpected `{}` in the antecedent", toks[pos].text),
+        ));
+    }
+    let mut rest = &toks[then + 1..];
+    let mut weight = 1.0;
+    if let Some(w) = rest.iter().position(|t| t.text == "with") {
+        let wt = rest
+            .get(w + 1)
+            .ok_or_else(|| err(rest[w].col, "`with` needs a weight".into()))?;
+        weight = number(wt.text).filter(|x| x.is_finite()).ok_or_else(|| {
+            err(
+                wt.col,
+                format!("weight must be a finite number, found `{}`", wt.text),
+            )
+        })?;
+        if rest.len() > w + 2 {
+            return Err(err(
+                rest[w + 2].col,
+                format!("unexpected `{}` after the weight", rest[w + 2].text),
+            ));
+        }
+        rest = &rest[..w];
+    }
+    let mut conclusions = Vec::new();
+    let mut i = 0;
+    loop {
+        let (var, hedges, term, next) = proposition(
+            cx,
+            p,
+            rest,
+            i,
+            |name| {
+                engine
+                    .outputs
+                    .iter()
+                    .position(|o| o.name == name)
+                    .map(|k| (k, &engine.outputs[k].terms[..]))
+            },
+            "output",
+        )?;
+        conclusions.push(Conclusion {
+            output: var,
+            hedges,
+            term,
+        });
+        i = next;
+        match rest.get(i) {
+            None => break,
+            Some(t) if t.text == "and" => i += 1,
+            Some(t) => {
+                return Err(err(
+                    t.col,
+                    format!("expected `and` or `with`, found `{}`", t.text),
+                ));
+            }
+        }
+    }
+    Ok(Rule {
+        antecedent,
+        conclusions,
+        weight,
+    })
+}
+
+type Prop = (usize, Vec<Hedge>, usize, usize);
+
+/// `variable is [hedges] term` at `toks[i..]`; returns indices and the position after it.
+fn proposition<'t>(
+    cx: &Ctx<'_>,
+    p: &PendingRule,
+    toks: &[Tok<'_>],
+    mut i: usize,
+    lookup: impl Fn(&str) -> Option<(usize, &'t [Term])>,
+    kind: &str,
+) -> Result<Prop, FuzzyError> {
+    let err = |col: usize, m: String| cx.err(p.line, col, m);
+    let end_col = p.col + p.text.len();
+    let v = toks
+        .get(i)
+        .ok_or_else(|| err(end_col, format!("expected an {kind} variable")))?;
+    let (var, terms) = lookup(v.text)
+        .ok_or_else(|| err(v.col, format!("unknown {kind} variable `{}`", v.text)))?;
+    i += 1;
+    match toks.get(i) {
+        Some(t) if t.text == "is" => i += 1,
+        Some(t) => return Err(err(t.col, format!("expected `is`, found `{}`", t.text))),
+        None => return Err(err(end_col, "expected `is`".into())),
+    }
+    let mut hedges = Vec::new();
+    while let Some(h) = toks.get(i).and_then(|t| Hedge::from_name(t.text)) {
+        hedges.push(h);
+        i += 1;
+    }
+    let t = toks
+        .get(i)
+        .ok_or_else(|| err(end_col, format!("expected a term of `{}`", v.text)))?;
+    let term = terms.iter().position(|x| x.name == t.text).ok_or_else(|| {
+        let names: Vec<&str> = terms.iter().map(|x| x.name.as_str()).collect();
+        err(
+            t.col,
+            format!(
+                "`{}` has no term `{}` (terms: {})",
+                v.text,
+                t.text,
+                names.join(", ")
+            ),
+        )
+    })?;
+    Ok((var, hedges, term, i + 1))
+}
+
+fn parse_or(
+    cx: &Ctx<'_>,
+    e: &Engine,
+    p: &PendingRule,
+    toks: &[Tok<'_>],
+    pos: &mut usize,
+) -> Result<Expr, FuzzyError> {
+    let mut left = parse_and(cx, e, p, toks, pos)?;
+    while toks.get(*pos).is_some_and(|t| t.text == "or") {
+        *pos += 1;
+        let right = parse_and(cx, e, p, toks, pos)?;
+        left = Expr::Or(Box::new(left), Box::new(right));
+    }
+    Ok(left)
+}
+
+fn parse_and(
+    cx: &Ctx<'_>,
+    e: &Engine,
+    p: &PendingRule,
+    toks: &[Tok<'_>],
+    pos: &mut usize,
+) -> Result<Expr, FuzzyError> {
+    let mut left = parse_atom(cx, e, p, toks, pos)?;
+    while toks.get(*pos).is_some_and(|t| t.text == "and") {
+        *pos += 1;
+        let right = parse_atom(cx, e, p, toks, pos)?;
+        left = Expr::And(Box::new(left), Box::new(right));
+    }
+    Ok(left)
+}
+
+fn parse_atom(
+    cx: &Ctx<'_>,
+    e: &Engine,
+    p: &PendingRule,
+    toks: &[Tok<'_>],
+    pos: &mut usize,
+) -> Result<Expr, FuzzyError> {
+    if toks.get(*pos).is_some_and(|t| t.text == "(") {
+        let open = toks[*pos].col;
+        *pos += 1;
+        let inner = parse_or(cx, e, p, toks, pos)?;
+        if toks.get(*pos).is_some_and(|t| t.text == ")") {
+            *pos += 1;
+            return Ok(inner);
+        }
+        return Err(cx.err(p.line, open, "unclosed `(`"));
+    }
+    let (variable, hedges, term, next) = proposition(
+        cx,
+        p,
+        toks,
+        *pos,
+        |name| {
+            e.inputs
+                .iter()
+                .position(|v| v.name == name)
+                .map(|k| (k, &e.inputs[k].terms[..]))
+        },
+        "input",
+    )?;
+    *pos = next;
+    Ok(Expr::Is {
+        variable,
+        hedges,
+        term,
+    })
+}
