@@ -286,7 +286,11 @@ impl Engine {
                     let unknown = || at(format!("unknown key `{key}` here"));
                     match (&section, key) {
                         (Section::None, _) => {
-                            return Err(cx.err(ln, indent + 1, format!("`{key}` before `Engine:`")));
+                            return Err(cx.err(
+                                ln,
+                                indent + 1,
+                                format!("`{key}` before `Engine:`"),
+                            ));
                         }
                         (Section::Engine, "description") => engine.description = value.to_owned(),
                         (Section::Input(i), _) => {
