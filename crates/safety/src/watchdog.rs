@@ -64,8 +64,8 @@ impl<D: ArmDriver<N>, const N: usize> ArmDriver<N> for Watchdog<JointLimiter<D, 
 
     fn command(&mut self, command: &JointVelocityCommand<N>) -> Result<(), DriverError> {
         let age = command.t - command.input_t;
-        // `!(age <= period)` also catches NaN timestamps.
-        let stale = !(age <= self.period_s) || age < 0.0;
+        // A NaN timestamp fails the range check, so it counts as stale.
+        let stale = !(0.0..=self.period_s).contains(&age);
         if !stale {
             return self.inner.command(command);
         }
