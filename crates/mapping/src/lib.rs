@@ -1,14 +1,7 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
-}
+#![doc = include_str!("../README.md")]
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+mod controller;
+mod gestures;
 
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
-    }
-}
+pub use controller::{Fuzzy, JointVelocityController, MappingError, Piecewise};
+pub use gestures::{ARM_JOINTS, GestureMap, Gripper, Intent, IntentMapper, TABLE1};
