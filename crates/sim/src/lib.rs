@@ -1,14 +1,11 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
-}
+#![doc = include_str!("../README.md")]
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+mod arm;
+mod glove;
+mod operator;
+mod workcell;
 
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
-    }
-}
+pub use arm::{JointDrive, SimArm};
+pub use glove::{SimGlove, SimHand};
+pub use operator::{Action, OperatorConfig, SimOperator, SpeedCurve};
+pub use workcell::{Workcell, WorkcellState};
