@@ -152,7 +152,8 @@ impl Chain {
                     velocity: j.limit.velocity,
                     effort: j.limit.effort,
                 };
-                if !(l.lower < l.upper) || !(l.velocity.is_finite() && l.velocity > 0.0) {
+                let usable = l.lower < l.upper && l.velocity.is_finite() && l.velocity > 0.0;
+                if !usable {
                     return Err(KinematicsError::BadJoint {
                         joint: j.name.clone(),
                         reason: format!(

@@ -10,7 +10,9 @@ pub enum MappingError {
     #[error(transparent)]
     Fuzzy(#[from] FuzzyError),
     /// The rule base lacks a variable the mapping needs.
-    #[error("rule base `{engine}` must have inputs (left_ring, right_x) and one output; it has {found}")]
+    #[error(
+        "rule base `{engine}` must have inputs (left_ring, right_x) and one output; it has {found}"
+    )]
     Shape {
         /// Engine name.
         engine: String,
@@ -163,6 +165,9 @@ mod tests {
     #[test]
     fn wrong_rule_base_is_refused() {
         let e3 = include_str!("../../../assets/fuzzy/seed003_e_de.fll");
-        assert!(matches!(Fuzzy::from_fll(e3, "e3"), Err(MappingError::Shape { .. })));
+        assert!(matches!(
+            Fuzzy::from_fll(e3, "e3"),
+            Err(MappingError::Shape { .. })
+        ));
     }
 }

@@ -110,7 +110,11 @@ impl<C: JointVelocityController> IntentMapper<C> {
 
     /// Joint velocities, rad/s.
     pub fn velocities(&mut self, intent: &Intent) -> SVector<f64, ARM_JOINTS> {
-        SVector::from_fn(|j, _| self.controller.velocity(intent.left_ring, intent.right_x[j]) * self.scale[j])
+        SVector::from_fn(|j, _| {
+            self.controller
+                .velocity(intent.left_ring, intent.right_x[j])
+                * self.scale[j]
+        })
     }
 }
 
@@ -131,7 +135,11 @@ mod tests {
             let v = mapper.velocities(&intent);
             for k in 0..ARM_JOINTS {
                 let want = if k == j { (0.9 - 0.5) * 2.0 } else { 0.0 };
-                assert!((v[k] - want).abs() < 1e-12, "finger {j} joint {k}: {}", v[k]);
+                assert!(
+                    (v[k] - want).abs() < 1e-12,
+                    "finger {j} joint {k}: {}",
+                    v[k]
+                );
             }
         }
     }
@@ -153,6 +161,9 @@ mod tests {
     fn bad_scale_is_refused() {
         let mut s = SVector::repeat(1.0);
         s[3] = f64::NAN;
-        assert!(matches!(IntentMapper::new(Piecewise, s), Err(MappingError::BadScale { joint: 4, .. })));
+        assert!(matches!(
+            IntentMapper::new(Piecewise, s),
+            Err(MappingError::BadScale { joint: 4, .. })
+        ));
     }
 }

@@ -113,6 +113,11 @@ impl<D: ArmDriver<N>, const N: usize> JointLimiter<D, N> {
         &self.decision
     }
 
+    /// The velocity sent with the last command.
+    pub fn last_command(&self) -> &SVector<f64, N> {
+        &self.last_velocity
+    }
+
     /// Intervention counts.
     pub fn stats(&self) -> SupervisorStats {
         self.stats

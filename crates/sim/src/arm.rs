@@ -22,7 +22,13 @@ pub struct JointDrive {
 
 impl JointDrive {
     /// A drive tuned for a velocity-loop bandwidth of `bandwidth_hz`.
-    pub fn tuned(inertia: f64, viscous: f64, coulomb: f64, torque_max: f64, bandwidth_hz: f64) -> Self {
+    pub fn tuned(
+        inertia: f64,
+        viscous: f64,
+        coulomb: f64,
+        torque_max: f64,
+        bandwidth_hz: f64,
+    ) -> Self {
         let w = 2.0 * std::f64::consts::PI * bandwidth_hz;
         Self {
             inertia,
@@ -54,7 +60,15 @@ impl SimArm<6> {
     pub fn ur3e(q: SVector<f64, 6>) -> Self {
         let inertia = [0.35, 0.35, 0.12, 0.02, 0.02, 0.01];
         let effort = [56.0, 56.0, 28.0, 12.0, 12.0, 12.0];
-        let drives = std::array::from_fn(|j| JointDrive::tuned(inertia[j], inertia[j] * 4.0, effort[j] * 0.02, effort[j], 15.0));
+        let drives = std::array::from_fn(|j| {
+            JointDrive::tuned(
+                inertia[j],
+                inertia[j] * 4.0,
+                effort[j] * 0.02,
+                effort[j],
+                15.0,
+            )
+        });
         let tau = 2.0 * std::f64::consts::PI;
         let max = SVector::from([tau, tau, std::f64::consts::PI, tau, tau, tau]);
         Self::new(q, drives, -max, max)
@@ -63,7 +77,12 @@ impl SimArm<6> {
 
 impl<const N: usize> SimArm<N> {
     /// An arm at rest at `q`.
-    pub fn new(q: SVector<f64, N>, drives: [JointDrive; N], position_min: SVector<f64, N>, position_max: SVector<f64, N>) -> Self {
+    pub fn new(
+        q: SVector<f64, N>,
+        drives: [JointDrive; N],
+        position_min: SVector<f64, N>,
+        position_max: SVector<f64, N>,
+    ) -> Self {
         Self {
             state: JointState::at_rest(0.0, q),
             target: SVector::zeros(),
@@ -144,11 +163,20 @@ mod tests {
     fn tracks_a_step_and_stops_at_hard_limits() {
         let mut arm = SimArm::ur3e(SVector::zeros());
         let v = SVector::from([1.0, -1.0, 2.0, 3.0, -3.0, 1.0]);
-        arm.command(&JointVelocityCommand { t: 0.0, input_t: 0.0, velocity: v }).expect("connected");
+        arm.command(&JointVelocityCommand {
+            t: 0.0,
+            input_t: 0.0,
+            velocity: v,
+        })
+        .expect("connected");
         for _ in 0..250 {
             arm.advance(0.002);
         }
-        assert!((arm.state().velocity - v).abs().max() < 0.02, "{}", arm.state().velocity);
+        assert!(
+            (arm.state().velocity - v).abs().max() < 0.02,
+            "{}",
+            arm.state().velocity
+        );
         for _ in 0..2000 {
             arm.advance(0.002);
         }
@@ -162,10 +190,21 @@ mod tests {
         let mut arm = SimArm::ur3e(SVector::zeros());
         let mut v = SVector::zeros();
         v[1] = f64::NAN;
-        assert!(arm.command(&JointVelocityCommand { t: 0.0, input_t: 0.0, velocity: v }).is_err());
+        assert!(
+            arm.command(&JointVelocityCommand {
+                t: 0.0,
+                input_t: 0.0,
+                velocity: v
+            })
+            .is_err()
+        );
         arm.disconnect();
         assert!(matches!(
-            arm.command(&JointVelocityCommand { t: 0.0, input_t: 0.0, velocity: SVector::zeros() }),
+            arm.command(&JointVelocityCommand {
+                t: 0.0,
+                input_t: 0.0,
+                velocity: SVector::zeros()
+            }),
             Err(DriverError::Disconnected { .. })
         ));
     }

@@ -79,7 +79,8 @@ impl SimGlove {
         seed: u64,
     ) -> Self {
         let mut rng = SmallRng::seed_from_u64(seed);
-        let drift_per_s = std::array::from_fn(|_| rng.random_range(-1.0..=1.0) * drift_counts_per_min / 60.0);
+        let drift_per_s =
+            std::array::from_fn(|_| rng.random_range(-1.0..=1.0) * drift_counts_per_min / 60.0);
         Self {
             hand,
             period_s: 1.0 / rate_hz,
@@ -123,13 +124,17 @@ impl GloveSource for SimGlove {
         }
         let k = due as u64;
         self.next_index = k + 1;
-        let t = k as f64 * self.period_s;
+        // Never stamp a sample later than the moment it is read (rounding of k·period).
+        let t = (k as f64 * self.period_s).min(now);
         let mut raw = [0.0; GLOVE_CHANNELS];
         for (i, r) in raw.iter_mut().enumerate() {
             let k = constraint_of(ALL_JOINTS[i % 4]);
             let unit = (self.angles[i] - k.min_rad) / (k.max_rad - k.min_rad);
             let c = self.ranges[i];
-            let x = c.raw_min + unit * (c.raw_max - c.raw_min) + self.drift_per_s[i] * t + self.noise_sd * self.rng.sample::<f64, _>(StandardNormal);
+            let x = c.raw_min
+                + unit * (c.raw_max - c.raw_min)
+                + self.drift_per_s[i] * t
+                + self.noise_sd * self.rng.sample::<f64, _>(StandardNormal);
             *r = x.round().clamp(0.0, 1023.0);
         }
         Ok(Some(GloveSample::new(self.hand, t, raw)))
@@ -142,7 +147,10 @@ mod tests {
 
     #[test]
     fn samples_at_its_rate_and_reads_the_hand() {
-        let ranges = [ChannelRange { raw_min: 100.0, raw_max: 900.0 }; GLOVE_CHANNELS];
+        let ranges = [ChannelRange {
+            raw_min: 100.0,
+            raw_max: 900.0,
+        }; GLOVE_CHANNELS];
         let mut g = SimGlove::new(Hand::Right, 90.0, ranges, 0.0, 0.0, 1);
         let mut hand = SimHand::new(0.05);
         hand.aim(6, 1.0);

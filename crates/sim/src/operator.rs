@@ -42,6 +42,8 @@ pub struct OperatorConfig {
     pub grip_wait_s: f64,
     /// Time constant of finger motion, s.
     pub finger_tau_s: f64,
+    /// How far ahead the operator extrapolates the joint's motion when deciding to stop, s.
+    pub anticipation_s: f64,
 }
 
 /// The controller's speed as a function of the right finger's flexion, as the operator has
@@ -84,9 +86,18 @@ impl SpeedCurve {
 enum Activity {
     /// Choosing what to do next.
     Idle,
-    /// Driving joint `j` in direction `dir`.
+    /// Setting the direction finger for joint `j`, then moving it: continuously (`nudge` is
+    /// None) or as one short pulse of the given duration.
+    Aiming {
+        j: usize,
+        dir: f64,
+        nudge: Option<f64>,
+    },
+    /// Driving joint `j` continuously in direction `dir`.
     Driving { j: usize, dir: f64 },
-    /// Waiting until `until` (after a gripper gesture), or for the arm to settle.
+    /// Holding a pulse on joint `j` until `until`.
+    Nudging { j: usize, until: f64 },
+    /// Waiting until `until` (after a gripper gesture or a pulse).
     Waiting { until: f64 },
 }
 
@@ -103,6 +114,12 @@ pub struct SimOperator {
     next_decision: f64,
     activity: Activity,
     settled_since: Option<f64>,
+    last_perceived: Option<(f64, SVector<f64, 6>)>,
+    velocity: SVector<f64, 6>,
+    /// Per joint, how much longer than computed the operator has learned to hold a pulse.
+    nudge_gain: [f64; 6],
+    /// The pulse just made: joint and its error before.
+    last_nudge: Option<(usize, f64)>,
     left: SimHand,
     right: SimHand,
     rng: SmallRng,
@@ -121,6 +138,12 @@ const RIGHT_FOR_JOINT: [usize; 6] = [
 ];
 const LEFT_RING: usize = channel(Finger::Ring, FingerJoint::Pip);
 const LEFT_INDEX: usize = channel(Finger::Index, FingerJoint::Pip);
+
+/// Errors below this many tolerances are closed with short pulses instead of a continuous
+/// motion, as people do for fine positioning.
+const FINE_BAND: f64 = 10.0;
+/// Normalised speed of a pulse.
+const NUDGE_SPEED: f64 = 0.15;
 
 impl SimOperator {
     /// An operator with a plan, a learned speed curve, the left-ring flexion that gives
@@ -152,6 +175,10 @@ impl SimOperator {
             next_decision: 0.0,
             activity: Activity::Idle,
             settled_since: None,
+            last_perceived: None,
+            velocity: SVector::zeros(),
+            nudge_gain: [1.0; 6],
+            last_nudge: None,
             left,
             right,
             rng: SmallRng::seed_from_u64(seed),
@@ -185,8 +212,17 @@ impl SimOperator {
         }
         if t >= self.next_decision {
             self.next_decision = t + 1.0 / self.cfg.decision_hz;
-            let perceived = self.seen[0].1.map(|x| x + self.cfg.perception_noise_rad * self.rng.sample::<f64, _>(StandardNormal));
-            self.decide(t, &perceived);
+            let perceived = self.seen[0].1.map(|x| {
+                x + self.cfg.perception_noise_rad * self.rng.sample::<f64, _>(StandardNormal)
+            });
+            if let Some((tp, qp)) = self.last_perceived {
+                let inst = (perceived - qp) / (t - tp).max(1e-6);
+                self.velocity += (inst - self.velocity) * 0.1;
+            }
+            self.last_perceived = Some((t, perceived));
+            // Where the joint will be once the operator's own lag has played out.
+            let ahead = perceived + self.velocity * self.cfg.anticipation_s;
+            self.decide(t, &perceived, &ahead);
         }
         self.left.advance(dt);
         self.right.advance(dt);
@@ -198,64 +234,112 @@ impl SimOperator {
         }
     }
 
-    fn decide(&mut self, t: f64, q: &SVector<f64, 6>) {
+    fn next_step(&mut self, t: f64) {
+        self.step += 1;
+        self.activity = Activity::Idle;
+        self.settled_since = None;
+        if self.step == self.plan.len() {
+            self.finished_at = Some(t);
+        }
+    }
+
+    fn decide(&mut self, t: f64, q: &SVector<f64, 6>, ahead: &SVector<f64, 6>) {
         let Some(action) = self.plan.get(self.step).copied() else {
             self.straighten_right();
             self.left.aim(LEFT_RING, 0.0);
             return;
         };
-        let next = |op: &mut Self| {
-            op.step += 1;
-            op.activity = Activity::Idle;
-            op.settled_since = None;
-            if op.step == op.plan.len() {
-                op.finished_at = Some(t);
-            }
-        };
+        let tol = self.cfg.tolerance_rad;
         match (action, self.activity) {
-            (Action::Close | Action::Open, Activity::Idle | Activity::Driving { .. }) => {
+            (_, Activity::Waiting { until }) => {
+                if t >= until {
+                    match action {
+                        Action::Close | Action::Open => self.next_step(t),
+                        Action::MoveTo(_) => self.activity = Activity::Idle,
+                    }
+                }
+            }
+            (Action::Close | Action::Open, _) => {
                 self.straighten_right();
-                self.left.aim(LEFT_INDEX, if action == Action::Close { 1.0 } else { -1.0 });
+                self.left
+                    .aim(LEFT_INDEX, if action == Action::Close { 1.0 } else { -1.0 });
                 self.activity = Activity::Waiting {
                     until: t + self.cfg.grip_wait_s,
                 };
             }
-            (Action::Close | Action::Open, Activity::Waiting { until }) => {
-                if t >= until {
-                    next(self);
+            (Action::MoveTo(_), Activity::Aiming { j, dir, nudge }) => {
+                // Set the direction first, with the speed finger straight (no motion).
+                let ring = self.positive_direction * dir;
+                self.left.aim(LEFT_RING, ring);
+                if (self.left.felt(LEFT_RING) - ring).abs() > 0.1 {
+                    return;
                 }
+                let channel = RIGHT_FOR_JOINT[j];
+                self.activity = match nudge {
+                    None => {
+                        self.right.aim(channel, 1.0);
+                        Activity::Driving { j, dir }
+                    }
+                    Some(duration) => {
+                        self.right.aim(channel, self.curve.flexion_for(NUDGE_SPEED));
+                        Activity::Nudging {
+                            j,
+                            until: t + duration,
+                        }
+                    }
+                };
             }
             (Action::MoveTo(goal), Activity::Driving { j, dir }) => {
-                let e = goal[j] - q[j];
-                if e.abs() < self.cfg.tolerance_rad || e.signum() != dir {
+                let e_ahead = goal[j] - ahead[j];
+                if e_ahead * dir < FINE_BAND * tol / 2.0 {
+                    // Close enough to finish with pulses: let go and let the arm settle.
                     self.straighten_right();
-                    self.activity = Activity::Idle;
+                    self.activity = Activity::Waiting {
+                        until: t + self.cfg.settle_s,
+                    };
                     return;
                 }
-                // Wait for the direction finger before bending the speed finger.
-                let ring_target = self.positive_direction * dir;
-                if (self.left.felt(LEFT_RING) - ring_target).abs() > 0.15 {
-                    self.straighten_right();
-                    return;
-                }
-                let want = (e.abs() / (self.cfg.approach_s * self.speed_scale[j])).min(self.curve.max_speed());
-                let flex = self.curve.flexion_for(want);
-                self.right.aim(RIGHT_FOR_JOINT[j], flex);
+                let want = (e_ahead.abs() / (self.cfg.approach_s * self.speed_scale[j]))
+                    .min(self.curve.max_speed());
+                self.right
+                    .aim(RIGHT_FOR_JOINT[j], self.curve.flexion_for(want));
             }
-            (Action::MoveTo(goal), _) => {
+            (Action::MoveTo(_), Activity::Nudging { until, .. }) => {
+                if t >= until {
+                    self.straighten_right();
+                    self.activity = Activity::Waiting {
+                        until: t + self.cfg.reaction_s + self.cfg.settle_s,
+                    };
+                }
+            }
+            (Action::MoveTo(goal), Activity::Idle) => {
                 let e = goal - q;
+                if let Some((j, before)) = self.last_nudge.take() {
+                    // Learn from the last pulse: too little motion → hold longer next time;
+                    // overshoot → shorter.
+                    let ratio = (before - e[j]) / before;
+                    if ratio < 0.3 {
+                        self.nudge_gain[j] = (self.nudge_gain[j] * 1.6).min(30.0);
+                    } else if ratio > 1.5 {
+                        self.nudge_gain[j] = (self.nudge_gain[j] * 0.6).max(0.2);
+                    }
+                }
                 let (j, _) = e.iamax_full();
-                if e[j].abs() < self.cfg.tolerance_rad {
+                if e[j].abs() < tol {
                     let since = *self.settled_since.get_or_insert(t);
                     if t - since >= self.cfg.settle_s {
-                        next(self);
+                        self.next_step(t);
                     }
                     return;
                 }
                 self.settled_since = None;
                 let dir = e[j].signum();
-                self.left.aim(LEFT_RING, self.positive_direction * dir);
-                self.activity = Activity::Driving { j, dir };
+                let nudge = (e[j].abs() < FINE_BAND * tol)
+                    .then(|| self.nudge_gain[j] * e[j].abs() / (NUDGE_SPEED * self.speed_scale[j]));
+                if nudge.is_some() {
+                    self.last_nudge = Some((j, e[j]));
+                }
+                self.activity = Activity::Aiming { j, dir, nudge };
             }
         }
     }

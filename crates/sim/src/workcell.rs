@@ -69,7 +69,10 @@ impl Workcell {
         self.closure += (goal - self.closure).clamp(-step, step);
         let tcp = Point3::from(self.tcp.translation.vector);
         match self.held_offset {
-            None if self.closure > 0.8 && self.closure < 0.95 && (tcp - self.object).norm() <= self.capture_radius => {
+            None if self.closure > 0.8
+                && self.closure < 0.95
+                && (tcp - self.object).norm() <= self.capture_radius =>
+            {
                 self.held_offset = Some(self.tcp.inverse_transform_vector(&(self.object - tcp)));
             }
             Some(offset) if self.closure < 0.5 => {

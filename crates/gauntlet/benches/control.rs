@@ -1,0 +1,82 @@
+//! Criterion benchmarks: one fuzzy evaluation of seed 000's controller (sampled at
+//! fuzzylite's resolution 1000, and exact), and one full control step.
+
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use gauntlet::config::{DEFAULT_FLL, Loaded};
+use gauntlet::scenario::assemble;
+use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSample, Hand, NullTap};
+use gauntlet_fuzzy::Engine;
+use gauntlet_mapping::Fuzzy;
+use std::hint::black_box;
+
+/// Inputs spread over the (left_ring, right_x) plane, as a stream of glove values would be.
+fn inputs() -> Vec<[f64; 2]> {
+    (0..64)
+        .map(|k| {
+            let a = k as f64 * 0.618_033_988_75;
+            [(a.fract() * 2.0 - 1.0), ((a * 1.7).fract() * 2.0 - 1.0)]
+        })
+        .collect()
+}
+
+fn fuzzy(c: &mut Criterion) {
+    let xs = inputs();
+    let mut sampled = Engine::from_fll(DEFAULT_FLL, "seed000").expect("loads");
+    let mut exact = sampled.clone();
+    exact.set_exact().expect("piecewise linear");
+    let mut y = [0.0];
+    let mut g = c.benchmark_group("fuzzy_eval_seed000");
+    let mut k = 0;
+    g.bench_function("centroid_resolution_1000", |b| {
+        b.iter(|| {
+            k = (k + 1) % xs.len();
+            sampled.process(black_box(&xs[k]), &mut y).expect("arity");
+            black_box(y[0])
+        })
+    });
+    g.bench_function("centroid_exact", |b| {
+        b.iter(|| {
+            k = (k + 1) % xs.len();
+            exact.process(black_box(&xs[k]), &mut y).expect("arity");
+            black_box(y[0])
+        })
+    });
+    g.finish();
+}
+
+fn control_step(c: &mut Criterion) {
+    let loaded = Loaded::embedded().expect("embedded scenario");
+    let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("loads");
+    let mut a = assemble(&loaded, controller, 1).expect("assembles");
+    let mut g = c.benchmark_group("control_step");
+    // Worst case: a fresh sample from both gloves (filter, normalise, six fuzzy evaluations
+    // at resolution 1000), then the command through the supervisor.
+    let mut t = 0.0;
+    let mut k = 0u64;
+    g.bench_function("both_gloves_new_sample", |b| {
+        b.iter(|| {
+            t += 1.0 / 90.0;
+            k += 1;
+            let bend = 200.0 + (k % 600) as f64;
+            let left = GloveSample::new(Hand::Left, t, [bend; GLOVE_CHANNELS]);
+            let right = GloveSample::new(Hand::Right, t, [1000.0 - bend; GLOVE_CHANNELS]);
+            a.pipeline.on_sample(&left, &mut NullTap).expect("finite");
+            a.pipeline.on_sample(&right, &mut NullTap).expect("finite");
+            let cmd = a.pipeline.command(t);
+            a.arm.command(black_box(&cmd)).expect("sim arm accepts");
+        })
+    });
+    // The common case at 500 Hz with 90 Hz gloves: no new sample, the request is re-sent.
+    g.bench_function("no_new_sample", |b| {
+        b.iter(|| {
+            let cmd = a.pipeline.command(t);
+            a.arm.command(black_box(&cmd)).expect("sim arm accepts");
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, fuzzy, control_step);
+criterion_main!(benches);

@@ -1,0 +1,339 @@
+//! Scenario configuration: TOML with unknown keys refused and every value range-checked,
+//! naming the key and the reason.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use serde::Deserialize;
+
+/// The embedded default scenario.
+pub const DEFAULT_SCENARIO: &str = include_str!("../../../assets/scenarios/glove-fuzzy-ur3e.toml");
+/// The embedded seed 000 rule base.
+pub const DEFAULT_FLL: &str = include_str!("../../../assets/fuzzy/seed000_joint_velocity.fll");
+/// The embedded UR3e + gripper description.
+pub const DEFAULT_URDF: &str = include_str!("../../../assets/robots/ur3e_gripper.urdf");
+/// The embedded calibration of the simulated operator.
+pub const DEFAULT_CALIBRATION: &str = include_str!("../../../assets/calibration/sim-operator.toml");
+
+/// Which joint-velocity controller maps the gestures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum ControllerKind {
+    /// Seed 000 Table 2, Mamdani, centroid (Eq. 3).
+    Fuzzy,
+    /// Seed 000 Eq. (4).
+    Piecewise,
+}
+
+/// A scenario file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Scenario name.
+    pub name: String,
+    /// Simulation seed.
+    pub seed: u64,
+    /// Controller.
+    pub controller: ControllerKind,
+    /// Simulated-time limit, s.
+    pub time_limit_s: f64,
+    /// File overrides.
+    #[serde(default)]
+    pub files: Files,
+    /// Control loop.
+    #[serde(rename = "loop")]
+    pub control: Loop,
+    /// Gloves.
+    pub glove: Glove,
+    /// Low-pass filter.
+    pub filter: Filter,
+    /// Robot.
+    pub robot: Robot,
+    /// Simulated operator.
+    pub operator: Operator,
+    /// Pick-and-place plan.
+    pub task: Task,
+}
+
+/// Files replacing the embedded assets, relative to the scenario file.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Files {
+    /// Rule base.
+    pub fll: Option<PathBuf>,
+    /// Robot description.
+    pub urdf: Option<PathBuf>,
+    /// Glove calibration.
+    pub calibration: Option<PathBuf>,
+}
+
+/// `[loop]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Loop {
+    /// Hz.
+    pub rate_hz: f64,
+    /// s.
+    pub watchdog_s: f64,
+}
+
+/// `[glove]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Glove {
+    /// Hz.
+    pub rate_hz: f64,
+    /// Counts.
+    pub noise_counts: f64,
+    /// Counts per minute.
+    pub drift_counts_per_min: f64,
+    /// Counts.
+    pub calibration_error_counts: f64,
+}
+
+/// `[filter]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Filter {
+    /// Butterworth order.
+    pub order: usize,
+    /// Hz.
+    pub cutoff_hz: f64,
+}
+
+/// `[robot]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    /// deg/s at full controller output.
+    pub speed_scale_deg_s: [f64; 6],
+    /// deg/s².
+    pub acceleration_limit_deg_s2: [f64; 6],
+    /// m.
+    pub capture_radius_m: f64,
+}
+
+/// `[operator]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Operator {
+    /// s.
+    pub reaction_s: f64,
+    /// Hz.
+    pub decision_hz: f64,
+    /// deg.
+    pub tolerance_deg: f64,
+    /// deg.
+    pub perception_noise_deg: f64,
+    /// s.
+    pub approach_s: f64,
+    /// s.
+    pub settle_s: f64,
+    /// s.
+    pub grip_wait_s: f64,
+    /// s.
+    pub finger_tau_s: f64,
+    /// s.
+    pub anticipation_s: f64,
+}
+
+/// `[task]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Task {
+    /// deg.
+    pub home_deg: [f64; 6],
+    /// deg.
+    pub above_object_deg: [f64; 6],
+    /// deg.
+    pub grasp_deg: [f64; 6],
+    /// deg.
+    pub above_target_deg: [f64; 6],
+    /// deg.
+    pub place_deg: [f64; 6],
+    /// mm.
+    pub success_radius_mm: f64,
+}
+
+/// A scenario with its files loaded.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The parsed scenario.
+    pub scenario: Scenario,
+    /// Rule base text and where it came from.
+    pub fll: (String, String),
+    /// URDF text and where it came from.
+    pub urdf: (String, String),
+    /// Calibration text and where it came from.
+    pub calibration: (String, String),
+}
+
+fn positive(key: &str, v: f64) -> Result<()> {
+    if !(v.is_finite() && v > 0.0) {
+        bail!("`{key}` = {v}: must be a finite number above 0");
+    }
+    Ok(())
+}
+
+fn non_negative(key: &str, v: f64) -> Result<()> {
+    if !(v.is_finite() && v >= 0.0) {
+        bail!("`{key}` = {v}: must be a finite number, 0 or more");
+    }
+    Ok(())
+}
+
+impl Scenario {
+    /// Parse scenario text; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &str) -> Result<Self> {
+        let s: Scenario = toml::from_str(text).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
+        s.check()
+            .with_context(|| format!("{origin}: invalid scenario"))?;
+        Ok(s)
+    }
+
+    /// Range checks that serde cannot express.
+    fn check(&self) -> Result<()> {
+        positive("time_limit_s", self.time_limit_s)?;
+        positive("loop.rate_hz", self.control.rate_hz)?;
+        positive("loop.watchdog_s", self.control.watchdog_s)?;
+        if self.control.watchdog_s < 1.0 / self.glove.rate_hz {
+            bail!(
+                "`loop.watchdog_s` = {}: shorter than one glove period (1/{} Hz), every command would be stale",
+                self.control.watchdog_s,
+                self.glove.rate_hz
+            );
+        }
+        positive("glove.rate_hz", self.glove.rate_hz)?;
+        non_negative("glove.noise_counts", self.glove.noise_counts)?;
+        non_negative(
+            "glove.drift_counts_per_min",
+            self.glove.drift_counts_per_min,
+        )?;
+        non_negative(
+            "glove.calibration_error_counts",
+            self.glove.calibration_error_counts,
+        )?;
+        positive("filter.cutoff_hz", self.filter.cutoff_hz)?;
+        for (j, (v, a)) in self
+            .robot
+            .speed_scale_deg_s
+            .iter()
+            .zip(&self.robot.acceleration_limit_deg_s2)
+            .enumerate()
+        {
+            positive(&format!("robot.speed_scale_deg_s[{j}]"), *v)?;
+            positive(&format!("robot.acceleration_limit_deg_s2[{j}]"), *a)?;
+        }
+        positive("robot.capture_radius_m", self.robot.capture_radius_m)?;
+        let o = &self.operator;
+        positive("operator.reaction_s", o.reaction_s)?;
+        positive("operator.decision_hz", o.decision_hz)?;
+        positive("operator.tolerance_deg", o.tolerance_deg)?;
+        non_negative("operator.perception_noise_deg", o.perception_noise_deg)?;
+        positive("operator.approach_s", o.approach_s)?;
+        non_negative("operator.settle_s", o.settle_s)?;
+        non_negative("operator.grip_wait_s", o.grip_wait_s)?;
+        positive("operator.finger_tau_s", o.finger_tau_s)?;
+        non_negative("operator.anticipation_s", o.anticipation_s)?;
+        positive("task.success_radius_mm", self.task.success_radius_mm)?;
+        for (name, pose) in self.poses() {
+            if let Some(j) = pose.iter().position(|v| !v.is_finite()) {
+                bail!("`task.{name}[{j}]` = {}: must be finite", pose[j]);
+            }
+        }
+        Ok(())
+    }
+
+    /// The plan's poses by key name, degrees.
+    pub fn poses(&self) -> [(&'static str, [f64; 6]); 5] {
+        let t = &self.task;
+        [
+            ("home_deg", t.home_deg),
+            ("above_object_deg", t.above_object_deg),
+            ("grasp_deg", t.grasp_deg),
+            ("above_target_deg", t.above_target_deg),
+            ("place_deg", t.place_deg),
+        ]
+    }
+}
+
+impl Loaded {
+    /// The embedded default scenario.
+    pub fn embedded() -> Result<Self> {
+        Self::from_text(DEFAULT_SCENARIO, "embedded glove-fuzzy-ur3e", None)
+    }
+
+    /// A scenario file and the files it names.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading scenario {}", path.display()))?;
+        Self::from_text(&text, &path.display().to_string(), path.parent())
+    }
+
+    fn from_text(text: &str, origin: &str, dir: Option<&Path>) -> Result<Self> {
+        let scenario = Scenario::parse(text, origin)?;
+        let load = |p: &Option<PathBuf>, embedded: &str, what: &str| -> Result<(String, String)> {
+            match p {
+                None => Ok((embedded.to_owned(), format!("embedded {what}"))),
+                Some(p) => {
+                    let full = dir.map_or_else(|| p.clone(), |d| d.join(p));
+                    let text = std::fs::read_to_string(&full).with_context(|| {
+                        format!("{origin}: files.{what} = {}: cannot read", full.display())
+                    })?;
+                    Ok((text, full.display().to_string()))
+                }
+            }
+        };
+        Ok(Self {
+            fll: load(&scenario.files.fll, DEFAULT_FLL, "fll")?,
+            urdf: load(&scenario.files.urdf, DEFAULT_URDF, "urdf")?,
+            calibration: load(
+                &scenario.files.calibration,
+                DEFAULT_CALIBRATION,
+                "calibration",
+            )?,
+            scenario,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_shipped_scenario_parses() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios");
+        let mut n = 0;
+        for entry in std::fs::read_dir(dir).expect("scenarios folder") {
+            let path = entry.expect("entry").path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                Loaded::from_file(&path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+                n += 1;
+            }
+        }
+        assert!(n >= 1);
+        assert!(Loaded::embedded().is_ok());
+    }
+
+    #[test]
+    fn unknown_keys_are_refused_by_name() {
+        let text = DEFAULT_SCENARIO.replace("[loop]\n", "[loop]\nrate_hz_typo = 3\n");
+        let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
+        assert!(e.contains("rate_hz_typo") && e.contains("x.toml"), "{e}");
+    }
+
+    #[test]
+    fn out_of_range_values_name_the_key() {
+        let text = DEFAULT_SCENARIO.replace("watchdog_s = 0.1", "watchdog_s = -1");
+        let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
+        assert!(e.contains("loop.watchdog_s") && e.contains("-1"), "{e}");
+        let text =
+            DEFAULT_SCENARIO.replace("speed_scale_deg_s = [30.0,", "speed_scale_deg_s = [nan,");
+        let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
+        assert!(e.contains("speed_scale_deg_s[0]"), "{e}");
+        let text = DEFAULT_SCENARIO.replace("controller = \"fuzzy\"", "controller = \"pid\"");
+        let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
+        assert!(e.contains("pid"), "{e}");
+    }
+}

@@ -1,0 +1,10 @@
+//! Gauntlet: teleoperation of robot arms and hands from data gloves.
+//!
+//! This crate is the command-line program and the scenarios it runs; the parts live in the
+//! `gauntlet-*` crates (see the workspace README). [`scenario::run`] runs a scenario,
+//! [`pipeline::Pipeline`] is seed 000's operator-side pipeline.
+
+pub mod config;
+pub mod pipeline;
+pub mod scenario;
+pub mod tools;

@@ -1,0 +1,539 @@
+//! The `glove-fuzzy-ur3e` scenario: assembly, the control loop, and the summary.
+
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSource, Hand, Stage, Tap};
+use gauntlet_kinematics::Chain;
+use gauntlet_mapping::{
+    ARM_JOINTS, Fuzzy, Gripper, IntentMapper, JointVelocityController, Piecewise,
+};
+use gauntlet_safety::{ArmLimits, Supervisor, SupervisorStats};
+use gauntlet_signal::{Butterworth, Calibration, ChannelRange};
+use gauntlet_sim::{Action, OperatorConfig, SimArm, SimGlove, SimOperator, SpeedCurve, Workcell};
+use nalgebra::{Point3, SVector};
+use serde::Serialize;
+
+use crate::config::{ControllerKind, Loaded};
+use crate::pipeline::Pipeline;
+
+/// Run options from the command line.
+#[derive(Debug, Clone, Copy)]
+pub struct RunOptions {
+    /// Override the scenario's controller.
+    pub controller: Option<ControllerKind>,
+    /// Override the scenario's seed.
+    pub seed: Option<u64>,
+    /// Pace simulated time to the wall clock.
+    pub realtime: bool,
+}
+
+/// Percentiles of a measured distribution.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct Percentiles {
+    /// Median.
+    pub p50: f64,
+    /// 99th percentile.
+    pub p99: f64,
+    /// Largest.
+    pub max: f64,
+}
+
+impl Percentiles {
+    fn of(v: &mut [f64]) -> Self {
+        if v.is_empty() {
+            return Self {
+                p50: f64::NAN,
+                p99: f64::NAN,
+                max: f64::NAN,
+            };
+        }
+        v.sort_by(f64::total_cmp);
+        let at = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+        Self {
+            p50: at(0.5),
+            p99: at(0.99),
+            max: v[v.len() - 1],
+        }
+    }
+}
+
+/// What a run measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Controller used.
+    pub controller: &'static str,
+    /// Simulation seed.
+    pub seed: u64,
+    /// Object placed within the success radius, operator finished the plan, nothing dropped.
+    pub task_success: bool,
+    /// Why the task failed, if it did.
+    pub failure: Option<String>,
+    /// Distance from the object's final position to the target, mm.
+    pub placement_error_mm: f64,
+    /// Simulated time from start to the operator finishing the plan (or the time limit), s.
+    pub task_time_s: f64,
+    /// Largest measured speed of each joint, deg/s.
+    pub peak_joint_velocity_deg_s: [f64; 6],
+    /// RMS jerk of each joint's measured motion, deg/s³ (lower is smoother).
+    pub rms_jerk_deg_s3: [f64; 6],
+    /// Wall-clock time of one control step (glove polling, filter, normalisation, mapping,
+    /// controller, supervisor), µs.
+    pub control_step_us: Percentiles,
+    /// Age of the newest glove sample when a command is sent, plus the step's compute time, ms.
+    pub sample_to_command_latency_ms: Percentiles,
+    /// Group delay of the Butterworth filter at DC, ms (adds to the latency for slow motion).
+    pub filter_group_delay_ms: f64,
+    /// Supervisor interventions.
+    pub supervisor: SupervisorCounts,
+    /// Glove samples refused (non-finite, out of order).
+    pub rejected_samples: u64,
+    /// Control steps simulated.
+    pub steps: u64,
+    /// Wall-clock duration of the run, s.
+    pub wall_time_s: f64,
+}
+
+/// Supervisor counters in the summary.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SupervisorCounts {
+    /// Commands sent.
+    pub commands: u64,
+    /// Commands a limit changed.
+    pub clamped: u64,
+    /// Commands changed near a position limit.
+    pub position_clamps: u64,
+    /// Commands with non-finite values (replaced by a stop).
+    pub non_finite: u64,
+    /// Commands replaced by a stop because input was stale.
+    pub stale: u64,
+}
+
+impl From<SupervisorStats> for SupervisorCounts {
+    fn from(s: SupervisorStats) -> Self {
+        Self {
+            commands: s.commands,
+            clamped: s.clamped_commands,
+            position_clamps: s.position_clamps,
+            non_finite: s.non_finite_commands,
+            stale: s.stale_commands,
+        }
+    }
+}
+
+/// Progress callbacks (the CLI draws a bar with them).
+pub trait Progress {
+    /// The plan has `steps` steps.
+    fn start(&mut self, steps: usize);
+    /// Now at plan step `index`, named `what`, at simulated time `t`.
+    fn update(&mut self, index: usize, what: &str, t: f64);
+}
+
+impl Progress for () {
+    fn start(&mut self, _: usize) {}
+    fn update(&mut self, _: usize, _: &str, _: f64) {}
+}
+
+fn deg(v: [f64; 6]) -> SVector<f64, 6> {
+    SVector::from(v.map(f64::to_radians))
+}
+
+/// Everything a run needs, assembled and validated.
+pub struct Assembly<C> {
+    /// Operator-side pipeline.
+    pub pipeline: Pipeline<C>,
+    /// Supervisor around the simulated arm.
+    pub arm: Supervisor<SimArm, 6>,
+    /// Gloves, left then right.
+    pub gloves: [SimGlove; 2],
+    /// Gripper, object, table.
+    pub workcell: Workcell,
+    /// The simulated person.
+    pub operator: SimOperator,
+    /// Where the object should end, m.
+    pub target: Point3<f64>,
+    /// Plan step names.
+    pub plan_names: Vec<&'static str>,
+    /// Control period, s.
+    pub dt: f64,
+    /// Filter design.
+    pub filter: Butterworth,
+}
+
+/// Build the scenario with controller `C`.
+pub fn assemble<C: JointVelocityController>(
+    loaded: &Loaded,
+    mut controller: C,
+    seed: u64,
+) -> Result<Assembly<C>> {
+    let s = &loaded.scenario;
+    let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
+        .with_context(|| format!("robot description {}", loaded.urdf.1))?;
+    if chain.dof() != ARM_JOINTS {
+        bail!(
+            "{}: base_link → tcp has {} joints, the scenario needs 6",
+            loaded.urdf.1,
+            chain.dof()
+        );
+    }
+    let lim = chain.limits();
+    for j in 0..ARM_JOINTS {
+        let urdf_deg_s = lim[j].velocity.to_degrees();
+        if s.robot.speed_scale_deg_s[j] > urdf_deg_s + 1e-9 {
+            bail!(
+                "`robot.speed_scale_deg_s[{j}]` = {} exceeds joint {} ({})'s velocity limit {urdf_deg_s:.1} deg/s in {}",
+                s.robot.speed_scale_deg_s[j],
+                j + 1,
+                chain.joint_names()[j],
+                loaded.urdf.1
+            );
+        }
+    }
+    for (name, pose) in s.poses() {
+        for j in 0..ARM_JOINTS {
+            let q = pose[j].to_radians();
+            if q < lim[j].lower || q > lim[j].upper {
+                bail!(
+                    "`task.{name}[{j}]` = {} deg is outside joint {}'s range in {}",
+                    pose[j],
+                    j + 1,
+                    loaded.urdf.1
+                );
+            }
+        }
+    }
+    let limits = ArmLimits::new(
+        SVector::from_fn(|j, _| lim[j].lower),
+        SVector::from_fn(|j, _| lim[j].upper),
+        SVector::from_fn(|j, _| lim[j].velocity),
+        deg(s.robot.acceleration_limit_deg_s2),
+    )?;
+    let dt = 1.0 / s.control.rate_hz;
+    let home = deg(s.task.home_deg);
+    let arm = Supervisor::new(SimArm::ur3e(home), limits, dt, s.control.watchdog_s)?;
+    let filter = Butterworth::lowpass(s.filter.order, s.filter.cutoff_hz, s.glove.rate_hz)
+        .context("`[filter]`")?;
+    let calibration = Calibration::from_toml(&loaded.calibration.0, &loaded.calibration.1)?;
+    let scale = deg(s.robot.speed_scale_deg_s);
+    let positive = controller.positive_direction();
+    let curve = SpeedCurve::learn(|x| controller.velocity(positive, x));
+    if curve.max_speed() <= 0.0 {
+        bail!(
+            "the controller never moves a joint: check the rule base {}",
+            loaded.fll.1
+        );
+    }
+    let mapper = IntentMapper::new(controller, scale)?;
+    let pipeline = Pipeline::new(&filter, calibration.clone(), mapper);
+    // The true sensor ends differ from the calibration file by up to calibration_error_counts.
+    let mut spread = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut jitter = |x: f64| {
+        spread ^= spread << 13;
+        spread ^= spread >> 7;
+        spread ^= spread << 17;
+        x + s.glove.calibration_error_counts
+            * ((spread >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0)
+    };
+    let glove = |hand: Hand, k: u64, jitter: &mut dyn FnMut(f64) -> f64| {
+        let cal = calibration.hand(hand);
+        let ranges: [ChannelRange; GLOVE_CHANNELS] = std::array::from_fn(|i| {
+            let r = cal.range(i);
+            ChannelRange {
+                raw_min: jitter(r.raw_min),
+                raw_max: jitter(r.raw_max),
+            }
+        });
+        SimGlove::new(
+            hand,
+            s.glove.rate_hz,
+            ranges,
+            s.glove.noise_counts,
+            s.glove.drift_counts_per_min,
+            seed ^ k,
+        )
+    };
+    let gloves = [
+        glove(Hand::Left, 11, &mut jitter),
+        glove(Hand::Right, 22, &mut jitter),
+    ];
+    let object = Point3::from(
+        chain
+            .forward(deg(s.task.grasp_deg).as_slice())
+            .translation
+            .vector,
+    );
+    let target = Point3::from(
+        chain
+            .forward(deg(s.task.place_deg).as_slice())
+            .translation
+            .vector,
+    );
+    let workcell = Workcell::new(chain, object, s.robot.capture_radius_m);
+    let t = &s.task;
+    let plan = vec![
+        (
+            "move above the object",
+            Action::MoveTo(deg(t.above_object_deg)),
+        ),
+        ("descend to the object", Action::MoveTo(deg(t.grasp_deg))),
+        ("grasp", Action::Close),
+        ("lift", Action::MoveTo(deg(t.above_object_deg))),
+        (
+            "shift to the target",
+            Action::MoveTo(deg(t.above_target_deg)),
+        ),
+        ("set down", Action::MoveTo(deg(t.place_deg))),
+        ("release", Action::Open),
+        ("lift clear", Action::MoveTo(deg(t.above_target_deg))),
+        ("return home", Action::MoveTo(home)),
+    ];
+    let o = &s.operator;
+    let operator = SimOperator::new(
+        OperatorConfig {
+            reaction_s: o.reaction_s,
+            decision_hz: o.decision_hz,
+            tolerance_rad: o.tolerance_deg.to_radians(),
+            perception_noise_rad: o.perception_noise_deg.to_radians(),
+            approach_s: o.approach_s,
+            settle_s: o.settle_s,
+            grip_wait_s: o.grip_wait_s,
+            finger_tau_s: o.finger_tau_s,
+            anticipation_s: o.anticipation_s,
+        },
+        plan.iter().map(|p| p.1).collect(),
+        curve,
+        positive,
+        scale,
+        seed ^ 33,
+    );
+    Ok(Assembly {
+        pipeline,
+        arm,
+        gloves,
+        workcell,
+        operator,
+        target,
+        plan_names: plan.iter().map(|p| p.0).collect(),
+        dt,
+        filter,
+    })
+}
+
+impl<C: JointVelocityController> Assembly<C> {
+    /// The world before the control step: the operator watches the arm and moves; the
+    /// gloves sense the hands.
+    pub fn world_step(&mut self, t: f64) {
+        let q = self.arm.state().position;
+        self.operator.advance(t, self.dt, &q);
+        for g in &mut self.gloves {
+            g.sense(self.operator.hand(g.hand()));
+        }
+    }
+
+    /// One control step: poll the gloves, run the pipeline, send the command through the
+    /// supervisor. Returns how many samples were refused (non-finite, out of order, or a
+    /// glove that has vanished — then no fresh input arrives and the watchdog stops the arm).
+    pub fn control_step(
+        &mut self,
+        t: f64,
+        tap: &mut impl Tap,
+    ) -> Result<u64, gauntlet_core::DriverError> {
+        let mut rejected = 0;
+        for g in &mut self.gloves {
+            match g.poll(t) {
+                Ok(Some(sample)) => {
+                    if self.pipeline.on_sample(&sample, tap).is_err() {
+                        rejected += 1;
+                    }
+                }
+                Ok(None) => {}
+                Err(_) => rejected += 1,
+            }
+        }
+        let command = self.pipeline.command(t);
+        self.arm.command(&command)?;
+        tap.record(
+            Stage::Command,
+            t,
+            self.arm.inner().last_command().as_slice(),
+        );
+        let flags = self.arm.decision().flags.map(f64::from);
+        tap.record(Stage::SupervisorDecision, t, &flags);
+        Ok(rejected)
+    }
+
+    /// Physics after the control step: the arm's joint loops and the gripper.
+    pub fn physics_step(&mut self, t: f64, tap: &mut impl Tap) {
+        self.arm.inner_mut().inner_mut().advance(self.dt);
+        let after = self.arm.state();
+        tap.record(Stage::RobotPosition, t, after.position.as_slice());
+        tap.record(Stage::RobotVelocity, t, after.velocity.as_slice());
+        let closed = self.pipeline.gripper() == Gripper::Closed;
+        self.workcell
+            .advance(self.dt, after.position.as_slice(), closed);
+        let w = self.workcell.state();
+        tap.record(
+            Stage::Gripper,
+            t,
+            &[w.closure, f64::from(u8::from(w.holding))],
+        );
+    }
+}
+
+/// Collects the figures of the summary from the tapped streams.
+#[derive(Debug, Default)]
+struct Metrics {
+    peak: [f64; 6],
+    history: Vec<[f64; 6]>,
+    jerk_sq: [f64; 6],
+    jerk_n: u64,
+    dt: f64,
+}
+
+impl Tap for Metrics {
+    fn record(&mut self, stage: Stage, _t: f64, values: &[f64]) {
+        if stage != Stage::RobotVelocity {
+            return;
+        }
+        let mut v = [0.0; 6];
+        v.iter_mut().zip(values).for_each(|(a, b)| *a = *b);
+        for j in 0..6 {
+            self.peak[j] = self.peak[j].max(v[j].abs());
+        }
+        // Jerk from the third difference of velocity: (v_k − 2v_{k−1} + v_{k−2}) / dt².
+        self.history.push(v);
+        if self.history.len() >= 3 {
+            let n = self.history.len();
+            let (a, b, c) = (
+                self.history[n - 1],
+                self.history[n - 2],
+                self.history[n - 3],
+            );
+            for j in 0..6 {
+                let jerk = (a[j] - 2.0 * b[j] + c[j]) / (self.dt * self.dt);
+                self.jerk_sq[j] += jerk * jerk;
+            }
+            self.jerk_n += 1;
+            self.history.remove(0);
+        }
+    }
+}
+
+/// Run the scenario to completion and summarise.
+pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut impl Progress) -> Result<Summary> {
+    let kind = opts.controller.unwrap_or(loaded.scenario.controller);
+    let seed = opts.seed.unwrap_or(loaded.scenario.seed);
+    match kind {
+        ControllerKind::Fuzzy => {
+            let c = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1)?;
+            run_with(loaded, c, seed, opts.realtime, progress)
+        }
+        ControllerKind::Piecewise => run_with(loaded, Piecewise, seed, opts.realtime, progress),
+    }
+}
+
+fn run_with<C: JointVelocityController>(
+    loaded: &Loaded,
+    controller: C,
+    seed: u64,
+    realtime: bool,
+    progress: &mut impl Progress,
+) -> Result<Summary> {
+    let name = controller.name();
+    let mut a = assemble(loaded, controller, seed)?;
+    let s = &loaded.scenario;
+    let steps_max = (s.time_limit_s / a.dt).ceil() as u64;
+    let mut metrics = Metrics {
+        dt: a.dt,
+        ..Metrics::default()
+    };
+    let mut step_us = Vec::with_capacity(steps_max.min(1 << 22) as usize);
+    let mut latency_ms = Vec::with_capacity(step_us.capacity());
+    let mut rejected = 0u64;
+    let mut failure = None;
+    let wall = Instant::now();
+    progress.start(a.plan_names.len());
+    let mut shown = usize::MAX;
+    let mut steps = 0;
+    let mut t = 0.0;
+    let mut finished = false;
+    for k in 0..steps_max {
+        t = k as f64 * a.dt;
+        a.world_step(t);
+        let started = Instant::now();
+        match a.control_step(t, &mut metrics) {
+            Ok(r) => rejected += r,
+            Err(e) => {
+                failure = Some(format!("arm refused a command at t = {t:.3} s: {e}"));
+                break;
+            }
+        }
+        let elapsed = started.elapsed().as_secs_f64();
+        step_us.push(elapsed * 1e6);
+        latency_ms.push((t - a.pipeline.newest_sample_t() + elapsed) * 1e3);
+        a.physics_step(t, &mut metrics);
+        steps += 1;
+        let index = a.operator.step_index();
+        if index != shown {
+            shown = index;
+            progress.update(index, a.plan_names.get(index).copied().unwrap_or("done"), t);
+        }
+        if a.operator.finished_at().is_some() {
+            finished = true;
+            break;
+        }
+        if realtime {
+            let ahead = t - wall.elapsed().as_secs_f64();
+            if ahead > 0.0 {
+                std::thread::sleep(std::time::Duration::from_secs_f64(ahead));
+            }
+        }
+    }
+    let w = a.workcell.state();
+    let placement_error_mm = (w.object_in_world - a.target).norm() * 1e3;
+    if failure.is_none() {
+        failure = if !finished {
+            Some(format!(
+                "time limit {} s reached at plan step {:?}",
+                s.time_limit_s,
+                a.plan_names.get(a.operator.step_index())
+            ))
+        } else if w.dropped {
+            Some("the object was dropped".into())
+        } else if w.holding {
+            Some("the object is still in the gripper".into())
+        } else if placement_error_mm > s.task.success_radius_mm {
+            Some(format!(
+                "object {placement_error_mm:.1} mm from the target (limit {} mm)",
+                s.task.success_radius_mm
+            ))
+        } else {
+            None
+        };
+    }
+    let rms = |j: usize| {
+        (metrics.jerk_sq[j] / metrics.jerk_n.max(1) as f64)
+            .sqrt()
+            .to_degrees()
+    };
+    Ok(Summary {
+        scenario: s.name.clone(),
+        controller: name,
+        seed,
+        task_success: failure.is_none(),
+        failure,
+        placement_error_mm,
+        task_time_s: a.operator.finished_at().unwrap_or(t),
+        peak_joint_velocity_deg_s: metrics.peak.map(f64::to_degrees),
+        rms_jerk_deg_s3: std::array::from_fn(rms),
+        control_step_us: Percentiles::of(&mut step_us),
+        sample_to_command_latency_ms: Percentiles::of(&mut latency_ms),
+        filter_group_delay_ms: a.filter.dc_group_delay_s() * 1e3,
+        supervisor: a.arm.stats().into(),
+        rejected_samples: rejected,
+        steps,
+        wall_time_s: wall.elapsed().as_secs_f64(),
+    })
+}
