@@ -33,6 +33,7 @@ fn parse_cell(cell: &str, line: u64, column: &str) -> Result<f64> {
 fn read_table(input: impl Read) -> Result<(Vec<String>, csv::Reader<impl Read>)> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
+        .flexible(true)
         .from_reader(input);
     let header: Vec<String> = reader
         .headers()

@@ -1,0 +1,88 @@
+//! The `gauntlet` binary as a user meets it.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn gauntlet(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gauntlet"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary starts");
+    child
+        .stdin
+        .take()
+        .expect("piped")
+        .write_all(stdin.as_bytes())
+        .expect("stdin");
+    let out = child.wait_with_output().expect("finishes");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn help_lists_the_subcommands() {
+    let (code, out, _) = gauntlet(&["--help"], "");
+    assert_eq!(code, 0);
+    for word in ["run", "fuzzy", "signal"] {
+        assert!(out.contains(word), "{out}");
+    }
+    let (code, out, _) = gauntlet(&["run", "--help"], "");
+    assert_eq!(code, 0);
+    for flag in [
+        "--config",
+        "--show-default-config",
+        "--controller",
+        "--seed",
+        "--realtime",
+        "--json",
+    ] {
+        assert!(out.contains(flag), "{flag} missing from:\n{out}");
+    }
+}
+
+#[test]
+fn show_default_config_prints_a_loadable_scenario() {
+    let (code, out, _) = gauntlet(&["run", "--show-default-config"], "");
+    assert_eq!(code, 0);
+    gauntlet::config::Scenario::parse(&out, "printed").expect("parses");
+}
+
+#[test]
+fn a_bad_config_is_refused_with_the_key() {
+    let dir = std::env::temp_dir().join(format!("gauntlet-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("bad.toml");
+    let text = gauntlet::config::DEFAULT_SCENARIO.replace("cutoff_hz = 5.0", "cutoff_hz = 50.0");
+    std::fs::write(&path, text).expect("write");
+    let (code, _, err) = gauntlet(&["run", "--config", path.to_str().expect("utf-8")], "");
+    assert_ne!(code, 0);
+    assert!(err.contains("filter") && err.contains("50"), "{err}");
+    let (code, _, err) = gauntlet(&["run", "no-such-scenario"], "");
+    assert_ne!(code, 0);
+    assert!(err.contains("no-such-scenario"), "{err}");
+}
+
+#[test]
+fn json_summary_and_fuzzy_eval_through_the_binary() {
+    let (code, out, _) = gauntlet(
+        &["run", "--controller", "piecewise", "--seed", "2", "--json"],
+        "",
+    );
+    assert_eq!(code, 0, "{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(v["task_success"], true);
+    assert_eq!(v["controller"], "piecewise");
+    let fll = format!(
+        "{}/../../assets/fuzzy/seed003_e_de.fll",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let (code, out, err) = gauntlet(&["fuzzy", "eval", &fll], "e,de\n0.2,-0.1\n");
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("e,de,du\n0.2,-0.1,"), "{out}");
+}
