@@ -64,14 +64,14 @@ fn control_step(c: &mut Criterion) {
             let right = GloveSample::new(Hand::Right, t, [1000.0 - bend; GLOVE_CHANNELS]);
             a.pipeline.on_sample(&left, &mut NullTap).expect("finite");
             a.pipeline.on_sample(&right, &mut NullTap).expect("finite");
-            let cmd = a.pipeline.command(t);
+            let cmd = a.pipeline.command(t, &mut NullTap);
             a.arm.command(black_box(&cmd)).expect("sim arm accepts");
         })
     });
     // The common case at 500 Hz with 90 Hz gloves: no new sample, the request is re-sent.
     g.bench_function("no_new_sample", |b| {
         b.iter(|| {
-            let cmd = a.pipeline.command(t);
+            let cmd = a.pipeline.command(t, &mut NullTap);
             a.arm.command(black_box(&cmd)).expect("sim arm accepts");
         })
     });

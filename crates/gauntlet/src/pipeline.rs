@@ -57,6 +57,8 @@ pub struct Pipeline<C> {
     gestures: GestureMap,
     mapper: IntentMapper<C>,
     request: SVector<f64, ARM_JOINTS>,
+    request_t: f64,
+    fresh: bool,
     gripper: Gripper,
 }
 
@@ -76,6 +78,8 @@ impl<C: JointVelocityController> Pipeline<C> {
             gestures: GestureMap::default(),
             mapper,
             request: SVector::zeros(),
+            request_t: f64::NEG_INFINITY,
+            fresh: false,
             gripper: Gripper::Open,
         }
     }
@@ -123,23 +127,29 @@ impl<C: JointVelocityController> Pipeline<C> {
         tap.record(Stage::GloveRaw(sample.hand), sample.t, &sample.raw);
         tap.record(Stage::GloveFiltered(sample.hand), sample.t, &h.filtered);
         tap.record(Stage::Normalised(sample.hand), sample.t, &h.normalised);
-        if self.hands.iter().all(|h| h.primed) {
+        self.fresh = true;
+        Ok(())
+    }
+
+    /// The velocity request at `now`, stamped with the time of the samples it was computed
+    /// from, for the supervisor's watchdog. The gestures are mapped and the controller
+    /// evaluated at most once per call, and only when a sample arrived since the last one —
+    /// however many gloves delivered in between.
+    pub fn command(&mut self, now: f64, tap: &mut impl Tap) -> JointVelocityCommand<ARM_JOINTS> {
+        if self.fresh && self.hands.iter().all(|h| h.primed) {
             let intent = self
                 .gestures
                 .read(&self.hands[0].normalised, &self.hands[1].normalised);
             self.request = self.mapper.velocities(&intent);
             self.gripper = intent.gripper;
-            tap.record(Stage::ControllerOutput, sample.t, self.request.as_slice());
+            // The request is as old as the older of the two gloves' newest samples.
+            self.request_t = self.hands[0].t.min(self.hands[1].t);
+            self.fresh = false;
+            tap.record(Stage::ControllerOutput, now, self.request.as_slice());
         }
-        Ok(())
-    }
-
-    /// The velocity request at `now`, stamped with the time of the older of the two gloves'
-    /// newest samples, for the supervisor's watchdog.
-    pub fn command(&self, now: f64) -> JointVelocityCommand<ARM_JOINTS> {
         JointVelocityCommand {
             t: now,
-            input_t: self.hands[0].t.min(self.hands[1].t),
+            input_t: self.request_t,
             velocity: self.request,
         }
     }

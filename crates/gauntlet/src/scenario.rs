@@ -352,7 +352,7 @@ impl<C: JointVelocityController> Assembly<C> {
                 Err(_) => rejected += 1,
             }
         }
-        let command = self.pipeline.command(t);
+        let command = self.pipeline.command(t, tap);
         self.arm.command(&command)?;
         tap.record(
             Stage::Command,

@@ -96,7 +96,7 @@ fn nan_samples_never_reach_the_robot() {
     a.pipeline
         .on_sample(&good(Hand::Right, 0.0), &mut NullTap)
         .expect("finite");
-    let before = a.pipeline.command(0.01).velocity;
+    let before = a.pipeline.command(0.01, &mut NullTap).velocity;
     let mut bad = good(Hand::Right, 0.011);
     bad.raw[6] = f64::NAN;
     let e = a.pipeline.on_sample(&bad, &mut NullTap).unwrap_err();
@@ -107,7 +107,7 @@ fn nan_samples_never_reach_the_robot() {
     let mut inf = good(Hand::Left, 0.012);
     inf.raw[0] = f64::INFINITY;
     assert!(a.pipeline.on_sample(&inf, &mut NullTap).is_err());
-    let after = a.pipeline.command(0.013);
+    let after = a.pipeline.command(0.013, &mut NullTap);
     assert_eq!(after.velocity, before);
     assert!(after.velocity.iter().all(|v| v.is_finite()));
     // A later good sample is still filtered from clean state.
