@@ -50,8 +50,23 @@ pub(crate) fn sampled_centroid(
     resolution: usize,
 ) -> f64 {
     let dx = (max - min) / resolution as f64;
+    // Outside the union of the activated terms' supports every sample is exactly 0 and adds
+    // exactly nothing to either sum, so only the samples inside it are visited: the result is
+    // the same as fuzzylite's full sweep, bit for bit (NaN degrees take the full sweep).
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &(t, degree) in acts {
+        if degree.is_nan() {
+            (lo, hi) = (f64::NEG_INFINITY, f64::INFINITY);
+            break;
+        }
+        let (a, b) = terms[t].support();
+        lo = lo.min(a);
+        hi = hi.max(b);
+    }
+    let first = ((lo - min) / dx - 1.0).floor().clamp(0.0, resolution as f64) as usize;
+    let last = ((hi - min) / dx + 1.0).ceil().clamp(0.0, resolution as f64) as usize;
     let (mut sxy, mut sy) = (0.0, 0.0);
-    for i in 0..resolution {
+    for i in first..last {
         let x = min + (i as f64 + 0.5) * dx;
         let y = aggregated(terms, acts, implication, aggregation, x);
         sxy += x * y;
@@ -153,4 +168,50 @@ pub(crate) fn exact_centroid(
         }
     }
     sxy / sy
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Shape;
+
+    /// fuzzylite's full sweep, for comparison with the support-trimmed one.
+    fn full_sweep(terms: &[Term], acts: &[Activation], imp: TNorm, agg: SNorm, (min, max): (f64, f64), n: usize) -> f64 {
+        let dx = (max - min) / n as f64;
+        let (mut sxy, mut sy) = (0.0, 0.0);
+        for i in 0..n {
+            let x = min + (i as f64 + 0.5) * dx;
+            let y = aggregated(terms, acts, imp, agg, x);
+            sxy += x * y;
+            sy += y;
+        }
+        sxy / sy
+    }
+
+    #[test]
+    fn trimmed_sweep_is_bit_identical_to_the_full_one() {
+        let terms: Vec<Term> = (0..7)
+            .map(|k| {
+                let p = -1.0 + k as f64 / 3.0;
+                Term::new(format!("t{k}"), Shape::Triangle { a: p - 0.41, b: p, c: p + 0.29 })
+            })
+            .collect();
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..500 {
+            let acts: Vec<Activation> = (0..1 + case % 4).map(|_| ((next() * 7.0) as usize % 7, next())).collect();
+            for (imp, agg) in [(TNorm::Minimum, SNorm::Maximum), (TNorm::AlgebraicProduct, SNorm::AlgebraicSum)] {
+                for n in [7, 100, 1000] {
+                    let a = sampled_centroid(&terms, &acts, imp, agg, (-1.0, 1.0), n);
+                    let b = full_sweep(&terms, &acts, imp, agg, (-1.0, 1.0), n);
+                    assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "{acts:?} {n}: {a} vs {b}");
+                }
+            }
+        }
+    }
 }

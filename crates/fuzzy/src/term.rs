@@ -106,6 +106,14 @@ impl Term {
         self.height * y
     }
 
+    /// The closed interval outside which μ(x) is exactly 0.
+    pub(crate) fn support(&self) -> (f64, f64) {
+        match self.shape {
+            Shape::Triangle { a, c, .. } => (a, c),
+            Shape::Trapezoid { a, d, .. } => (a, d),
+        }
+    }
+
     /// Abscissae where the membership function changes slope (finite ones only).
     pub(crate) fn vertices(&self, out: &mut Vec<f64>) {
         match self.shape {

@@ -16,6 +16,8 @@ fn random_grid_agrees_with_live_pyfuzzylite() {
         return;
     };
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    // A relative path is relative to the workspace root (where `.ci/run` sets it).
+    let python = root.join(python);
     // A seed that changes every run, printed so a failure can be replayed.
     let seed = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)

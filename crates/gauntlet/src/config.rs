@@ -324,6 +324,18 @@ mod tests {
     }
 
     #[test]
+    fn a_scenario_without_limits_does_not_load() {
+        // DESIGN.md invariant 5: there is no default for the acceleration limits.
+        let text: String = DEFAULT_SCENARIO
+            .lines()
+            .filter(|l| !l.starts_with("acceleration_limit_deg_s2"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
+        assert!(e.contains("acceleration_limit_deg_s2"), "{e}");
+    }
+
+    #[test]
     fn out_of_range_values_name_the_key() {
         let text = DEFAULT_SCENARIO.replace("watchdog_s = 0.1", "watchdog_s = -1");
         let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());

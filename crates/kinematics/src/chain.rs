@@ -286,6 +286,21 @@ mod tests {
     }
 
     #[test]
+    fn a_joint_without_limits_is_refused() {
+        // A revolute joint with no <limit> has velocity 0: no supervisor could be built on it.
+        let stripped = URDF.replacen(
+            r#"<limit lower="-3.141592653589793" upper="3.141592653589793" velocity="3.141592653589793" effort="28"/>"#,
+            "",
+            1,
+        );
+        assert_ne!(stripped, URDF);
+        assert!(matches!(
+            Chain::from_urdf(&stripped, "base_link", "tcp"),
+            Err(KinematicsError::BadJoint { joint, .. }) if joint == "elbow_joint"
+        ));
+    }
+
+    #[test]
     fn bad_documents_are_errors() {
         assert!(matches!(
             Chain::from_urdf("<robot", "a", "b"),
