@@ -63,7 +63,9 @@ pub(crate) fn sampled_centroid(
         lo = lo.min(a);
         hi = hi.max(b);
     }
-    let first = ((lo - min) / dx - 1.0).floor().clamp(0.0, resolution as f64) as usize;
+    let first = ((lo - min) / dx - 1.0)
+        .floor()
+        .clamp(0.0, resolution as f64) as usize;
     let last = ((hi - min) / dx + 1.0).ceil().clamp(0.0, resolution as f64) as usize;
     let (mut sxy, mut sy) = (0.0, 0.0);
     for i in first..last {
@@ -176,7 +178,14 @@ mod tests {
     use crate::Shape;
 
     /// fuzzylite's full sweep, for comparison with the support-trimmed one.
-    fn full_sweep(terms: &[Term], acts: &[Activation], imp: TNorm, agg: SNorm, (min, max): (f64, f64), n: usize) -> f64 {
+    fn full_sweep(
+        terms: &[Term],
+        acts: &[Activation],
+        imp: TNorm,
+        agg: SNorm,
+        (min, max): (f64, f64),
+        n: usize,
+    ) -> f64 {
         let dx = (max - min) / n as f64;
         let (mut sxy, mut sy) = (0.0, 0.0);
         for i in 0..n {
@@ -193,7 +202,14 @@ mod tests {
         let terms: Vec<Term> = (0..7)
             .map(|k| {
                 let p = -1.0 + k as f64 / 3.0;
-                Term::new(format!("t{k}"), Shape::Triangle { a: p - 0.41, b: p, c: p + 0.29 })
+                Term::new(
+                    format!("t{k}"),
+                    Shape::Triangle {
+                        a: p - 0.41,
+                        b: p,
+                        c: p + 0.29,
+                    },
+                )
             })
             .collect();
         let mut state = 0x2545_f491_4f6c_dd1du64;
@@ -204,12 +220,20 @@ mod tests {
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         for case in 0..500 {
-            let acts: Vec<Activation> = (0..1 + case % 4).map(|_| ((next() * 7.0) as usize % 7, next())).collect();
-            for (imp, agg) in [(TNorm::Minimum, SNorm::Maximum), (TNorm::AlgebraicProduct, SNorm::AlgebraicSum)] {
+            let acts: Vec<Activation> = (0..1 + case % 4)
+                .map(|_| ((next() * 7.0) as usize % 7, next()))
+                .collect();
+            for (imp, agg) in [
+                (TNorm::Minimum, SNorm::Maximum),
+                (TNorm::AlgebraicProduct, SNorm::AlgebraicSum),
+            ] {
                 for n in [7, 100, 1000] {
                     let a = sampled_centroid(&terms, &acts, imp, agg, (-1.0, 1.0), n);
                     let b = full_sweep(&terms, &acts, imp, agg, (-1.0, 1.0), n);
-                    assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "{acts:?} {n}: {a} vs {b}");
+                    assert!(
+                        a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                        "{acts:?} {n}: {a} vs {b}"
+                    );
                 }
             }
         }

@@ -6,7 +6,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use gauntlet::config::{DEFAULT_FLL, Loaded};
 use gauntlet::scenario::assemble;
-use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSample, Hand, NullTap};
+use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSample, Hand, NullTap, Stage, Tap};
 use gauntlet_fuzzy::Engine;
 use gauntlet_mapping::Fuzzy;
 use std::hint::black_box;
@@ -46,6 +46,25 @@ fn fuzzy(c: &mut Criterion) {
     g.finish();
 }
 
+/// What a recorder's producer side does on the loop: copy every stage's values into a
+/// preallocated ring for another thread to write out.
+struct CopyTap {
+    ring: Vec<(Stage, f64, [f64; GLOVE_CHANNELS], usize)>,
+    next: usize,
+}
+
+impl Tap for CopyTap {
+    fn record(&mut self, stage: Stage, t: f64, values: &[f64]) {
+        let slot = &mut self.ring[self.next];
+        let n = values.len().min(GLOVE_CHANNELS);
+        slot.0 = stage;
+        slot.1 = t;
+        slot.2[..n].copy_from_slice(&values[..n]);
+        slot.3 = n;
+        self.next = (self.next + 1) % self.ring.len();
+    }
+}
+
 fn control_step(c: &mut Criterion) {
     let loaded = Loaded::embedded().expect("embedded scenario");
     let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("loads");
@@ -66,6 +85,26 @@ fn control_step(c: &mut Criterion) {
             a.pipeline.on_sample(&right, &mut NullTap).expect("finite");
             let cmd = a.pipeline.command(t, &mut NullTap);
             a.arm.command(black_box(&cmd)).expect("sim arm accepts");
+        })
+    });
+    // The same with every stage copied out, as the recorder will (DESIGN.md: recording must
+    // cost the loop next to nothing).
+    let mut tap = CopyTap {
+        ring: vec![(Stage::Command, 0.0, [0.0; GLOVE_CHANNELS], 0); 4096],
+        next: 0,
+    };
+    g.bench_function("both_gloves_new_sample_recorded", |b| {
+        b.iter(|| {
+            t += 1.0 / 90.0;
+            k += 1;
+            let bend = 200.0 + (k % 600) as f64;
+            let left = GloveSample::new(Hand::Left, t, [bend; GLOVE_CHANNELS]);
+            let right = GloveSample::new(Hand::Right, t, [1000.0 - bend; GLOVE_CHANNELS]);
+            a.pipeline.on_sample(&left, &mut tap).expect("finite");
+            a.pipeline.on_sample(&right, &mut tap).expect("finite");
+            let cmd = a.pipeline.command(t, &mut tap);
+            a.arm.command(black_box(&cmd)).expect("sim arm accepts");
+            tap.record(Stage::Command, t, a.arm.inner().last_command().as_slice());
         })
     });
     // The common case at 500 Hz with 90 Hz gloves: no new sample, the request is re-sent.

@@ -386,7 +386,8 @@ impl<C: JointVelocityController> Assembly<C> {
 #[derive(Debug, Default)]
 struct Metrics {
     peak: [f64; 6],
-    history: Vec<[f64; 6]>,
+    /// The two previous velocity samples, newest first.
+    previous: Option<([f64; 6], Option<[f64; 6]>)>,
     jerk_sq: [f64; 6],
     jerk_n: u64,
     dt: f64,
@@ -402,22 +403,19 @@ impl Tap for Metrics {
         for j in 0..6 {
             self.peak[j] = self.peak[j].max(v[j].abs());
         }
-        // Jerk from the third difference of velocity: (v_k − 2v_{k−1} + v_{k−2}) / dt².
-        self.history.push(v);
-        if self.history.len() >= 3 {
-            let n = self.history.len();
-            let (a, b, c) = (
-                self.history[n - 1],
-                self.history[n - 2],
-                self.history[n - 3],
-            );
-            for j in 0..6 {
-                let jerk = (a[j] - 2.0 * b[j] + c[j]) / (self.dt * self.dt);
-                self.jerk_sq[j] += jerk * jerk;
+        // Jerk as the second difference of velocity: (v_k − 2v_{k−1} + v_{k−2}) / dt².
+        self.previous = match self.previous {
+            None => Some((v, None)),
+            Some((b, None)) => Some((v, Some(b))),
+            Some((b, Some(c))) => {
+                for j in 0..6 {
+                    let jerk = (v[j] - 2.0 * b[j] + c[j]) / (self.dt * self.dt);
+                    self.jerk_sq[j] += jerk * jerk;
+                }
+                self.jerk_n += 1;
+                Some((v, Some(b)))
             }
-            self.jerk_n += 1;
-            self.history.remove(0);
-        }
+        };
     }
 }
 

@@ -82,7 +82,7 @@ impl Workcell {
                     self.dropped = true;
                 }
                 // The object settles on the table under its grasp point.
-                self.object = Point3::new(at.x, at.y, self.rest_z.min(at.z).max(self.rest_z));
+                self.object = Point3::new(at.x, at.y, self.rest_z);
             }
             Some(offset) => self.object = tcp + self.tcp.transform_vector(&offset),
             None => {}
