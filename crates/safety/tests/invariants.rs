@@ -53,6 +53,16 @@ fn step() -> impl Strategy<Value = Step> {
         .prop_map(|(velocity, age)| Step { velocity, age })
 }
 
+/// Requests held for a while, as an operator holds a gesture, so the arm can build up speed
+/// and reach its position limits.
+fn held_steps(max_len: usize) -> impl Strategy<Value = Vec<Step>> {
+    proptest::collection::vec((step(), 1usize..250), 1..max_len).prop_map(|runs| {
+        runs.into_iter()
+            .flat_map(|(s, n)| std::iter::repeat_n(s, n))
+            .collect()
+    })
+}
+
 fn limits() -> impl Strategy<Value = (ArmLimits<N>, SVector<f64, N>)> {
     proptest::array::uniform3((0.05f64..3.0, 0.1f64..4.0, 0.5f64..40.0, 0.0f64..1.0)).prop_map(
         |j| {
@@ -100,7 +110,7 @@ proptest! {
     /// Invariant 1: nothing sent exceeds a position, velocity or acceleration limit or is
     /// non-finite, whatever is asked.
     #[test]
-    fn no_command_breaks_a_limit((limits, start) in limits(), steps in proptest::collection::vec(step(), 1..400)) {
+    fn no_command_breaks_a_limit((limits, start) in limits(), steps in held_steps(12)) {
         let arm = run(limits, start, &steps);
         let mut q = start;
         let mut prev = SVector::<f64, N>::zeros();
@@ -124,7 +134,7 @@ proptest! {
     /// rest within v_max / (a·dt) + 1 commands.
     #[test]
     fn stale_input_brings_the_arm_to_rest((limits, start) in limits(),
-                                          moving in proptest::collection::vec(step(), 1..200),
+                                          moving in held_steps(4),
                                           stale_for in 1usize..3000) {
         let mut steps = moving;
         let stale_from = steps.len();
