@@ -661,6 +661,31 @@ fn proposition<'t>(
     Ok((var, hedges, term, i + 1))
 }
 
+type Level =
+    fn(&Ctx<'_>, &Engine, &PendingRule, &[Tok<'_>], &mut usize) -> Result<Expr, FuzzyError>;
+
+/// One left-associative level of the antecedent grammar: `sub (word sub)*`. `or` binds
+/// looser than `and`, as in fuzzylite.
+#[allow(clippy::too_many_arguments)]
+fn parse_level(
+    cx: &Ctx<'_>,
+    e: &Engine,
+    p: &PendingRule,
+    toks: &[Tok<'_>],
+    pos: &mut usize,
+    word: &str,
+    sub: Level,
+    join: fn(Box<Expr>, Box<Expr>) -> Expr,
+) -> Result<Expr, FuzzyError> {
+    let mut left = sub(cx, e, p, toks, pos)?;
+    while toks.get(*pos).is_some_and(|t| t.text == word) {
+        *pos += 1;
+        let right = sub(cx, e, p, toks, pos)?;
+        left = join(Box::new(left), Box::new(right));
+    }
+    Ok(left)
+}
+
 fn parse_or(
     cx: &Ctx<'_>,
     e: &Engine,
@@ -668,13 +693,7 @@ fn parse_or(
     toks: &[Tok<'_>],
     pos: &mut usize,
 ) -> Result<Expr, FuzzyError> {
-    let mut left = parse_and(cx, e, p, toks, pos)?;
-    while toks.get(*pos).is_some_and(|t| t.text == "or") {
-        *pos += 1;
-        let right = parse_and(cx, e, p, toks, pos)?;
-        left = Expr::Or(Box::new(left), Box::new(right));
-    }
-    Ok(left)
+    parse_level(cx, e, p, toks, pos, "or", parse_and, Expr::Or)
 }
 
 fn parse_and(
@@ -684,13 +703,7 @@ fn parse_and(
     toks: &[Tok<'_>],
     pos: &mut usize,
 ) -> Result<Expr, FuzzyError> {
-    let mut left = parse_atom(cx, e, p, toks, pos)?;
-    while toks.get(*pos).is_some_and(|t| t.text == "and") {
-        *pos += 1;
-        let right = parse_atom(cx, e, p, toks, pos)?;
-        left = Expr::And(Box::new(left), Box::new(right));
-    }
-    Ok(left)
+    parse_level(cx, e, p, toks, pos, "and", parse_atom, Expr::And)
 }
 
 fn parse_atom(

@@ -74,13 +74,20 @@ fn control_step(c: &mut Criterion) {
     // at resolution 1000), then the command through the supervisor.
     let mut t = 0.0;
     let mut k = 0u64;
+    // The next pair of glove samples: 90 Hz, fingers sweeping through their range.
+    let mut samples = move || {
+        t += 1.0 / 90.0;
+        k += 1;
+        let bend = 200.0 + (k % 600) as f64;
+        (
+            t,
+            GloveSample::new(Hand::Left, t, [bend; GLOVE_CHANNELS]),
+            GloveSample::new(Hand::Right, t, [1000.0 - bend; GLOVE_CHANNELS]),
+        )
+    };
     g.bench_function("both_gloves_new_sample", |b| {
         b.iter(|| {
-            t += 1.0 / 90.0;
-            k += 1;
-            let bend = 200.0 + (k % 600) as f64;
-            let left = GloveSample::new(Hand::Left, t, [bend; GLOVE_CHANNELS]);
-            let right = GloveSample::new(Hand::Right, t, [1000.0 - bend; GLOVE_CHANNELS]);
+            let (t, left, right) = samples();
             a.pipeline.on_sample(&left, &mut NullTap).expect("finite");
             a.pipeline.on_sample(&right, &mut NullTap).expect("finite");
             let cmd = a.pipeline.command(t, &mut NullTap);
@@ -95,11 +102,7 @@ fn control_step(c: &mut Criterion) {
     };
     g.bench_function("both_gloves_new_sample_recorded", |b| {
         b.iter(|| {
-            t += 1.0 / 90.0;
-            k += 1;
-            let bend = 200.0 + (k % 600) as f64;
-            let left = GloveSample::new(Hand::Left, t, [bend; GLOVE_CHANNELS]);
-            let right = GloveSample::new(Hand::Right, t, [1000.0 - bend; GLOVE_CHANNELS]);
+            let (t, left, right) = samples();
             a.pipeline.on_sample(&left, &mut tap).expect("finite");
             a.pipeline.on_sample(&right, &mut tap).expect("finite");
             let cmd = a.pipeline.command(t, &mut tap);
@@ -108,6 +111,7 @@ fn control_step(c: &mut Criterion) {
         })
     });
     // The common case at 500 Hz with 90 Hz gloves: no new sample, the request is re-sent.
+    let (t, _, _) = samples();
     g.bench_function("no_new_sample", |b| {
         b.iter(|| {
             let cmd = a.pipeline.command(t, &mut NullTap);

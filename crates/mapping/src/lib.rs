@@ -4,4 +4,6 @@ mod controller;
 mod gestures;
 
 pub use controller::{Fuzzy, JointVelocityController, MappingError, Piecewise};
-pub use gestures::{ARM_JOINTS, GestureMap, Gripper, Intent, IntentMapper, TABLE1};
+pub use gestures::{
+    ARM_JOINTS, GestureMap, Gripper, Intent, IntentMapper, LEFT_GRIPPER, LEFT_RING, TABLE1,
+};

@@ -4,7 +4,8 @@
 
 use std::collections::VecDeque;
 
-use gauntlet_core::{Finger, FingerJoint, GLOVE_CHANNELS, Hand, channel};
+use gauntlet_core::{GLOVE_CHANNELS, Hand};
+use gauntlet_mapping::{LEFT_GRIPPER as LEFT_INDEX, LEFT_RING, TABLE1};
 use nalgebra::SVector;
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
@@ -126,18 +127,9 @@ pub struct SimOperator {
     finished_at: Option<f64>,
 }
 
-/// Table 1's right-hand channel for each joint (thumb PIP, index, middle, ring, little PIP,
-/// thumb MCP).
-const RIGHT_FOR_JOINT: [usize; 6] = [
-    channel(Finger::Thumb, FingerJoint::Pip),
-    channel(Finger::Index, FingerJoint::Pip),
-    channel(Finger::Middle, FingerJoint::Pip),
-    channel(Finger::Ring, FingerJoint::Pip),
-    channel(Finger::Little, FingerJoint::Pip),
-    channel(Finger::Thumb, FingerJoint::Mcp),
-];
-const LEFT_RING: usize = channel(Finger::Ring, FingerJoint::Pip);
-const LEFT_INDEX: usize = channel(Finger::Index, FingerJoint::Pip);
+/// Table 1's right-hand channel for each joint, and the left-hand direction and gripper
+/// channels: the same tables the pipeline reads.
+const RIGHT_FOR_JOINT: [usize; 6] = TABLE1;
 
 /// Errors below this many tolerances are closed with short pulses instead of a continuous
 /// motion, as people do for fine positioning.
