@@ -1,17 +1,75 @@
-//! Centroid defuzzification: fuzzylite's sampled midpoint rule, and an exact integral for
+//! Defuzzifiers: fuzzylite's integral ones (sampled by the midpoint rule at the same
+//! resolution), its weighted ones (Takagi–Sugeno and Tsukamoto), and an exact centroid for
 //! piecewise-linear sets (seed 000 Eq. 3).
 
 use crate::{SNorm, TNorm, Term};
 
-/// How an output variable turns its aggregated fuzzy set into a number.
+/// How a weighted defuzzifier reads its terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WeightedType {
+    /// Inferred from the output's terms when the engine is loaded.
+    Automatic,
+    /// Constant and Linear terms: z = the term's value.
+    TakagiSugeno,
+    /// Monotonic terms: z = the term's inverse at the degree.
+    Tsukamoto,
+}
+
+impl WeightedType {
+    /// The FLL name.
+    pub fn name(self) -> &'static str {
+        match self {
+            WeightedType::Automatic => "Automatic",
+            WeightedType::TakagiSugeno => "TakagiSugeno",
+            WeightedType::Tsukamoto => "Tsukamoto",
+        }
+    }
+
+    /// The type with this FLL name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        [
+            WeightedType::Automatic,
+            WeightedType::TakagiSugeno,
+            WeightedType::Tsukamoto,
+        ]
+        .into_iter()
+        .find(|t| t.name() == name)
+    }
+}
+
+/// How an output variable turns its fuzzy output into a number.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Defuzzifier {
-    /// fuzzylite's `Centroid`: the midpoint rule over `resolution` samples of the range.
+    /// Σxμ(x)/Σμ(x) over `resolution` midpoints of the range.
     Centroid {
         /// Number of samples (fuzzylite's default is 1000).
         resolution: usize,
     },
+    /// The sample where the cumulative area is closest to half.
+    Bisector {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// Largest sample of maximum membership.
+    LargestOfMaximum {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// Mean of the samples of maximum membership.
+    MeanOfMaximum {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// Smallest sample of maximum membership.
+    SmallestOfMaximum {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// Σwz/Σw over the activated terms.
+    WeightedAverage(WeightedType),
+    /// Σwz over the activated terms.
+    WeightedSum(WeightedType),
     /// The centroid integral computed exactly, breakpoint by breakpoint (no sampling error).
     /// Needs piecewise-linear terms, Maximum aggregation and Minimum or AlgebraicProduct
     /// implication. Written to FLL as `Centroid`.
@@ -21,60 +79,313 @@ pub enum Defuzzifier {
 /// fuzzylite's default resolution for integral defuzzifiers.
 pub const DEFAULT_RESOLUTION: usize = 1000;
 
-/// One rule's contribution to an output: (term index, activation degree).
-pub(crate) type Activation = (usize, f64);
+impl Defuzzifier {
+    /// The FLL class name.
+    pub fn class(self) -> &'static str {
+        match self {
+            Defuzzifier::Centroid { .. } | Defuzzifier::CentroidExact => "Centroid",
+            Defuzzifier::Bisector { .. } => "Bisector",
+            Defuzzifier::LargestOfMaximum { .. } => "LargestOfMaximum",
+            Defuzzifier::MeanOfMaximum { .. } => "MeanOfMaximum",
+            Defuzzifier::SmallestOfMaximum { .. } => "SmallestOfMaximum",
+            Defuzzifier::WeightedAverage(_) => "WeightedAverage",
+            Defuzzifier::WeightedSum(_) => "WeightedSum",
+        }
+    }
+
+    /// The resolution of an integral defuzzifier.
+    pub fn resolution(self) -> Option<usize> {
+        match self {
+            Defuzzifier::Centroid { resolution }
+            | Defuzzifier::Bisector { resolution }
+            | Defuzzifier::LargestOfMaximum { resolution }
+            | Defuzzifier::MeanOfMaximum { resolution }
+            | Defuzzifier::SmallestOfMaximum { resolution } => Some(resolution),
+            _ => None,
+        }
+    }
+
+    /// The same defuzzifier at another resolution (weighted ones are unchanged).
+    pub fn with_resolution(self, resolution: usize) -> Self {
+        match self {
+            Defuzzifier::Centroid { .. } | Defuzzifier::CentroidExact => {
+                Defuzzifier::Centroid { resolution }
+            }
+            Defuzzifier::Bisector { .. } => Defuzzifier::Bisector { resolution },
+            Defuzzifier::LargestOfMaximum { .. } => Defuzzifier::LargestOfMaximum { resolution },
+            Defuzzifier::MeanOfMaximum { .. } => Defuzzifier::MeanOfMaximum { resolution },
+            Defuzzifier::SmallestOfMaximum { .. } => Defuzzifier::SmallestOfMaximum { resolution },
+            other => other,
+        }
+    }
+
+    /// Whether this defuzzifier samples the aggregated set (needs implication and aggregation).
+    pub fn is_integral(self) -> bool {
+        self.resolution().is_some() || self == Defuzzifier::CentroidExact
+    }
+
+    /// Build from an FLL class name and its parameter text.
+    pub fn from_fll(class: &str, parameter: Option<&str>) -> Result<Self, String> {
+        let resolution = || match parameter {
+            None => Ok(DEFAULT_RESOLUTION),
+            Some(r) => r
+                .parse::<usize>()
+                .ok()
+                .filter(|r| *r > 0)
+                .ok_or_else(|| format!("resolution must be a positive integer, found `{r}`")),
+        };
+        let weighted = || {
+            match parameter {
+            None => Ok(WeightedType::Automatic),
+            Some(t) => WeightedType::from_name(t)
+                .ok_or_else(|| format!("weighted defuzzifier type `{t}` is not one of Automatic, TakagiSugeno, Tsukamoto")),
+        }
+        };
+        Ok(match class {
+            "Centroid" => Defuzzifier::Centroid {
+                resolution: resolution()?,
+            },
+            "Bisector" => Defuzzifier::Bisector {
+                resolution: resolution()?,
+            },
+            "LargestOfMaximum" => Defuzzifier::LargestOfMaximum {
+                resolution: resolution()?,
+            },
+            "MeanOfMaximum" => Defuzzifier::MeanOfMaximum {
+                resolution: resolution()?,
+            },
+            "SmallestOfMaximum" => Defuzzifier::SmallestOfMaximum {
+                resolution: resolution()?,
+            },
+            "WeightedAverage" => Defuzzifier::WeightedAverage(weighted()?),
+            "WeightedSum" => Defuzzifier::WeightedSum(weighted()?),
+            other => {
+                return Err(format!(
+                    "defuzzifier `{other}` is not supported (supported: Centroid, Bisector, LargestOfMaximum, MeanOfMaximum, SmallestOfMaximum, WeightedAverage, WeightedSum)"
+                ));
+            }
+        })
+    }
+
+    /// The FLL text (`Centroid 1000`, `WeightedAverage TakagiSugeno`).
+    pub fn to_fll(self) -> String {
+        match self {
+            Defuzzifier::CentroidExact => "Centroid".to_owned(),
+            Defuzzifier::WeightedAverage(t) | Defuzzifier::WeightedSum(t) => {
+                format!("{} {}", self.class(), t.name())
+            }
+            other => format!(
+                "{} {}",
+                other.class(),
+                other.resolution().unwrap_or(DEFAULT_RESOLUTION)
+            ),
+        }
+    }
+}
+
+/// One rule conclusion's contribution to an output: (term, degree, implication).
+pub(crate) type Activated = (usize, f64, Option<TNorm>);
 
 /// μ of the aggregated set at `x`, folded in rule order as fuzzylite's `Aggregated` does.
 #[inline]
 pub(crate) fn aggregated(
     terms: &[Term],
-    acts: &[Activation],
-    implication: TNorm,
+    acts: &[Activated],
     aggregation: SNorm,
     x: f64,
+    inputs: &[f64],
 ) -> f64 {
     let mut y = 0.0;
-    for &(t, degree) in acts {
-        y = aggregation.compute(y, implication.compute(degree, terms[t].membership(x)));
+    for &(t, degree, implication) in acts {
+        let imp = implication.unwrap_or(TNorm::Minimum);
+        y = aggregation.compute(y, imp.compute(degree, terms[t].membership_with(x, inputs)));
     }
     y
 }
 
-/// fuzzylite's `Centroid.defuzzify`: Σxμ(x) / Σμ(x) at the midpoints of `resolution` cells.
-pub(crate) fn sampled_centroid(
+/// The sample abscissae of fuzzylite's midpoint rule.
+#[inline]
+fn midpoint(min: f64, dx: f64, i: usize) -> f64 {
+    min + (i as f64 + 0.5) * dx
+}
+
+/// Integral defuzzification by sampling, exactly as fuzzylite 8.
+pub(crate) fn integral(
+    kind: Defuzzifier,
     terms: &[Term],
-    acts: &[Activation],
-    implication: TNorm,
+    acts: &[Activated],
     aggregation: SNorm,
     (min, max): (f64, f64),
-    resolution: usize,
+    inputs: &[f64],
 ) -> f64 {
+    let Some(resolution) = kind.resolution() else {
+        return f64::NAN;
+    };
     let dx = (max - min) / resolution as f64;
-    // Outside the union of the activated terms' supports every sample is exactly 0 and adds
-    // exactly nothing to either sum, so only the samples inside it are visited: the result is
-    // the same as fuzzylite's full sweep, bit for bit (NaN degrees take the full sweep).
+    let y = |i: usize| aggregated(terms, acts, aggregation, midpoint(min, dx, i), inputs);
+    match kind {
+        Defuzzifier::Centroid { .. } => {
+            let (first, last) = centroid_window(terms, acts, aggregation, min, dx, resolution);
+            let (mut sxy, mut sy) = (0.0, 0.0);
+            for i in first..last {
+                let (x, yi) = (midpoint(min, dx, i), y(i));
+                sxy += x * yi;
+                sy += yi;
+            }
+            sxy / sy
+        }
+        Defuzzifier::Bisector { .. } => {
+            // numpy: area = nancumsum(y); |area/area[-1] − ½|; mean x at the minimum.
+            let mut total = 0.0;
+            for i in 0..resolution {
+                let v = y(i);
+                if !v.is_nan() {
+                    total += v;
+                }
+            }
+            let (mut best, mut cum) = (f64::INFINITY, 0.0);
+            let mut any_nan = false;
+            for i in 0..resolution {
+                let v = y(i);
+                if !v.is_nan() {
+                    cum += v;
+                }
+                let d = (cum / total - 0.5).abs();
+                if d.is_nan() {
+                    any_nan = true;
+                } else if d < best {
+                    best = d;
+                }
+            }
+            if any_nan || !best.is_finite() {
+                return f64::NAN;
+            }
+            let (mut cum, mut sum, mut n) = (0.0, 0.0, 0usize);
+            for i in 0..resolution {
+                let v = y(i);
+                if !v.is_nan() {
+                    cum += v;
+                }
+                if (cum / total - 0.5).abs() == best {
+                    sum += midpoint(min, dx, i);
+                    n += 1;
+                }
+            }
+            sum / n as f64
+        }
+        Defuzzifier::LargestOfMaximum { .. }
+        | Defuzzifier::MeanOfMaximum { .. }
+        | Defuzzifier::SmallestOfMaximum { .. } => {
+            let mut top = f64::NEG_INFINITY;
+            for i in 0..resolution {
+                let v = y(i);
+                if v.is_nan() {
+                    return f64::NAN;
+                }
+                top = top.max(v);
+            }
+            if !(top > 0.0) {
+                return f64::NAN;
+            }
+            let (mut lo, mut hi, mut sum, mut n) = (f64::NAN, f64::NAN, 0.0, 0usize);
+            for i in 0..resolution {
+                if y(i) == top {
+                    let x = midpoint(min, dx, i);
+                    if n == 0 {
+                        lo = x;
+                    }
+                    hi = x;
+                    sum += x;
+                    n += 1;
+                }
+            }
+            match kind {
+                Defuzzifier::LargestOfMaximum { .. } => hi,
+                Defuzzifier::SmallestOfMaximum { .. } => lo,
+                _ => sum / n as f64,
+            }
+        }
+        _ => f64::NAN,
+    }
+}
+
+/// The sample indices that can be non-zero. Outside the union of the activated terms'
+/// supports every sample is exactly 0 and adds exactly nothing to either centroid sum, so
+/// skipping them gives fuzzylite's full sweep bit for bit. Only done where that is provable:
+/// bounded supports, non-negative heights and degrees, Minimum or AlgebraicProduct
+/// implication, and an aggregation with S(y, 0) = y for every y the fold can reach.
+fn centroid_window(
+    terms: &[Term],
+    acts: &[Activated],
+    aggregation: SNorm,
+    min: f64,
+    dx: f64,
+    resolution: usize,
+) -> (usize, usize) {
+    let full = (0, resolution);
+    if !matches!(
+        aggregation,
+        SNorm::Maximum | SNorm::AlgebraicSum | SNorm::UnboundedSum
+    ) {
+        return full;
+    }
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for &(t, degree) in acts {
-        if degree.is_nan() {
-            (lo, hi) = (f64::NEG_INFINITY, f64::INFINITY);
-            break;
+    for &(t, degree, implication) in acts {
+        if !matches!(implication, Some(TNorm::Minimum | TNorm::AlgebraicProduct))
+            || !(degree >= 0.0)
+            || !(terms[t].height >= 0.0)
+        {
+            return full;
+        }
+        if degree == 0.0 {
+            continue;
         }
         let (a, b) = terms[t].support();
         lo = lo.min(a);
         hi = hi.max(b);
     }
+    if lo > hi {
+        return (0, 0);
+    }
     let first = ((lo - min) / dx - 1.0)
         .floor()
         .clamp(0.0, resolution as f64) as usize;
     let last = ((hi - min) / dx + 1.0).ceil().clamp(0.0, resolution as f64) as usize;
-    let (mut sxy, mut sy) = (0.0, 0.0);
-    for i in first..last {
-        let x = min + (i as f64 + 0.5) * dx;
-        let y = aggregated(terms, acts, implication, aggregation, x);
-        sxy += x * y;
-        sy += y;
+    (first, last)
+}
+
+/// fuzzylite's WeightedAverage (`sum == false`) and WeightedSum (`sum == true`): group the
+/// activated terms by name (degrees combined with the aggregation, or UnboundedSum), then
+/// Σwz/Σw or (Σwz/Σw)·Σw.
+pub(crate) fn weighted(
+    terms: &[Term],
+    acts: &[Activated],
+    aggregation: Option<SNorm>,
+    kind: WeightedType,
+    sum: bool,
+    inputs: &[f64],
+    groups: &mut Vec<(usize, f64)>,
+) -> f64 {
+    groups.clear();
+    let agg = aggregation.unwrap_or(SNorm::UnboundedSum);
+    for &(t, degree, _) in acts {
+        match groups.iter_mut().find(|g| terms[g.0].name == terms[t].name) {
+            Some(g) => g.1 = agg.compute(g.1, degree),
+            None => groups.push((t, degree)),
+        }
     }
-    sxy / sy
+    let mut weighted_sum = if acts.is_empty() { f64::NAN } else { 0.0 };
+    let mut weights = 0.0;
+    for &(t, w) in groups.iter() {
+        let z = match kind {
+            WeightedType::Tsukamoto => terms[t].tsukamoto(w),
+            _ => terms[t].membership_with(w, inputs),
+        };
+        weighted_sum += w * z;
+        weights += w;
+    }
+    let y = weighted_sum / weights;
+    if sum { y * weights } else { y }
 }
 
 /// Scratch space for [`exact_centroid`], reused between calls so the loop does not allocate
@@ -87,6 +398,7 @@ pub(crate) struct ExactScratch {
     left: Vec<f64>,
     right: Vec<f64>,
     active: Vec<usize>,
+    pub(crate) groups: Vec<(usize, f64)>,
 }
 
 /// The exact centroid of max_t imp(α_t, μ_t(x)) over [min, max].
@@ -97,17 +409,18 @@ pub(crate) struct ExactScratch {
 /// two terms — the set is one straight line, integrated in closed form.
 pub(crate) fn exact_centroid(
     terms: &[Term],
-    acts: &[Activation],
-    implication: TNorm,
+    acts: &[Activated],
     (min, max): (f64, f64),
     s: &mut ExactScratch,
 ) -> f64 {
     s.alpha.clear();
     s.alpha.resize(terms.len(), 0.0);
-    for &(t, degree) in acts {
+    let mut implication = TNorm::Minimum;
+    for &(t, degree, imp) in acts {
         if degree.is_nan() {
             return f64::NAN;
         }
+        implication = imp.unwrap_or(TNorm::Minimum);
         s.alpha[t] = s.alpha[t].max(degree);
     }
     s.active.clear();
@@ -180,8 +493,7 @@ mod tests {
     /// fuzzylite's full sweep, for comparison with the support-trimmed one.
     fn full_sweep(
         terms: &[Term],
-        acts: &[Activation],
-        imp: TNorm,
+        acts: &[Activated],
         agg: SNorm,
         (min, max): (f64, f64),
         n: usize,
@@ -190,7 +502,7 @@ mod tests {
         let (mut sxy, mut sy) = (0.0, 0.0);
         for i in 0..n {
             let x = min + (i as f64 + 0.5) * dx;
-            let y = aggregated(terms, acts, imp, agg, x);
+            let y = aggregated(terms, acts, agg, x, &[]);
             sxy += x * y;
             sy += y;
         }
@@ -220,16 +532,23 @@ mod tests {
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         for case in 0..500 {
-            let acts: Vec<Activation> = (0..1 + case % 4)
-                .map(|_| ((next() * 7.0) as usize % 7, next()))
-                .collect();
             for (imp, agg) in [
                 (TNorm::Minimum, SNorm::Maximum),
                 (TNorm::AlgebraicProduct, SNorm::AlgebraicSum),
             ] {
+                let acts: Vec<Activated> = (0..1 + case % 4)
+                    .map(|_| {
+                        (
+                            (next() * 7.0) as usize % 7,
+                            if next() < 0.2 { 0.0 } else { next() },
+                            Some(imp),
+                        )
+                    })
+                    .collect();
                 for n in [7, 100, 1000] {
-                    let a = sampled_centroid(&terms, &acts, imp, agg, (-1.0, 1.0), n);
-                    let b = full_sweep(&terms, &acts, imp, agg, (-1.0, 1.0), n);
+                    let kind = Defuzzifier::Centroid { resolution: n };
+                    let a = integral(kind, &terms, &acts, agg, (-1.0, 1.0), &[]);
+                    let b = full_sweep(&terms, &acts, agg, (-1.0, 1.0), n);
                     assert!(
                         a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
                         "{acts:?} {n}: {a} vs {b}"

@@ -1,6 +1,10 @@
-//! The inference engine: variables, rules and `process`.
+//! The inference engine: variables, rules, activation methods and `process`.
+//!
+//! Mamdani, Larsen (Mamdani with AlgebraicProduct implication), Takagi–Sugeno (Constant and
+//! Linear outputs, weighted defuzzifiers) and Tsukamoto (monotonic outputs, weighted
+//! defuzzifiers) are all this one engine with different FLL settings, as in fuzzylite.
 
-use crate::defuzzify::{self, Activation, ExactScratch};
+use crate::defuzzify::{self, Activated, ExactScratch, WeightedType};
 use crate::{Defuzzifier, FuzzyError, Hedge, SNorm, TNorm, Term};
 
 /// An input linguistic variable.
@@ -10,7 +14,7 @@ pub struct InputVariable {
     pub name: String,
     /// Free text.
     pub description: String,
-    /// Disabled variables are ignored by fuzzylite's exporter only; kept for round trips.
+    /// A disabled input makes every proposition on it 0.
     pub enabled: bool,
     /// Range of the universe.
     pub range: (f64, f64),
@@ -29,13 +33,13 @@ pub struct OutputVariable {
     pub description: String,
     /// A disabled output collects no activations and keeps its value.
     pub enabled: bool,
-    /// Range of the universe (the defuzzifier integrates over it).
+    /// Range of the universe (integral defuzzifiers sample it).
     pub range: (f64, f64),
     /// Clip the defuzzified value to the range.
     pub lock_range: bool,
     /// How activated terms combine.
     pub aggregation: Option<SNorm>,
-    /// How the aggregated set becomes a number.
+    /// How the fuzzy output becomes a number.
     pub defuzzifier: Option<Defuzzifier>,
     /// Value when defuzzification gives NaN (no rule fired); NaN for none.
     pub default: f64,
@@ -44,8 +48,7 @@ pub struct OutputVariable {
     /// Terms.
     pub terms: Vec<Term>,
     value: f64,
-    implication: Option<TNorm>,
-    acts: Vec<Activation>,
+    acts: Vec<Activated>,
     scratch: ExactScratch,
 }
 
@@ -66,7 +69,6 @@ impl OutputVariable {
             lock_previous: false,
             terms: Vec::new(),
             value: f64::NAN,
-            implication: None,
             acts: Vec::new(),
             scratch: ExactScratch::default(),
         }
@@ -77,29 +79,36 @@ impl OutputVariable {
         self.value
     }
 
-    fn defuzzify(&mut self) -> f64 {
+    fn defuzzify(&mut self, inputs: &[f64]) -> f64 {
         if !self.enabled {
             return self.value;
         }
-        let raw = match (self.defuzzifier, self.aggregation, self.implication) {
-            (_, _, _) if self.acts.is_empty() => f64::NAN,
-            (Some(Defuzzifier::Centroid { resolution }), Some(agg), Some(imp)) => {
-                defuzzify::sampled_centroid(
-                    &self.terms,
-                    &self.acts,
-                    imp,
-                    agg,
-                    self.range,
-                    resolution,
-                )
-            }
-            (Some(Defuzzifier::CentroidExact), Some(_), Some(imp)) => defuzzify::exact_centroid(
+        let raw = match (self.defuzzifier, self.aggregation) {
+            (Some(Defuzzifier::WeightedAverage(t)), agg) => defuzzify::weighted(
                 &self.terms,
                 &self.acts,
-                imp,
-                self.range,
-                &mut self.scratch,
+                agg,
+                t,
+                false,
+                inputs,
+                &mut self.scratch.groups,
             ),
+            (Some(Defuzzifier::WeightedSum(t)), agg) => defuzzify::weighted(
+                &self.terms,
+                &self.acts,
+                agg,
+                t,
+                true,
+                inputs,
+                &mut self.scratch.groups,
+            ),
+            (_, _) if self.acts.is_empty() => f64::NAN,
+            (Some(Defuzzifier::CentroidExact), Some(_)) => {
+                defuzzify::exact_centroid(&self.terms, &self.acts, self.range, &mut self.scratch)
+            }
+            (Some(kind), Some(agg)) => {
+                defuzzify::integral(kind, &self.terms, &self.acts, agg, self.range, inputs)
+            }
             _ => f64::NAN,
         };
         let mut v = raw;
@@ -137,14 +146,14 @@ impl PartialEq for OutputVariable {
 /// The antecedent of a rule.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Expr {
-    /// `variable is [hedges] term`.
+    /// `variable is [hedges] term`, or `variable is any` (no term).
     Is {
         /// Input variable index.
         variable: usize,
         /// Hedges, outermost first.
         hedges: Vec<Hedge>,
-        /// Term index within the variable.
-        term: usize,
+        /// Term index within the variable (`None` after the `any` hedge).
+        term: Option<usize>,
     },
     /// Conjunction.
     And(Box<Expr>, Box<Expr>),
@@ -174,6 +183,116 @@ pub struct Rule {
     pub weight: f64,
 }
 
+/// Comparison used by [`Activation::Threshold`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Comparator {
+    /// `<`
+    Less,
+    /// `<=`
+    LessOrEqual,
+    /// `==`
+    Equal,
+    /// `!=`
+    NotEqual,
+    /// `>=`
+    GreaterOrEqual,
+    /// `>`
+    Greater,
+}
+
+impl Comparator {
+    /// The FLL symbol.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Comparator::Less => "<",
+            Comparator::LessOrEqual => "<=",
+            Comparator::Equal => "==",
+            Comparator::NotEqual => "!=",
+            Comparator::GreaterOrEqual => ">=",
+            Comparator::Greater => ">",
+        }
+    }
+
+    /// The comparator with this symbol.
+    pub fn from_symbol(s: &str) -> Option<Self> {
+        use Comparator::*;
+        [Less, LessOrEqual, Equal, NotEqual, GreaterOrEqual, Greater]
+            .into_iter()
+            .find(|c| c.symbol() == s)
+    }
+
+    fn holds(self, a: f64, b: f64) -> bool {
+        match self {
+            Comparator::Less => a < b,
+            Comparator::LessOrEqual => a <= b,
+            Comparator::Equal => a == b,
+            Comparator::NotEqual => a != b,
+            Comparator::GreaterOrEqual => a >= b,
+            Comparator::Greater => a > b,
+        }
+    }
+}
+
+/// Which rules of a block fire (fuzzylite's activation methods).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Activation {
+    /// Every rule.
+    General,
+    /// The first `rules` rules with a degree above 0 and at least `threshold`.
+    First {
+        /// How many.
+        rules: usize,
+        /// Least degree.
+        threshold: f64,
+    },
+    /// The last `rules` such rules.
+    Last {
+        /// How many.
+        rules: usize,
+        /// Least degree.
+        threshold: f64,
+    },
+    /// The `rules` rules of highest degree (ties: earlier first).
+    Highest {
+        /// How many.
+        rules: usize,
+    },
+    /// The `rules` rules of lowest non-zero degree.
+    Lowest {
+        /// How many.
+        rules: usize,
+    },
+    /// Every rule above 0, its degree divided by the sum of those degrees.
+    Proportional,
+    /// Every rule whose degree compares true with `threshold`.
+    Threshold {
+        /// The comparison.
+        comparator: Comparator,
+        /// Against this.
+        threshold: f64,
+    },
+}
+
+impl Activation {
+    /// The FLL text.
+    pub fn to_fll(self) -> String {
+        let n = crate::fll::fmt_num;
+        match self {
+            Activation::General => "General".into(),
+            Activation::First { rules, threshold } => format!("First {rules} {}", n(threshold)),
+            Activation::Last { rules, threshold } => format!("Last {rules} {}", n(threshold)),
+            Activation::Highest { rules } => format!("Highest {rules}"),
+            Activation::Lowest { rules } => format!("Lowest {rules}"),
+            Activation::Proportional => "Proportional".into(),
+            Activation::Threshold {
+                comparator,
+                threshold,
+            } => format!("Threshold {} {}", comparator.symbol(), n(threshold)),
+        }
+    }
+}
+
 /// A block of rules sharing operators.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RuleBlock {
@@ -189,12 +308,14 @@ pub struct RuleBlock {
     pub disjunction: Option<SNorm>,
     /// How a rule's degree shapes its consequent term.
     pub implication: Option<TNorm>,
+    /// Which rules fire.
+    pub activation: Activation,
     /// The rules.
     pub rules: Vec<Rule>,
 }
 
-/// A fuzzy inference engine (Mamdani).
-#[derive(Debug, Clone, PartialEq)]
+/// A fuzzy inference engine.
+#[derive(Debug, Clone)]
 pub struct Engine {
     /// Name.
     pub name: String,
@@ -206,12 +327,45 @@ pub struct Engine {
     pub outputs: Vec<OutputVariable>,
     /// Rule blocks.
     pub blocks: Vec<RuleBlock>,
+    values: Vec<f64>,
+    degrees: Vec<f64>,
+    order: Vec<usize>,
+}
+
+impl PartialEq for Engine {
+    fn eq(&self, o: &Self) -> bool {
+        self.name == o.name
+            && self.description == o.description
+            && self.inputs == o.inputs
+            && self.outputs == o.outputs
+            && self.blocks == o.blocks
+    }
 }
 
 impl Engine {
+    /// An engine from its parts; call [`Engine::validate`] before `process`.
+    pub fn new(
+        name: impl Into<String>,
+        inputs: Vec<InputVariable>,
+        outputs: Vec<OutputVariable>,
+        blocks: Vec<RuleBlock>,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            description: String::new(),
+            inputs,
+            outputs,
+            blocks,
+            values: Vec::new(),
+            degrees: Vec::new(),
+            order: Vec::new(),
+        }
+    }
+
     /// Check the engine and prepare it for `process`: every rule's operators exist, every
-    /// range is finite and non-empty, no term parameter is NaN. Called by the FLL reader;
-    /// call it after building or editing an engine by hand.
+    /// range is finite and non-empty, no term parameter is NaN, every output's defuzzifier
+    /// fits its terms. Called by the readers; call it after building or editing an engine by
+    /// hand.
     pub fn validate(&mut self) -> Result<(), FuzzyError> {
         let bad = |message: String| FuzzyError::Invalid {
             engine: self.name.clone(),
@@ -225,7 +379,7 @@ impl Engine {
                 ));
             }
             for t in terms {
-                if t.shape.parameters().iter().any(|p| p.is_nan()) || !t.height.is_finite() {
+                if t.parameters().iter().any(|p| p.is_nan()) || !t.height.is_finite() {
                     return Err(format!(
                         "{kind} `{name}`: term `{}` has a NaN parameter",
                         t.name
@@ -236,11 +390,63 @@ impl Engine {
         };
         for v in &self.inputs {
             check_terms("input", &v.name, v.range, &v.terms).map_err(bad)?;
+            if let Some(t) = v
+                .terms
+                .iter()
+                .find(|t| matches!(t.shape, crate::Shape::Linear { .. }))
+            {
+                return Err(bad(format!(
+                    "input `{}`: term `{}` is Linear, which only outputs can have",
+                    v.name, t.name
+                )));
+            }
         }
-        for v in &self.outputs {
+        let n_inputs = self.inputs.len();
+        for v in &mut self.outputs {
             check_terms("output", &v.name, v.range, &v.terms).map_err(bad)?;
+            for t in &v.terms {
+                if let crate::Shape::Linear { coefficients } = &t.shape
+                    && coefficients.len() != n_inputs
+                    && coefficients.len() != n_inputs + 1
+                {
+                    return Err(bad(format!(
+                        "output `{}`: Linear term `{}` has {} coefficients; the engine has {n_inputs} inputs (give {n_inputs} or {})",
+                        v.name,
+                        t.name,
+                        coefficients.len(),
+                        n_inputs + 1
+                    )));
+                }
+            }
+            // Resolve an automatic weighted type once, from the terms (fuzzylite infers it
+            // from the activated terms at each evaluation and fails there on a mix).
+            if let Some(
+                Defuzzifier::WeightedAverage(WeightedType::Automatic)
+                | Defuzzifier::WeightedSum(WeightedType::Automatic),
+            ) = v.defuzzifier
+            {
+                let tsk = v.terms.iter().all(Term::is_takagi_sugeno);
+                let mono = v.terms.iter().all(Term::is_monotonic);
+                let t = match (tsk, mono) {
+                    (true, _) => WeightedType::TakagiSugeno,
+                    (false, true) => WeightedType::Tsukamoto,
+                    _ => {
+                        return Err(bad(format!(
+                            "output `{}`: a weighted defuzzifier needs all terms Constant/Linear (Takagi–Sugeno) or all monotonic (Tsukamoto)",
+                            v.name
+                        )));
+                    }
+                };
+                v.defuzzifier = v.defuzzifier.map(|d| match d {
+                    Defuzzifier::WeightedAverage(_) => Defuzzifier::WeightedAverage(t),
+                    _ => Defuzzifier::WeightedSum(t),
+                });
+            }
         }
-        let mut implication_of: Vec<Option<TNorm>> = vec![None; self.outputs.len()];
+        let bad = |message: String| FuzzyError::Invalid {
+            engine: self.name.clone(),
+            message,
+        };
         for block in &self.blocks {
             for (k, rule) in block.rules.iter().enumerate() {
                 let place = format!("rule block `{}` rule {}", block.name, k + 1);
@@ -258,62 +464,111 @@ impl Engine {
                 if !rule.weight.is_finite() {
                     return Err(bad(format!("{place} has weight {}", rule.weight)));
                 }
-                let imp = block
-                    .implication
-                    .ok_or_else(|| bad(format!("{place}: the block has no implication")))?;
                 for c in &rule.conclusions {
                     let out = &self.outputs[c.output];
-                    if out.aggregation.is_none() {
-                        return Err(bad(format!("output `{}` has no aggregation", out.name)));
-                    }
-                    if out.defuzzifier.is_none() {
+                    let Some(d) = out.defuzzifier else {
                         return Err(bad(format!("output `{}` has no defuzzifier", out.name)));
-                    }
-                    match implication_of[c.output] {
-                        Some(other) if other != imp => {
+                    };
+                    if d.is_integral() {
+                        if out.aggregation.is_none() {
                             return Err(bad(format!(
-                                "output `{}` is implied with both {} and {}",
+                                "output `{}` has no aggregation for its {} defuzzifier",
                                 out.name,
-                                other.name(),
-                                imp.name()
+                                d.class()
                             )));
                         }
-                        _ => implication_of[c.output] = Some(imp),
+                        if block.implication.is_none() {
+                            return Err(bad(format!(
+                                "{place}: the block has no implication, which {} on `{}` needs",
+                                d.class(),
+                                out.name
+                            )));
+                        }
                     }
                 }
             }
         }
-        let rule_count: usize = self.blocks.iter().map(|b| b.rules.len()).sum();
-        for (out, imp) in self.outputs.iter_mut().zip(implication_of) {
-            out.implication = imp;
-            out.acts = Vec::with_capacity(rule_count);
-            if let Some(Defuzzifier::Centroid { resolution: 0 }) = out.defuzzifier {
-                return Err(FuzzyError::Invalid {
-                    engine: self.name.clone(),
-                    message: format!("output `{}`: resolution must be at least 1", out.name),
-                });
+        for out in &self.outputs {
+            if let Some(r) = out.defuzzifier.and_then(Defuzzifier::resolution)
+                && r == 0
+            {
+                return Err(bad(format!(
+                    "output `{}`: resolution must be at least 1",
+                    out.name
+                )));
             }
         }
+        let rule_count: usize = self
+            .blocks
+            .iter()
+            .map(|b| b.rules.iter().map(|r| r.conclusions.len()).sum::<usize>())
+            .sum();
+        let max_rules = self.blocks.iter().map(|b| b.rules.len()).max().unwrap_or(0);
+        for out in &mut self.outputs {
+            out.acts = Vec::with_capacity(rule_count);
+        }
+        self.values = vec![0.0; self.inputs.len()];
+        self.degrees = vec![0.0; max_rules];
+        self.order = Vec::with_capacity(max_rules);
         Ok(())
     }
 
-    /// Set every output's sampled centroid resolution.
+    /// Set every integral defuzzifier's resolution (weighted ones are unchanged).
     pub fn set_resolution(&mut self, resolution: usize) {
         for o in &mut self.outputs {
-            o.defuzzifier = Some(Defuzzifier::Centroid {
-                resolution: resolution.max(1),
-            });
+            o.defuzzifier = o.defuzzifier.map(|d| d.with_resolution(resolution.max(1)));
         }
     }
 
-    /// Switch every output to the exact centroid, or say why it cannot be.
+    /// Switch every Centroid output to the exact centroid, or say why it cannot be.
     pub fn set_exact(&mut self) -> Result<(), FuzzyError> {
+        let implications: Vec<Option<TNorm>> = self.blocks.iter().map(|b| b.implication).collect();
         for o in &mut self.outputs {
+            if !matches!(
+                o.defuzzifier,
+                Some(Defuzzifier::Centroid { .. } | Defuzzifier::CentroidExact)
+            ) {
+                return Err(FuzzyError::NotExact {
+                    output: o.name.clone(),
+                    needs: "a Centroid defuzzifier",
+                    has: o
+                        .defuzzifier
+                        .map_or("none".into(), |d| d.class().to_owned()),
+                });
+            }
             if o.aggregation != Some(SNorm::Maximum) {
                 return Err(FuzzyError::NotExact {
                     output: o.name.clone(),
                     needs: "Maximum aggregation",
                     has: o.aggregation.map_or("none", SNorm::name).to_owned(),
+                });
+            }
+            if let Some(t) = o.terms.iter().find(|t| !t.is_piecewise_linear()) {
+                return Err(FuzzyError::NotExact {
+                    output: o.name.clone(),
+                    needs: "piecewise-linear terms (Triangle, Trapezoid, Rectangle, Discrete)",
+                    has: format!("{} `{}`", t.class(), t.name),
+                });
+            }
+            if let Some(imp) = implications
+                .iter()
+                .flatten()
+                .find(|i| !matches!(i, TNorm::Minimum | TNorm::AlgebraicProduct))
+            {
+                return Err(FuzzyError::NotExact {
+                    output: o.name.clone(),
+                    needs: "Minimum or AlgebraicProduct implication",
+                    has: imp.name().to_owned(),
+                });
+            }
+            let mut used = implications.iter().flatten();
+            if let Some(first) = used.next()
+                && used.any(|i| i != first)
+            {
+                return Err(FuzzyError::NotExact {
+                    output: o.name.clone(),
+                    needs: "one implication for all rule blocks",
+                    has: "several".into(),
                 });
             }
             o.defuzzifier = Some(Defuzzifier::CentroidExact);
@@ -332,7 +587,7 @@ impl Engine {
     }
 
     /// Evaluate the engine: `inputs` in input order, results written to `outputs` in output
-    /// order. Allocates nothing (for the exact centroid: nothing once warm).
+    /// order. Allocates nothing once warm.
     pub fn process(&mut self, inputs: &[f64], outputs: &mut [f64]) -> Result<(), FuzzyError> {
         if inputs.len() != self.inputs.len() {
             return Err(FuzzyError::Arity {
@@ -348,28 +603,110 @@ impl Engine {
                 got: outputs.len(),
             });
         }
+        if self.values.len() != self.inputs.len() {
+            self.values.resize(self.inputs.len(), 0.0);
+        }
+        for ((v, x), var) in self.values.iter_mut().zip(inputs).zip(&self.inputs) {
+            *v = if var.lock_range && !x.is_nan() {
+                x.clamp(var.range.0, var.range.1)
+            } else {
+                *x
+            };
+        }
         for o in &mut self.outputs {
             o.acts.clear();
         }
         for block in self.blocks.iter().filter(|b| b.enabled) {
-            for rule in &block.rules {
-                let degree =
-                    rule.weight * activation(&rule.antecedent, &self.inputs, inputs, block);
-                for c in &rule.conclusions {
-                    let out = &mut self.outputs[c.output];
-                    if !out.enabled {
-                        continue;
+            if self.degrees.len() < block.rules.len() {
+                self.degrees.resize(block.rules.len(), 0.0);
+            }
+            for (d, rule) in self.degrees.iter_mut().zip(&block.rules) {
+                *d = rule.weight * activation(&rule.antecedent, &self.inputs, &self.values, block);
+            }
+            let degrees = &mut self.degrees[..block.rules.len()];
+            self.order.clear();
+            match block.activation {
+                Activation::General => self.order.extend(0..degrees.len()),
+                Activation::First { rules, threshold } | Activation::Last { rules, threshold } => {
+                    let forward = matches!(block.activation, Activation::First { .. });
+                    let take = |k: usize, order: &mut Vec<usize>| {
+                        if order.len() < rules && degrees[k] > 0.0 && degrees[k] >= threshold {
+                            order.push(k);
+                        }
+                    };
+                    if forward {
+                        (0..degrees.len()).for_each(|k| take(k, &mut self.order));
+                    } else {
+                        (0..degrees.len())
+                            .rev()
+                            .for_each(|k| take(k, &mut self.order));
                     }
-                    let d = c.hedges.iter().rev().fold(degree, |d, h| h.apply(d));
-                    // A zero degree adds nothing under any supported norm.
-                    if d != 0.0 {
-                        out.acts.push((c.term, d));
+                }
+                Activation::Highest { rules } | Activation::Lowest { rules } => {
+                    self.order
+                        .extend((0..degrees.len()).filter(|&k| degrees[k] > 0.0));
+                    let highest = matches!(block.activation, Activation::Highest { .. });
+                    // fuzzylite pops a heap of (∓degree, index): ties go to the earlier rule.
+                    self.order.sort_by(|&a, &b| {
+                        let by = if highest {
+                            degrees[b].total_cmp(&degrees[a])
+                        } else {
+                            degrees[a].total_cmp(&degrees[b])
+                        };
+                        by.then(a.cmp(&b))
+                    });
+                    self.order.truncate(rules);
+                }
+                Activation::Proportional => {
+                    let mut sum = 0.0;
+                    for (k, d) in degrees.iter().enumerate() {
+                        if *d > 0.0 {
+                            self.order.push(k);
+                            sum += d;
+                        }
+                    }
+                    for &k in &self.order {
+                        degrees[k] /= sum;
+                    }
+                }
+                Activation::Threshold {
+                    comparator,
+                    threshold,
+                } => {
+                    self.order.extend(
+                        (0..degrees.len()).filter(|&k| comparator.holds(degrees[k], threshold)),
+                    );
+                }
+            }
+            for &k in &self.order {
+                for c in &block.rules[k].conclusions {
+                    let out = &mut self.outputs[c.output];
+                    if out.enabled {
+                        let d = c.hedges.iter().rev().fold(degrees[k], |d, h| h.apply(d));
+                        out.acts.push((c.term, d, block.implication));
                     }
                 }
             }
         }
         for (o, y) in self.outputs.iter_mut().zip(outputs.iter_mut()) {
-            *y = o.defuzzify();
+            *y = o.defuzzify(&self.values);
+        }
+        Ok(())
+    }
+
+    /// Evaluate many rows: `inputs` holds rows of `inputs.len() / n_inputs` values each,
+    /// `outputs` receives rows of outputs.
+    pub fn process_batch(&mut self, inputs: &[f64], outputs: &mut [f64]) -> Result<(), FuzzyError> {
+        let (ni, no) = (self.inputs.len().max(1), self.outputs.len().max(1));
+        if !inputs.len().is_multiple_of(ni) || outputs.len() != inputs.len() / ni * no {
+            return Err(FuzzyError::Arity {
+                what: "batch values",
+                expected: inputs.len() / ni * no,
+                got: outputs.len(),
+            });
+        }
+        for (x, y) in inputs.chunks(ni).zip(outputs.chunks_mut(no)) {
+            self.process(x, y)?;
         }
         Ok(())
     }
@@ -402,11 +739,16 @@ fn activation(e: &Expr, vars: &[InputVariable], x: &[f64], block: &RuleBlock) ->
             term,
         } => {
             let v = &vars[*variable];
-            let mut xi = x[*variable];
-            if v.lock_range && !xi.is_nan() {
-                xi = xi.clamp(v.range.0, v.range.1);
+            if !v.enabled {
+                return 0.0;
             }
-            let mu = v.terms[*term].membership(xi);
+            // `x is any …`: fuzzylite applies the hedges to NaN (Any gives 1).
+            let mu = match term {
+                Some(t) if hedges.last() != Some(&Hedge::Any) => {
+                    v.terms[*t].membership(x[*variable])
+                }
+                _ => f64::NAN,
+            };
             hedges.iter().rev().fold(mu, |m, h| h.apply(m))
         }
         // `validate` guarantees the operators exist for rules that use them.

@@ -2,11 +2,10 @@
 
 use std::fmt::Write as _;
 
-use crate::defuzzify::DEFAULT_RESOLUTION;
-use crate::engine::Conclusion;
+use crate::engine::{Activation, Comparator, Conclusion};
 use crate::{
     Defuzzifier, Engine, Expr, FuzzyError, Hedge, InputVariable, OutputVariable, Rule, RuleBlock,
-    SNorm, Shape, TNorm, Term,
+    SNorm, TNorm, Term,
 };
 
 struct Ctx<'a> {
@@ -72,7 +71,7 @@ fn number(text: &str) -> Option<f64> {
     }
 }
 
-fn fmt_num(x: f64) -> String {
+pub(crate) fn fmt_num(x: f64) -> String {
     if x.is_nan() {
         "nan".into()
     } else if x == f64::INFINITY {
@@ -106,13 +105,7 @@ impl Engine {
         let cx = Ctx {
             source: source_name,
         };
-        let mut engine = Engine {
-            name: String::new(),
-            description: String::new(),
-            inputs: Vec::new(),
-            outputs: Vec::new(),
-            blocks: Vec::new(),
-        };
+        let mut engine = Engine::new(String::new(), Vec::new(), Vec::new(), Vec::new());
         let mut section = Section::None;
         let mut pending = Vec::new();
         for (ln, raw_line) in text.lines().enumerate() {
@@ -177,6 +170,7 @@ impl Engine {
                         conjunction: None,
                         disjunction: None,
                         implication: None,
+                        activation: Activation::General,
                         rules: Vec::new(),
                     });
                     section = Section::Block(engine.blocks.len() - 1);
@@ -226,52 +220,23 @@ impl Engine {
                                 format!("term `{}` has a NaN parameter", name.text),
                             ));
                         }
-                        let arity = |n: usize| -> Result<f64, FuzzyError> {
-                            match params.len() {
-                                k if k == n => Ok(1.0),
-                                k if k == n + 1 => Ok(params[n]),
-                                k => Err(cx.err(ln, class.col, format!("{} takes {n} parameters (and an optional height), found {k}", class.text))),
-                            }
-                        };
-                        let (shape, height) = match class.text {
-                            "Triangle" => {
-                                let h = arity(3)?;
-                                (
-                                    Shape::Triangle {
-                                        a: params[0],
-                                        b: params[1],
-                                        c: params[2],
-                                    },
-                                    h,
-                                )
-                            }
-                            "Trapezoid" => {
-                                let h = arity(4)?;
-                                (
-                                    Shape::Trapezoid {
-                                        a: params[0],
-                                        b: params[1],
-                                        c: params[2],
-                                        d: params[3],
-                                    },
-                                    h,
-                                )
-                            }
-                            other => {
-                                return Err(cx.err(ln, class.col, format!("term class `{other}` is not supported (supported: Triangle, Trapezoid)")));
-                            }
-                        };
-                        Ok(Term {
-                            name: name.text.to_owned(),
-                            shape,
-                            height,
-                        })
+                        Term::from_parameters(name.text, class.text, &params)
+                            .map_err(|m| cx.err(ln, class.col, m))
                     };
                     let tnorm = || -> Result<Option<TNorm>, FuzzyError> {
                         if value == "none" || value.is_empty() {
                             return Ok(None);
                         }
-                        TNorm::from_name(value).map(Some).ok_or_else(|| at(format!("unknown T-norm `{value}` (supported: Minimum, AlgebraicProduct, none)")))
+                        TNorm::from_name(value).map(Some).ok_or_else(|| {
+                            at(format!(
+                                "unknown T-norm `{value}` (supported: {}, none)",
+                                TNorm::ALL
+                                    .iter()
+                                    .map(|t| t.name())
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ))
+                        })
                     };
                     let snorm = || -> Result<Option<SNorm>, FuzzyError> {
                         if value == "none" || value.is_empty() {
@@ -279,7 +244,12 @@ impl Engine {
                         }
                         SNorm::from_name(value).map(Some).ok_or_else(|| {
                             at(format!(
-                                "unknown S-norm `{value}` (supported: Maximum, AlgebraicSum, none)"
+                                "unknown S-norm `{value}` (supported: {}, none)",
+                                SNorm::ALL
+                                    .iter()
+                                    .map(|t| t.name())
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
                             ))
                         })
                     };
@@ -320,20 +290,20 @@ impl Engine {
                                     })?
                                 }
                                 "defuzzifier" => {
-                                    let t = tokens(value, vcol);
-                                    v.defuzzifier = match t.first().map(|t| t.text) {
+                                    let mut parts = value.split_whitespace();
+                                    v.defuzzifier = match parts.next() {
                                         None | Some("none") => None,
-                                        Some("Centroid") => {
-                                            let resolution = match t.get(1) {
-                                                None => DEFAULT_RESOLUTION,
-                                                Some(r) => r.text.parse::<usize>().ok().filter(|r| *r > 0).ok_or_else(|| cx.err(ln, r.col, format!("resolution must be a positive integer, found `{}`", r.text)))?,
-                                            };
-                                            Some(Defuzzifier::Centroid { resolution })
-                                        }
-                                        Some(other) => {
-                                            return Err(at(format!(
-                                                "defuzzifier `{other}` is not supported (supported: Centroid)"
-                                            )));
+                                        Some(class) => {
+                                            let parameter = parts.next();
+                                            if let Some(extra) = parts.next() {
+                                                return Err(at(format!(
+                                                    "unexpected `{extra}` after the defuzzifier"
+                                                )));
+                                            }
+                                            Some(
+                                                Defuzzifier::from_fll(class, parameter)
+                                                    .map_err(at)?,
+                                            )
                                         }
                                     }
                                 }
@@ -349,12 +319,7 @@ impl Engine {
                                 "disjunction" => block.disjunction = snorm()?,
                                 "implication" => block.implication = tnorm()?,
                                 "activation" => {
-                                    if !(value == "General" || value.is_empty() || value == "none")
-                                    {
-                                        return Err(at(format!(
-                                            "activation `{value}` is not supported (supported: General)"
-                                        )));
-                                    }
+                                    block.activation = parse_activation(value).map_err(at)?
                                 }
                                 "rule" => pending.push(PendingRule {
                                     block: *b,
@@ -404,17 +369,11 @@ impl Engine {
             let _ = writeln!(s, "description: {}", self.description);
         }
         let term = |s: &mut String, t: &Term| {
-            let mut params: Vec<String> = t.shape.parameters().into_iter().map(fmt_num).collect();
-            if t.height != 1.0 {
+            let mut params: Vec<String> = t.parameters().into_iter().map(fmt_num).collect();
+            if t.height != 1.0 && !t.is_takagi_sugeno() {
                 params.push(fmt_num(t.height));
             }
-            let _ = writeln!(
-                s,
-                "  term: {} {} {}",
-                t.name,
-                t.shape.class(),
-                params.join(" ")
-            );
+            let _ = writeln!(s, "  term: {} {} {}", t.name, t.class(), params.join(" "));
         };
         for v in &self.inputs {
             let _ = writeln!(s, "InputVariable: {}", v.name);
@@ -435,11 +394,7 @@ impl Engine {
                 "  aggregation: {}",
                 v.aggregation.map_or("none", SNorm::name)
             );
-            let d = match v.defuzzifier {
-                None => "none".to_owned(),
-                Some(Defuzzifier::Centroid { resolution }) => format!("Centroid {resolution}"),
-                Some(Defuzzifier::CentroidExact) => "Centroid".to_owned(),
-            };
+            let d = v.defuzzifier.map_or("none".to_owned(), Defuzzifier::to_fll);
             let _ = writeln!(s, "  defuzzifier: {d}");
             let _ = writeln!(s, "  default: {}", fmt_num(v.default));
             let _ = writeln!(s, "  lock-previous: {}", b(v.lock_previous));
@@ -464,7 +419,7 @@ impl Engine {
                 "  implication: {}",
                 block.implication.map_or("none", TNorm::name)
             );
-            let _ = writeln!(s, "  activation: General");
+            let _ = writeln!(s, "  activation: {}", block.activation.to_fll());
             for r in &block.rules {
                 let _ = writeln!(s, "  rule: {}", self.rule_text(r));
             }
@@ -503,12 +458,10 @@ impl Engine {
                 term,
             } => {
                 let v = &self.inputs[*variable];
-                format!(
-                    "{} is {}{}",
-                    v.name,
-                    hedge_text(hedges),
-                    v.terms[*term].name
-                )
+                let term = term.map_or("", |t| v.terms[t].name.as_str());
+                format!("{} is {}{}", v.name, hedge_text(hedges), term)
+                    .trim_end()
+                    .to_owned()
             }
             Expr::And(a, b) => format!(
                 "{} and {}",
@@ -525,6 +478,65 @@ impl Engine {
             }
         }
     }
+}
+
+/// Parse an `activation:` value: `General`, `First 2 0.1`, `Highest 3`, `Threshold >= 0.5`, …
+fn parse_activation(value: &str) -> Result<Activation, String> {
+    let parts: Vec<&str> = value.split_whitespace().collect();
+    let int = |i: usize, default: usize| -> Result<usize, String> {
+        parts.get(i).map_or(Ok(default), |p| {
+            p.parse().map_err(|_| format!("`{p}` is not a rule count"))
+        })
+    };
+    let num_at = |i: usize, default: f64| -> Result<f64, String> {
+        parts.get(i).map_or(Ok(default), |p| {
+            number(p).ok_or_else(|| format!("`{p}` is not a number"))
+        })
+    };
+    let arity = |n: usize| {
+        if parts.len() > n + 1 {
+            Err(format!(
+                "activation `{}` takes {n} parameters, found `{value}`",
+                parts[0]
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    let a = match parts.first().copied() {
+        None | Some("none") | Some("General") => Activation::General,
+        Some("First") => Activation::First {
+            rules: int(1, 1)?,
+            threshold: num_at(2, 0.0)?,
+        },
+        Some("Last") => Activation::Last {
+            rules: int(1, 1)?,
+            threshold: num_at(2, 0.0)?,
+        },
+        Some("Highest") => Activation::Highest { rules: int(1, 1)? },
+        Some("Lowest") => Activation::Lowest { rules: int(1, 1)? },
+        Some("Proportional") => Activation::Proportional,
+        Some("Threshold") => Activation::Threshold {
+            comparator: match parts.get(1) {
+                None => Comparator::Greater,
+                Some(c) => Comparator::from_symbol(c)
+                    .ok_or_else(|| format!("`{c}` is not a comparator (<, <=, ==, !=, >=, >)"))?,
+            },
+            threshold: num_at(2, 0.0)?,
+        },
+        Some(other) => {
+            return Err(format!(
+                "activation `{other}` is not supported (supported: General, First, Last, Highest, Lowest, Proportional, Threshold)"
+            ));
+        }
+    };
+    let n = match a {
+        Activation::General | Activation::Proportional => 0,
+        Activation::Highest { .. } | Activation::Lowest { .. } => 1,
+        _ => 2,
+    };
+    arity(n)?;
+    Ok(a)
 }
 
 fn hedge_text(h: &[Hedge]) -> String {
@@ -590,6 +602,9 @@ fn parse_rule(cx: &Ctx<'_>, engine: &Engine, p: &PendingRule) -> Result<Rule, Fu
             },
             "output",
         )?;
+        let Some(term) = term else {
+            return Err(cx.err(p.line, rest[i].col, "a conclusion needs a term, not `any`"));
+        };
         conclusions.push(Conclusion {
             output: var,
             hedges,
@@ -614,7 +629,7 @@ fn parse_rule(cx: &Ctx<'_>, engine: &Engine, p: &PendingRule) -> Result<Rule, Fu
     })
 }
 
-type Prop = (usize, Vec<Hedge>, usize, usize);
+type Prop = (usize, Vec<Hedge>, Option<usize>, usize);
 
 /// `variable is [hedges] term` at `toks[i..]`; returns indices and the position after it.
 fn proposition<'t>(
@@ -642,6 +657,10 @@ fn proposition<'t>(
     while let Some(h) = toks.get(i).and_then(|t| Hedge::from_name(t.text)) {
         hedges.push(h);
         i += 1;
+        if h == Hedge::Any {
+            // `x is [hedges] any`: no term follows.
+            return Ok((var, hedges, None, i));
+        }
     }
     let t = toks
         .get(i)
@@ -658,7 +677,7 @@ fn proposition<'t>(
             ),
         )
     })?;
-    Ok((var, hedges, term, i + 1))
+    Ok((var, hedges, Some(term), i + 1))
 }
 
 type Level =

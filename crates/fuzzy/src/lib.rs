@@ -7,8 +7,11 @@ mod fll;
 mod norm;
 mod term;
 
-pub use defuzzify::Defuzzifier;
-pub use engine::{Engine, Expr, InputVariable, OutputVariable, Rule, RuleBlock};
+pub use defuzzify::{DEFAULT_RESOLUTION, Defuzzifier, WeightedType};
+pub use engine::{
+    Activation, Comparator, Conclusion, Engine, Expr, InputVariable, OutputVariable, Rule,
+    RuleBlock,
+};
 pub use error::FuzzyError;
 pub use norm::{Hedge, SNorm, TNorm};
 pub use term::{Shape, Term};

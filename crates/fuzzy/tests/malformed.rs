@@ -67,8 +67,11 @@ fn bad_numbers_ranges_and_classes() {
     let (line, _, msg) = err_of(&GOOD.replacen("range: -1 1", "range: 1 -1", 1));
     assert_eq!(line, 3);
     assert!(msg.contains("1 -1"), "{msg}");
-    let (_, _, msg) = err_of(&GOOD.replacen("Triangle -2 -1 1", "Gaussian 0 1", 1));
-    assert!(msg.contains("Gaussian"), "{msg}");
+    let (_, _, msg) = err_of(&GOOD.replacen("Triangle -2 -1 1", "Gauss 0 1", 1));
+    assert!(
+        msg.contains("`Gauss`") && msg.contains("GaussianProduct"),
+        "{msg}"
+    );
     let (line, _, msg) = err_of(&GOOD.replacen("Triangle -2 -1 1", "Triangle -2 nan 1", 1));
     assert_eq!(line, 4);
     assert!(msg.contains("NaN"), "{msg}");
