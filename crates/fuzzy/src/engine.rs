@@ -679,10 +679,13 @@ impl Engine {
                 }
             }
             for &k in &self.order {
+                // fuzzylite's Consequent.modify applies each conclusion's hedges to one running
+                // degree, so a hedge also weakens the conclusions after it; reproduced as is.
+                let mut d = degrees[k];
                 for c in &block.rules[k].conclusions {
                     let out = &mut self.outputs[c.output];
                     if out.enabled {
-                        let d = c.hedges.iter().rev().fold(degrees[k], |d, h| h.apply(d));
+                        d = c.hedges.iter().rev().fold(d, |d, h| h.apply(d));
                         out.acts.push((c.term, d, block.implication));
                     }
                 }

@@ -9,6 +9,8 @@ use std::process::{Command, Stdio};
 
 use gauntlet_fuzzy::Engine;
 
+mod common;
+
 #[test]
 fn random_grid_agrees_with_live_pyfuzzylite() {
     let Ok(python) = std::env::var("GAUNTLET_REFERENCE_PYTHON") else {
@@ -97,4 +99,32 @@ fn random_grid_agrees_with_live_pyfuzzylite() {
         }
         assert_eq!(text.lines().count(), rows.len() + 1);
     }
+}
+
+#[test]
+fn fresh_random_engines_agree_with_live_pyfuzzylite() {
+    let Ok(python) = std::env::var("GAUNTLET_REFERENCE_PYTHON") else {
+        eprintln!("GAUNTLET_REFERENCE_PYTHON not set: live random engines skipped");
+        return;
+    };
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let seed = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs() % 1_000_000)
+        .unwrap_or(1);
+    eprintln!(
+        "live random engines seed {seed} (replay: tools/gen_fuzzy_conformance.py --seed {seed})"
+    );
+    let out = Command::new(root.join(python))
+        .arg(root.join("tools/gen_fuzzy_conformance.py"))
+        .arg("--seed")
+        .arg(seed.to_string())
+        .output()
+        .expect("reference python starts");
+    assert!(
+        out.status.success(),
+        "generator failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    common::check(std::str::from_utf8(&out.stdout).expect("utf-8"), 25);
 }
