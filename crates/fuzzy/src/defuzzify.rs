@@ -388,8 +388,8 @@ pub(crate) fn weighted(
     if sum { y * weights } else { y }
 }
 
-/// Scratch space for [`exact_centroid`], reused between calls so the loop does not allocate
-/// once warm.
+/// Scratch space for the piecewise-linear centroids, reused between calls so the loop does
+/// not allocate once warm.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ExactScratch {
     alpha: Vec<f64>,
@@ -398,27 +398,32 @@ pub(crate) struct ExactScratch {
     left: Vec<f64>,
     right: Vec<f64>,
     active: Vec<usize>,
+    /// The aggregated set as straight pieces (x0, x1, y0, y1).
+    pieces: Vec<(f64, f64, f64, f64)>,
     pub(crate) groups: Vec<(usize, f64)>,
 }
 
-/// The exact centroid of max_t imp(α_t, μ_t(x)) over [min, max].
+/// Cut max_t imp(α_t, μ_t(x)) over [min, max] into straight pieces. Needs piecewise-linear
+/// terms with non-negative heights, Maximum aggregation and one Minimum or AlgebraicProduct
+/// implication; returns false (and leaves no pieces) when a degree is NaN or negative.
 ///
 /// With Maximum aggregation, rules sharing a consequent term combine into one clipped (or
 /// scaled) copy of the term at the largest degree, because min and product are monotone in
 /// α. Between consecutive breakpoints — term vertices, clip levels and the crossings of any
-/// two terms — the set is one straight line, integrated in closed form.
-pub(crate) fn exact_centroid(
+/// two terms — the set is one straight line.
+fn pieces(
     terms: &[Term],
     acts: &[Activated],
     (min, max): (f64, f64),
     s: &mut ExactScratch,
-) -> f64 {
+) -> bool {
+    s.pieces.clear();
     s.alpha.clear();
     s.alpha.resize(terms.len(), 0.0);
     let mut implication = TNorm::Minimum;
     for &(t, degree, imp) in acts {
-        if degree.is_nan() {
-            return f64::NAN;
+        if !(degree >= 0.0) {
+            return false;
         }
         implication = imp.unwrap_or(TNorm::Minimum);
         s.alpha[t] = s.alpha[t].max(degree);
@@ -438,7 +443,6 @@ pub(crate) fn exact_centroid(
     s.xs.sort_by(f64::total_cmp);
     s.xs.dedup();
     let f = |t: usize, x: f64| implication.compute(s.alpha[t], terms[t].membership(x));
-    let (mut sxy, mut sy) = (0.0, 0.0);
     for w in 0..s.xs.len().saturating_sub(1) {
         let (l, r) = (s.xs[w], s.xs[w + 1]);
         if r <= l {
@@ -475,14 +479,94 @@ pub(crate) fn exact_centroid(
         };
         for c in 0..s.cuts.len() - 1 {
             let (u0, u1) = (s.cuts[c], s.cuts[c + 1]);
-            let (x0, x1) = (l + u0 * (r - l), l + u1 * (r - l));
-            let (y0, y1) = (envelope(u0), envelope(u1));
-            let h = x1 - x0;
-            sy += h * (y0 + y1) / 2.0;
-            sxy += h / 6.0 * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1));
+            s.pieces.push((
+                l + u0 * (r - l),
+                l + u1 * (r - l),
+                envelope(u0),
+                envelope(u1),
+            ));
         }
     }
+    true
+}
+
+/// The exact centroid of the aggregated set (no sampling error).
+pub(crate) fn exact_centroid(
+    terms: &[Term],
+    acts: &[Activated],
+    range: (f64, f64),
+    s: &mut ExactScratch,
+) -> f64 {
+    if !pieces(terms, acts, range, s) {
+        return f64::NAN;
+    }
+    let (mut sxy, mut sy) = (0.0, 0.0);
+    for &(x0, x1, y0, y1) in &s.pieces {
+        let h = x1 - x0;
+        sy += h * (y0 + y1) / 2.0;
+        sxy += h / 6.0 * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1));
+    }
     sxy / sy
+}
+
+/// fuzzylite's sampled centroid — Σxᵢμ(xᵢ)/Σμ(xᵢ) at the `resolution` midpoints — computed
+/// piece by piece in closed form instead of sample by sample: on a straight piece
+/// μ = c₀ + c₁x, so Σμ and Σxμ over the midpoints inside it are sums of an arithmetic
+/// sequence and of its squares. Same sum as fuzzylite's to rounding (~1e-13), at a cost set
+/// by the number of pieces rather than the resolution. Midpoints that fall exactly on a
+/// breakpoint are evaluated directly, so jumps keep fuzzylite's values there.
+pub(crate) fn closed_form_centroid(
+    terms: &[Term],
+    acts: &[Activated],
+    (min, max): (f64, f64),
+    resolution: usize,
+    s: &mut ExactScratch,
+) -> Option<f64> {
+    if !pieces(terms, acts, (min, max), s) {
+        return None;
+    }
+    let dx = (max - min) / resolution as f64;
+    let n = resolution as f64;
+    // Sample i sits at min + (i + ½)·dx; sample "index" of abscissa x is (x − min)/dx − ½.
+    let index = |x: f64| (x - min) / dx - 0.5;
+    let (mut sxy, mut sy) = (0.0, 0.0);
+    let direct = |x: f64, sxy: &mut f64, sy: &mut f64| {
+        let y = aggregated(terms, acts, SNorm::Maximum, x, &[]);
+        *sxy += x * y;
+        *sy += y;
+    };
+    let mut last_direct = f64::NEG_INFINITY;
+    for &(x0, x1, y0, y1) in &s.pieces {
+        let (a, b) = (index(x0), index(x1));
+        // Samples strictly inside (x0, x1).
+        let mut i0 = a.floor() + 1.0;
+        let mut i1 = b.ceil() - 1.0;
+        i0 = i0.max(0.0);
+        i1 = i1.min(n - 1.0);
+        // A sample exactly on a breakpoint is taken once, directly.
+        for edge in [a, b] {
+            if edge == edge.round() && (0.0..n).contains(&edge) && edge != last_direct {
+                direct(min + (edge + 0.5) * dx, &mut sxy, &mut sy);
+                last_direct = edge;
+            }
+        }
+        if i1 < i0 {
+            continue;
+        }
+        let c1 = (y1 - y0) / (x1 - x0);
+        let c0 = y0 - c1 * x0;
+        // Σ over k = i0..=i1 of (k + ½) and (k + ½)².
+        let count = i1 - i0 + 1.0;
+        let sum_k = (i0 + i1) * count / 2.0 + 0.5 * count;
+        let sum_k2 =
+            (i1 * (i1 + 1.0) * (2.0 * i1 + 1.0) - (i0 - 1.0) * i0 * (2.0 * i0 - 1.0)) / 6.0 + sum_k
+                - 0.25 * count;
+        let sum_x = count * min + dx * sum_k;
+        let sum_x2 = count * min * min + 2.0 * min * dx * sum_k + dx * dx * sum_k2;
+        sy += c0 * count + c1 * sum_x;
+        sxy += c0 * sum_x + c1 * sum_x2;
+    }
+    Some(sxy / sy)
 }
 
 #[cfg(test)]

@@ -50,6 +50,8 @@ pub struct OutputVariable {
     value: f64,
     acts: Vec<Activated>,
     scratch: ExactScratch,
+    /// Whether the sampled centroid may be computed piece by piece (set by `validate`).
+    piecewise: bool,
 }
 
 impl OutputVariable {
@@ -71,12 +73,26 @@ impl OutputVariable {
             value: f64::NAN,
             acts: Vec::new(),
             scratch: ExactScratch::default(),
+            piecewise: false,
         }
     }
 
     /// The value committed by the last `process`.
     pub fn value(&self) -> f64 {
         self.value
+    }
+
+    /// μ of the fuzzy output of the last `process` at `x` (the aggregated set a figure plots),
+    /// or NaN without an aggregation.
+    pub fn fuzzy_output(&self, x: f64) -> f64 {
+        self.aggregation.map_or(f64::NAN, |agg| {
+            defuzzify::aggregated(&self.terms, &self.acts, agg, x, &[])
+        })
+    }
+
+    /// The activated terms of the last `process`: (term index, degree), in firing order.
+    pub fn activations(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.acts.iter().map(|a| (a.0, a.1))
     }
 
     fn defuzzify(&mut self, inputs: &[f64]) -> f64 {
@@ -105,6 +121,25 @@ impl OutputVariable {
             (_, _) if self.acts.is_empty() => f64::NAN,
             (Some(Defuzzifier::CentroidExact), Some(_)) => {
                 defuzzify::exact_centroid(&self.terms, &self.acts, self.range, &mut self.scratch)
+            }
+            (Some(Defuzzifier::Centroid { resolution }), Some(agg)) if self.piecewise => {
+                defuzzify::closed_form_centroid(
+                    &self.terms,
+                    &self.acts,
+                    self.range,
+                    resolution,
+                    &mut self.scratch,
+                )
+                .unwrap_or_else(|| {
+                    defuzzify::integral(
+                        Defuzzifier::Centroid { resolution },
+                        &self.terms,
+                        &self.acts,
+                        agg,
+                        self.range,
+                        inputs,
+                    )
+                })
             }
             (Some(kind), Some(agg)) => {
                 defuzzify::integral(kind, &self.terms, &self.acts, agg, self.range, inputs)
@@ -497,6 +532,24 @@ impl Engine {
                     out.name
                 )));
             }
+        }
+        // The sampled centroid can go piece by piece when the aggregated set is a max of
+        // clipped or scaled piecewise-linear terms.
+        let mut implications = self.blocks.iter().filter_map(|b| b.implication);
+        let one_implication = match implications.next() {
+            None => None,
+            Some(first) => implications.all(|i| i == first).then_some(first),
+        };
+        for out in &mut self.outputs {
+            out.piecewise = out.aggregation == Some(SNorm::Maximum)
+                && matches!(
+                    one_implication,
+                    Some(TNorm::Minimum | TNorm::AlgebraicProduct)
+                )
+                && out
+                    .terms
+                    .iter()
+                    .all(|t| t.is_piecewise_linear() && t.height >= 0.0);
         }
         let rule_count: usize = self
             .blocks
