@@ -130,5 +130,5 @@ fn fresh_random_engines_agree_with_live_pyfuzzylite() {
     // memberships near 1 divides by 1 − ab ≈ 0 and turns numpy's one-ulp exp differences
     // into visible ones). Up to 1% of values may disagree here; they are printed. The
     // curated fixture test allows none.
-    common::check(std::str::from_utf8(&out.stdout).expect("utf-8"), 25, 0.01);
+    common::check(std::str::from_utf8(&out.stdout).expect("utf-8"), 20, 0.01);
 }
