@@ -250,7 +250,10 @@ def near_tie(a: np.ndarray, b: float) -> bool:
 
 def tie_defuzzify(d: fl.Defuzzifier, x: np.ndarray, y: np.ndarray) -> float:
     """Bisector and the maximum defuzzifiers on given samples, as fuzzylite computes them."""
-    with np.errstate(all="ignore"):
+    import warnings
+
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
         if isinstance(d, fl.Bisector):
             area = np.nancumsum(y)
             area = np.abs(area / area[-1] - 0.5)
@@ -364,7 +367,7 @@ def main() -> None:
     texts = feature_engines() if args.seed is None else []
     kinds = ["mamdani"] * 50 + ["takagi_sugeno"] * 15 + ["tsukamoto"] * 15
     if args.seed is not None:
-        kinds = ["mamdani"] * 20 + ["takagi_sugeno"] * 6 + ["tsukamoto"] * 6
+        kinds = ["mamdani"] * 30 + ["takagi_sugeno"] * 9 + ["tsukamoto"] * 9
     texts += [random_engine(rng, i, k) for i, k in enumerate(kinds)]
     cases = []
     for text in texts:
