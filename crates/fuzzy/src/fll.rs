@@ -79,7 +79,8 @@ pub(crate) fn fmt_num(x: f64) -> String {
     } else if x == f64::NEG_INFINITY {
         "-inf".into()
     } else {
-        format!("{x}")
+        // Shortest text that reads back to the same f64 (exponent form for tiny values).
+        format!("{x:?}")
     }
 }
 

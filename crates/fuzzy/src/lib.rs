@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+mod compile;
 mod defuzzify;
 mod engine;
 mod error;
@@ -7,6 +8,7 @@ mod fll;
 mod norm;
 mod term;
 
+pub use compile::{Compiled, MAX_TABLE_POINTS};
 pub use defuzzify::{DEFAULT_RESOLUTION, Defuzzifier, WeightedType};
 pub use engine::{
     Activation, Comparator, Conclusion, Engine, Expr, InputVariable, OutputVariable, Rule,

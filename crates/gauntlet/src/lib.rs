@@ -7,4 +7,5 @@
 pub mod config;
 pub mod pipeline;
 pub mod scenario;
+pub mod surface;
 pub mod tools;

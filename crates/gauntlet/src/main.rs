@@ -3,7 +3,7 @@
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use gauntlet::config::{ControllerKind, DEFAULT_SCENARIO, Loaded};
 use gauntlet::scenario::{self, Progress, RunOptions, Summary};
@@ -71,6 +71,45 @@ enum FuzzyCommand {
         #[arg(long, conflicts_with = "resolution")]
         exact: bool,
     },
+    /// Sample an engine's control surface over two inputs (the others held fixed): CSV, and
+    /// an SVG of the membership functions and the surface (seed 000 Figs. 8–10).
+    Surface {
+        /// The FLL file.
+        file: PathBuf,
+        /// Input along x (default: the first).
+        #[arg(long)]
+        x: Option<String>,
+        /// Input along y (default: the second).
+        #[arg(long)]
+        y: Option<String>,
+        /// Output to plot (default: the first).
+        #[arg(long)]
+        output: Option<String>,
+        /// Grid points per axis.
+        #[arg(long, default_value_t = 41)]
+        points: usize,
+        /// Hold another input at a value: `--at name=value` (default: its range's middle).
+        #[arg(long, value_name = "NAME=VALUE")]
+        at: Vec<String>,
+        /// Write the CSV here (default: stdout).
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Write the SVG here.
+        #[arg(long, value_name = "FILE")]
+        svg: Option<PathBuf>,
+    },
+    /// Compile an engine to a lookup table (multilinear interpolation), write it as CSV and
+    /// print its measured worst-case error.
+    Compile {
+        /// The FLL file.
+        file: PathBuf,
+        /// Grid points per input: one number for all, or one per input (`33,17`).
+        #[arg(long, default_value = "65")]
+        points: String,
+        /// Write the table here (default: stdout).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
 }
 
 #[derive(Subcommand)]
@@ -118,6 +157,24 @@ impl Progress for Bar {
     }
 }
 
+/// Write to stdout; a closed pipe (`| head`) ends the program quietly instead of panicking.
+fn emit(text: &str) -> Result<()> {
+    use std::io::Write;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        other => Ok(other?),
+    }
+}
+
+fn load_engine(file: &std::path::Path) -> Result<gauntlet_fuzzy::Engine> {
+    let text =
+        std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+    Ok(gauntlet_fuzzy::Engine::from_fll(
+        &text,
+        &file.display().to_string(),
+    )?)
+}
+
 fn print_summary(s: &Summary) {
     let row = |v: &[f64; 6], digits: usize| {
         v.iter()
@@ -161,8 +218,27 @@ fn print_summary(s: &Summary) {
     println!("rejected samples    {}", s.rejected_samples);
 }
 
-fn main() -> Result<()> {
-    let cli = Cli::parse();
+fn main() {
+    if let Err(e) = run(Cli::parse()) {
+        // `gauntlet … | head` closes the pipe early: that is not an error worth a message.
+        let broken_pipe = e.chain().any(|c| {
+            let io = c.downcast_ref::<std::io::Error>().or_else(|| {
+                match c.downcast_ref::<csv::Error>().map(csv::Error::kind) {
+                    Some(csv::ErrorKind::Io(io)) => Some(io),
+                    _ => None,
+                }
+            });
+            io.is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+        });
+        if broken_pipe {
+            std::process::exit(0);
+        }
+        eprintln!("Error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Run {
             scenario,
@@ -174,7 +250,7 @@ fn main() -> Result<()> {
             json,
         } => {
             if show_default_config {
-                print!("{DEFAULT_SCENARIO}");
+                emit(DEFAULT_SCENARIO)?;
                 return Ok(());
             }
             let loaded = match config {
@@ -221,6 +297,82 @@ fn main() -> Result<()> {
                 std::io::stdin().lock(),
                 std::io::stdout().lock(),
             )?;
+        }
+        Command::Fuzzy {
+            command:
+                FuzzyCommand::Surface {
+                    file,
+                    x,
+                    y,
+                    output,
+                    points,
+                    at,
+                    csv,
+                    svg,
+                },
+        } => {
+            let mut engine = load_engine(&file)?;
+            let at = at
+                .iter()
+                .map(|a| {
+                    let (n, v) = a
+                        .split_once('=')
+                        .with_context(|| format!("--at `{a}`: expected NAME=VALUE"))?;
+                    let v: f64 = v
+                        .parse()
+                        .with_context(|| format!("--at `{a}`: `{v}` is not a number"))?;
+                    Ok((n.to_owned(), v))
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let spec = gauntlet::surface::SurfaceSpec {
+                x,
+                y,
+                output,
+                points,
+                at,
+            };
+            let surface = gauntlet::surface::sample(&mut engine, &spec)?;
+            let text = surface.to_csv();
+            match csv {
+                Some(p) => {
+                    std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))?
+                }
+                None => emit(&text)?,
+            }
+            if let Some(p) = svg {
+                std::fs::write(&p, gauntlet::surface::to_svg(&engine, &surface)?)
+                    .with_context(|| format!("writing {}", p.display()))?;
+            }
+        }
+        Command::Fuzzy {
+            command: FuzzyCommand::Compile { file, points, out },
+        } => {
+            let mut engine = load_engine(&file)?;
+            let n: Vec<usize> = points
+                .split(',')
+                .map(|p| {
+                    p.trim()
+                        .parse::<usize>()
+                        .with_context(|| format!("--points `{points}`: `{p}` is not a count"))
+                })
+                .collect::<Result<_>>()?;
+            let n = if n.len() == 1 {
+                vec![n[0]; engine.inputs.len()]
+            } else {
+                n
+            };
+            let table = engine.compile(&n)?;
+            match out {
+                Some(p) => std::fs::write(&p, table.to_csv())
+                    .with_context(|| format!("writing {}", p.display()))?,
+                None => emit(&table.to_csv())?,
+            }
+            for (o, e) in table.outputs.iter().zip(&table.max_error) {
+                eprintln!(
+                    "{o}: grid {n:?}, largest error {e:.3e} over {} probe points (cell centres and random points)",
+                    table.probes
+                );
+            }
         }
         Command::Signal {
             command:
