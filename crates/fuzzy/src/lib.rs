@@ -4,6 +4,7 @@ mod compile;
 mod defuzzify;
 mod engine;
 mod error;
+mod fis;
 mod fll;
 mod norm;
 mod term;

@@ -91,10 +91,21 @@ fn json_summary_and_fuzzy_eval_through_the_binary() {
 fn fuzzy_surface_and_compile_write_what_they_say() {
     let dir = std::env::temp_dir().join(format!("gauntlet-surface-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    let fll = format!("{}/../../assets/fuzzy/seed000_joint_velocity.fll", env!("CARGO_MANIFEST_DIR"));
+    let fll = format!(
+        "{}/../../assets/fuzzy/seed000_joint_velocity.fll",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let svg = dir.join("s.svg");
     let (code, out, err) = gauntlet(
-        &["fuzzy", "surface", &fll, "--points", "11", "--svg", svg.to_str().expect("utf-8")],
+        &[
+            "fuzzy",
+            "surface",
+            &fll,
+            "--points",
+            "11",
+            "--svg",
+            svg.to_str().expect("utf-8"),
+        ],
         "",
     );
     assert_eq!(code, 0, "{err}");
@@ -102,7 +113,10 @@ fn fuzzy_surface_and_compile_write_what_they_say() {
     assert_eq!(lines[0], "left_ring,right_x,vel");
     assert_eq!(lines.len(), 11 * 11 + 1);
     let svg_text = std::fs::read_to_string(&svg).expect("svg written");
-    assert!(svg_text.starts_with("<svg") && svg_text.contains("VS") && svg_text.contains("<rect"), "svg lacks terms or surface");
+    assert!(
+        svg_text.starts_with("<svg") && svg_text.contains("VS") && svg_text.contains("<rect"),
+        "svg lacks terms or surface"
+    );
     let (code, out, err) = gauntlet(&["fuzzy", "compile", &fll, "--points", "9,5"], "");
     assert_eq!(code, 0, "{err}");
     assert_eq!(out.lines().count(), 9 * 5 + 1);
