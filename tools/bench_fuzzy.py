@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Side-by-side: one evaluation of seed 000's controller in Gauntlet (criterion, `cargo bench`)
-and in pyfuzzylite, on the same FLL file and the same 64 inputs; prints both and the ratio.
+"""Side-by-side: one evaluation of each benchmark engine in Gauntlet (criterion, `cargo bench`)
+and in pyfuzzylite, on the same FLL files and the same 64 input rows; prints the ratios.
 
 Run: tools/setup.sh && tools/.venv/bin/python tools/bench_fuzzy.py [--skip-cargo]
 """
@@ -12,21 +12,24 @@ import subprocess
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-FLL = ROOT / "assets/fuzzy/seed000_joint_velocity.fll"
+ENGINES = ["seed000_joint_velocity", "seed003_e_de", "bench_5in"]
+STEP = [0.61803398875, 1.7, 2.3, 2.9, 3.7]
 
 
-def inputs() -> list[tuple[float, float]]:
-    # The same sequence as crates/gauntlet/benches/control.rs.
-    out = []
+def inputs(n: int) -> list[list[float]]:
+    # The same rows as crates/gauntlet/benches/control.rs.
+    frac = lambda v: v - math.floor(v)  # noqa: E731
+    rows = []
     for k in range(64):
-        a = k * 0.61803398875
-        frac = lambda v: v - math.floor(v)  # noqa: E731
-        out.append((frac(a) * 2.0 - 1.0, frac(a * 1.7) * 2.0 - 1.0))
-    return out
+        a = k * STEP[0]
+        rows.append([frac(a * (1.0 if d == 0 else STEP[d])) * 2.0 - 1.0 for d in range(n)])
+    return rows
 
 
-def criterion_ns(name: str) -> float:
-    path = ROOT / f"target/criterion/fuzzy_eval_seed000/{name}/new/estimates.json"
+def criterion_ns(group: str, name: str) -> float | None:
+    path = ROOT / f"target/criterion/{group}/{name}/new/estimates.json"
+    if not path.exists():
+        return None
     return json.loads(path.read_text())["mean"]["point_estimate"]
 
 
@@ -35,26 +38,25 @@ def main() -> None:
     ap.add_argument("--skip-cargo", action="store_true", help="reuse the last criterion results")
     args = ap.parse_args()
     if not args.skip_cargo:
-        subprocess.run(
-            ["cargo", "bench", "-p", "gauntlet", "--bench", "control", "--", "fuzzy_eval_seed000"],
-            cwd=ROOT,
-            check=True,
-        )
-    csv = "left_ring,right_x\n" + "".join(f"{a!r},{b!r}\n" for a, b in inputs())
-    ref = subprocess.run(
-        [sys.executable, str(ROOT / "tools/fuzzy_reference.py"), str(FLL), "--bench", "2000"],
-        input=csv,
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    py_ns = float(ref.stdout.strip()) * 1e9
-    sampled = criterion_ns("centroid_resolution_1000")
-    exact = criterion_ns("centroid_exact")
-    print(f"{'engine':44} {'per evaluation':>16} {'pyfuzzylite / this':>20}")
-    print(f"{'pyfuzzylite 8 (Centroid, resolution 1000)':44} {py_ns / 1e3:13.2f} us {1.0:20.1f}")
-    print(f"{'gauntlet (Centroid, resolution 1000)':44} {sampled / 1e3:13.2f} us {py_ns / sampled:20.1f}")
-    print(f"{'gauntlet (exact centroid)':44} {exact / 1e3:13.2f} us {py_ns / exact:20.1f}")
+        subprocess.run(["cargo", "bench", "-p", "gauntlet", "--bench", "control", "--", "fuzzy_eval"],
+                       cwd=ROOT, check=True)
+    print(f"{'engine':26} {'method':28} {'per evaluation':>16} {'pyfuzzylite / this':>20}")
+    for name in ENGINES:
+        fll = ROOT / f"assets/fuzzy/{name}.fll"
+        header = [ln.split(":", 1)[1].strip() for ln in fll.read_text().splitlines() if ln.startswith("InputVariable:")]
+        rows = inputs(len(header))
+        csv = ",".join(header) + "\n" + "".join(",".join(repr(v) for v in r) + "\n" for r in rows)
+        n = 200 if name == "bench_5in" else 1000
+        ref = subprocess.run([sys.executable, str(ROOT / "tools/fuzzy_reference.py"), str(fll), "--bench", str(n)],
+                             input=csv, capture_output=True, text=True, check=True)
+        py_ns = float(ref.stdout.strip()) * 1e9
+        print(f"{name:26} {'pyfuzzylite 8, Centroid 1000':28} {py_ns / 1e3:13.2f} us {1.0:20.1f}")
+        for method, label in [("centroid_resolution_1000", "gauntlet, Centroid 1000"),
+                              ("centroid_exact", "gauntlet, exact centroid"),
+                              ("compiled_65", "gauntlet, compiled 65/input")]:
+            ns = criterion_ns(f"fuzzy_eval_{name}", method)
+            if ns is not None:
+                print(f"{'':26} {label:28} {ns / 1e3:13.3f} us {py_ns / ns:20.1f}")
 
 
 if __name__ == "__main__":

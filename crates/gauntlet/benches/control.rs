@@ -4,46 +4,84 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gauntlet::config::{DEFAULT_FLL, Loaded};
+use gauntlet::config::Loaded;
 use gauntlet::scenario::assemble;
 use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSample, Hand, NullTap, Stage, Tap};
 use gauntlet_fuzzy::Engine;
 use gauntlet_mapping::Fuzzy;
 use std::hint::black_box;
 
-/// Inputs spread over the (left_ring, right_x) plane, as a stream of glove values would be.
-fn inputs() -> Vec<[f64; 2]> {
+/// 64 input rows spread over [−1, 1]ⁿ (a low-discrepancy sequence), as a stream of glove
+/// values would be. `tools/bench_fuzzy.py` feeds pyfuzzylite the same rows.
+fn inputs(n: usize) -> Vec<Vec<f64>> {
+    const STEP: [f64; 5] = [0.618_033_988_75, 1.7, 2.3, 2.9, 3.7];
     (0..64)
         .map(|k| {
-            let a = k as f64 * 0.618_033_988_75;
-            [(a.fract() * 2.0 - 1.0), ((a * 1.7).fract() * 2.0 - 1.0)]
+            let a = k as f64 * STEP[0];
+            (0..n)
+                .map(|d| (a * if d == 0 { 1.0 } else { STEP[d] }).fract() * 2.0 - 1.0)
+                .collect()
         })
         .collect()
 }
 
+fn engine(name: &str) -> Engine {
+    let path = format!(
+        "{}/../../assets/fuzzy/{name}.fll",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    Engine::from_fll(
+        &std::fs::read_to_string(&path).expect("asset exists"),
+        &path,
+    )
+    .expect("loads")
+}
+
+/// One evaluation per engine: sampled centroid at resolution 1000 (as fuzzylite), exact
+/// centroid, and the compiled lookup table (65 points per input).
 fn fuzzy(c: &mut Criterion) {
-    let xs = inputs();
-    let mut sampled = Engine::from_fll(DEFAULT_FLL, "seed000").expect("loads");
-    let mut exact = sampled.clone();
-    exact.set_exact().expect("piecewise linear");
-    let mut y = [0.0];
-    let mut g = c.benchmark_group("fuzzy_eval_seed000");
-    let mut k = 0;
-    g.bench_function("centroid_resolution_1000", |b| {
-        b.iter(|| {
-            k = (k + 1) % xs.len();
-            sampled.process(black_box(&xs[k]), &mut y).expect("arity");
-            black_box(y[0])
-        })
-    });
-    g.bench_function("centroid_exact", |b| {
-        b.iter(|| {
-            k = (k + 1) % xs.len();
-            exact.process(black_box(&xs[k]), &mut y).expect("arity");
-            black_box(y[0])
-        })
-    });
-    g.finish();
+    for (name, exact, compile) in [
+        ("seed000_joint_velocity", true, true),
+        ("seed003_e_de", true, true),
+        ("bench_5in", true, false),
+    ] {
+        let mut sampled = engine(name);
+        let xs = inputs(sampled.inputs.len());
+        let mut y = vec![0.0; sampled.outputs.len()];
+        let mut g = c.benchmark_group(format!("fuzzy_eval_{name}"));
+        let mut k = 0;
+        g.bench_function("centroid_resolution_1000", |b| {
+            b.iter(|| {
+                k = (k + 1) % xs.len();
+                sampled.process(black_box(&xs[k]), &mut y).expect("arity");
+                black_box(y[0])
+            })
+        });
+        if exact {
+            let mut e = engine(name);
+            e.set_exact().expect("piecewise linear");
+            g.bench_function("centroid_exact", |b| {
+                b.iter(|| {
+                    k = (k + 1) % xs.len();
+                    e.process(black_box(&xs[k]), &mut y).expect("arity");
+                    black_box(y[0])
+                })
+            });
+        }
+        if compile {
+            let table = engine(name)
+                .compile(&vec![65; xs[0].len()])
+                .expect("compiles");
+            g.bench_function("compiled_65", |b| {
+                b.iter(|| {
+                    k = (k + 1) % xs.len();
+                    table.process(black_box(&xs[k]), &mut y).expect("arity");
+                    black_box(y[0])
+                })
+            });
+        }
+        g.finish();
+    }
 }
 
 /// What a recorder's producer side does on the loop: copy every stage's values into a

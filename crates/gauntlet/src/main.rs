@@ -59,7 +59,7 @@ enum Command {
 
 #[derive(Subcommand)]
 enum FuzzyCommand {
-    /// Evaluate an FLL engine on CSV from stdin (header = input names); write inputs and
+    /// Evaluate an FLL (or `.fis`) engine on CSV from stdin (header = input names); write inputs and
     /// outputs as CSV to stdout, like fuzzylite's batch mode.
     Eval {
         /// The FLL file.
@@ -97,6 +97,13 @@ enum FuzzyCommand {
         /// Write the SVG here.
         #[arg(long, value_name = "FILE")]
         svg: Option<PathBuf>,
+    },
+    /// Convert between FLL and MATLAB FIS (by the files' extensions).
+    Convert {
+        /// Engine to read (`.fll` or `.fis`).
+        from: PathBuf,
+        /// Engine to write (`.fll` or `.fis`).
+        to: PathBuf,
     },
     /// Compile an engine to a lookup table (multilinear interpolation), write it as CSV and
     /// print its measured worst-case error.
@@ -164,15 +171,6 @@ fn emit(text: &str) -> Result<()> {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
         other => Ok(other?),
     }
-}
-
-fn load_engine(file: &std::path::Path) -> Result<gauntlet_fuzzy::Engine> {
-    let text =
-        std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
-    Ok(gauntlet_fuzzy::Engine::from_fll(
-        &text,
-        &file.display().to_string(),
-    )?)
 }
 
 fn print_summary(s: &Summary) {
@@ -311,7 +309,7 @@ fn run(cli: Cli) -> Result<()> {
                     svg,
                 },
         } => {
-            let mut engine = load_engine(&file)?;
+            let mut engine = gauntlet::tools::load_engine(&file)?;
             let at = at
                 .iter()
                 .map(|a| {
@@ -345,9 +343,12 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Command::Fuzzy {
+            command: FuzzyCommand::Convert { from, to },
+        } => gauntlet::tools::convert(&from, &to)?,
+        Command::Fuzzy {
             command: FuzzyCommand::Compile { file, points, out },
         } => {
-            let mut engine = load_engine(&file)?;
+            let mut engine = gauntlet::tools::load_engine(&file)?;
             let n: Vec<usize> = points
                 .split(',')
                 .map(|p| {

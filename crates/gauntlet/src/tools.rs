@@ -72,6 +72,34 @@ fn rows<R: Read>(
     Ok(())
 }
 
+/// Read an engine: MATLAB FIS for `.fis` files, FLL otherwise.
+pub fn load_engine(path: &std::path::Path) -> Result<Engine> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {name}"))?;
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fis"))
+    {
+        Ok(Engine::from_fis(&text, &name)?)
+    } else {
+        Ok(Engine::from_fll(&text, &name)?)
+    }
+}
+
+/// `gauntlet fuzzy convert`: FLL ↔ FIS by the output's extension.
+pub fn convert(from: &std::path::Path, to: &std::path::Path) -> Result<()> {
+    let engine = load_engine(from)?;
+    let text = if to
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fis"))
+    {
+        engine.to_fis()?
+    } else {
+        engine.to_fll()
+    };
+    std::fs::write(to, text).with_context(|| format!("writing {}", to.display()))
+}
+
 /// `gauntlet fuzzy eval`: inputs CSV → inputs and outputs CSV.
 pub fn fuzzy_eval(
     fll_path: &str,
@@ -80,8 +108,7 @@ pub fn fuzzy_eval(
     input: impl Read,
     output: impl Write,
 ) -> Result<u64> {
-    let text = std::fs::read_to_string(fll_path).with_context(|| format!("reading {fll_path}"))?;
-    let mut engine = Engine::from_fll(&text, fll_path)?;
+    let mut engine = load_engine(std::path::Path::new(fll_path))?;
     if let Some(r) = resolution {
         if r == 0 {
             bail!("--resolution 0: must be at least 1");
