@@ -130,12 +130,26 @@ fn fuzzy_surface_and_compile_write_what_they_say() {
 fn fuzzy_convert_between_fll_and_fis() {
     let dir = std::env::temp_dir().join(format!("gauntlet-convert-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    let fis = format!("{}/../../fuzz/corpus/fis/tipper.fis", env!("CARGO_MANIFEST_DIR"));
+    let fis = format!(
+        "{}/../../fuzz/corpus/fis/tipper.fis",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let fll = dir.join("tipper.fll");
     let back = dir.join("tipper.fis");
-    let (code, _, err) = gauntlet(&["fuzzy", "convert", &fis, fll.to_str().expect("utf-8")], "");
+    let (code, _, err) = gauntlet(
+        &["fuzzy", "convert", &fis, fll.to_str().expect("utf-8")],
+        "",
+    );
     assert_eq!(code, 0, "{err}");
-    let (code, _, err) = gauntlet(&["fuzzy", "convert", fll.to_str().expect("utf-8"), back.to_str().expect("utf-8")], "");
+    let (code, _, err) = gauntlet(
+        &[
+            "fuzzy",
+            "convert",
+            fll.to_str().expect("utf-8"),
+            back.to_str().expect("utf-8"),
+        ],
+        "",
+    );
     assert_eq!(code, 0, "{err}");
     let row = "service,food\n1,2\n";
     let (_, a, _) = gauntlet(&["fuzzy", "eval", &fis], row);
@@ -144,8 +158,19 @@ fn fuzzy_convert_between_fll_and_fis() {
     assert!(a.starts_with("service,food,tip\n1.0,2.0,"), "{a}");
     assert_eq!(a, b);
     assert_eq!(a, c);
-    let seed = format!("{}/../../assets/fuzzy/seed000_joint_velocity.fll", env!("CARGO_MANIFEST_DIR"));
-    let (code, _, err) = gauntlet(&["fuzzy", "convert", &seed, dir.join("s.fis").to_str().expect("utf-8")], "");
+    let seed = format!(
+        "{}/../../assets/fuzzy/seed000_joint_velocity.fll",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let (code, _, err) = gauntlet(
+        &[
+            "fuzzy",
+            "convert",
+            &seed,
+            dir.join("s.fis").to_str().expect("utf-8"),
+        ],
+        "",
+    );
     assert_ne!(code, 0);
     assert!(err.contains("infinite"), "{err}");
 }

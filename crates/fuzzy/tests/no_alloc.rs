@@ -1,0 +1,73 @@
+//! `Engine::process` allocates nothing once warm: counted with a global allocator.
+#![allow(unsafe_code)] // one GlobalAlloc impl that forwards to the system allocator
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use gauntlet_fuzzy::Engine;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards every call to `System` unchanged; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn process_allocates_nothing_once_warm() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for (file, exact) in [
+        ("assets/fuzzy/seed000_joint_velocity.fll", false),
+        ("assets/fuzzy/seed000_joint_velocity.fll", true),
+        ("assets/fuzzy/seed003_e_de.fll", false),
+        ("crates/fuzzy/tests/fixtures/mixed.fll", false),
+        ("assets/fuzzy/bench_5in.fll", false),
+    ] {
+        let text = std::fs::read_to_string(root.join(file)).expect("exists");
+        let mut e = Engine::from_fll(&text, file).expect("loads");
+        if exact {
+            e.set_exact().expect("piecewise linear");
+        }
+        let n = e.inputs.len();
+        let mut y = vec![0.0; e.outputs.len()];
+        let rows: Vec<Vec<f64>> = (0..200)
+            .map(|k| {
+                (0..n)
+                    .map(|d| ((k * (d + 3)) as f64 * 0.37).sin() * 1.2)
+                    .collect()
+            })
+            .collect();
+        for x in &rows {
+            e.process(x, &mut y).expect("arity"); // warm-up: scratch buffers reach their size
+        }
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        for x in &rows {
+            e.process(x, &mut y).expect("arity");
+        }
+        let after = ALLOCATIONS.load(Ordering::Relaxed);
+        assert_eq!(
+            after - before,
+            0,
+            "{file} (exact {exact}) allocated {} times in 200 evaluations",
+            after - before
+        );
+    }
+}
