@@ -74,6 +74,8 @@ pub enum Defuzzifier {
     /// Needs piecewise-linear terms, Maximum aggregation and Minimum or AlgebraicProduct
     /// implication. Written to FLL as `Centroid`.
     CentroidExact,
+    /// The abscissa that halves the area, computed exactly (same needs). Written as `Bisector`.
+    BisectorExact,
 }
 
 /// fuzzylite's default resolution for integral defuzzifiers.
@@ -84,7 +86,7 @@ impl Defuzzifier {
     pub fn class(self) -> &'static str {
         match self {
             Defuzzifier::Centroid { .. } | Defuzzifier::CentroidExact => "Centroid",
-            Defuzzifier::Bisector { .. } => "Bisector",
+            Defuzzifier::Bisector { .. } | Defuzzifier::BisectorExact => "Bisector",
             Defuzzifier::LargestOfMaximum { .. } => "LargestOfMaximum",
             Defuzzifier::MeanOfMaximum { .. } => "MeanOfMaximum",
             Defuzzifier::SmallestOfMaximum { .. } => "SmallestOfMaximum",
@@ -111,7 +113,9 @@ impl Defuzzifier {
             Defuzzifier::Centroid { .. } | Defuzzifier::CentroidExact => {
                 Defuzzifier::Centroid { resolution }
             }
-            Defuzzifier::Bisector { .. } => Defuzzifier::Bisector { resolution },
+            Defuzzifier::Bisector { .. } | Defuzzifier::BisectorExact => {
+                Defuzzifier::Bisector { resolution }
+            }
             Defuzzifier::LargestOfMaximum { .. } => Defuzzifier::LargestOfMaximum { resolution },
             Defuzzifier::MeanOfMaximum { .. } => Defuzzifier::MeanOfMaximum { resolution },
             Defuzzifier::SmallestOfMaximum { .. } => Defuzzifier::SmallestOfMaximum { resolution },
@@ -121,7 +125,11 @@ impl Defuzzifier {
 
     /// Whether this defuzzifier samples the aggregated set (needs implication and aggregation).
     pub fn is_integral(self) -> bool {
-        self.resolution().is_some() || self == Defuzzifier::CentroidExact
+        self.resolution().is_some()
+            || matches!(
+                self,
+                Defuzzifier::CentroidExact | Defuzzifier::BisectorExact
+            )
     }
 
     /// Build from an FLL class name and its parameter text.
@@ -171,6 +179,7 @@ impl Defuzzifier {
     pub fn to_fll(self) -> String {
         match self {
             Defuzzifier::CentroidExact => "Centroid".to_owned(),
+            Defuzzifier::BisectorExact => "Bisector".to_owned(),
             Defuzzifier::WeightedAverage(t) | Defuzzifier::WeightedSum(t) => {
                 format!("{} {}", self.class(), t.name())
             }
@@ -507,6 +516,44 @@ pub(crate) fn exact_centroid(
         sxy += h / 6.0 * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1));
     }
     sxy / sy
+}
+
+/// The exact bisector: the x where the area of the aggregated set to its left is half the
+/// total, solved on the straight piece where the running area crosses half.
+pub(crate) fn exact_bisector(
+    terms: &[Term],
+    acts: &[Activated],
+    range: (f64, f64),
+    s: &mut ExactScratch,
+) -> f64 {
+    if !pieces(terms, acts, range, s) {
+        return f64::NAN;
+    }
+    let total: f64 = s
+        .pieces
+        .iter()
+        .map(|&(x0, x1, y0, y1)| (x1 - x0) * (y0 + y1) / 2.0)
+        .sum();
+    if !(total > 0.0) {
+        return f64::NAN;
+    }
+    let mut left = total / 2.0;
+    for &(x0, x1, y0, y1) in &s.pieces {
+        let area = (x1 - x0) * (y0 + y1) / 2.0;
+        if area < left {
+            left -= area;
+            continue;
+        }
+        // ∫₀ᵗ (y0 + m u) du = y0 t + m t²/2 = left.
+        let m = (y1 - y0) / (x1 - x0);
+        let t = if m.abs() < 1e-300 {
+            left / y0
+        } else {
+            (-y0 + (y0 * y0 + 2.0 * m * left).max(0.0).sqrt()) / m
+        };
+        return (x0 + t).clamp(x0, x1);
+    }
+    s.pieces.last().map_or(f64::NAN, |p| p.1)
 }
 
 /// fuzzylite's sampled centroid — Σxᵢμ(xᵢ)/Σμ(xᵢ) at the `resolution` midpoints — computed

@@ -122,6 +122,9 @@ impl OutputVariable {
             (Some(Defuzzifier::CentroidExact), Some(_)) => {
                 defuzzify::exact_centroid(&self.terms, &self.acts, self.range, &mut self.scratch)
             }
+            (Some(Defuzzifier::BisectorExact), Some(_)) => {
+                defuzzify::exact_bisector(&self.terms, &self.acts, self.range, &mut self.scratch)
+            }
             (Some(Defuzzifier::Centroid { resolution }), Some(agg)) if self.piecewise => {
                 defuzzify::closed_form_centroid(
                     &self.terms,
@@ -573,17 +576,32 @@ impl Engine {
         }
     }
 
-    /// Switch every Centroid output to the exact centroid, or say why it cannot be.
+    /// Switch every Centroid (Bisector) output to the exact centroid (bisector), or say why it
+    /// cannot be.
     pub fn set_exact(&mut self) -> Result<(), FuzzyError> {
         let implications: Vec<Option<TNorm>> = self.blocks.iter().map(|b| b.implication).collect();
         for o in &mut self.outputs {
+            let exact = match o.defuzzifier {
+                Some(Defuzzifier::Centroid { .. } | Defuzzifier::CentroidExact) => {
+                    Defuzzifier::CentroidExact
+                }
+                Some(Defuzzifier::Bisector { .. } | Defuzzifier::BisectorExact) => {
+                    Defuzzifier::BisectorExact
+                }
+                _ => Defuzzifier::CentroidExact,
+            };
             if !matches!(
                 o.defuzzifier,
-                Some(Defuzzifier::Centroid { .. } | Defuzzifier::CentroidExact)
+                Some(
+                    Defuzzifier::Centroid { .. }
+                        | Defuzzifier::CentroidExact
+                        | Defuzzifier::Bisector { .. }
+                        | Defuzzifier::BisectorExact
+                )
             ) {
                 return Err(FuzzyError::NotExact {
                     output: o.name.clone(),
-                    needs: "a Centroid defuzzifier",
+                    needs: "a Centroid or Bisector defuzzifier",
                     has: o
                         .defuzzifier
                         .map_or("none".into(), |d| d.class().to_owned()),
@@ -624,7 +642,7 @@ impl Engine {
                     has: "several".into(),
                 });
             }
-            o.defuzzifier = Some(Defuzzifier::CentroidExact);
+            o.defuzzifier = Some(exact);
         }
         Ok(())
     }

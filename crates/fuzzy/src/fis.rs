@@ -563,7 +563,7 @@ impl Engine {
         let first = self.outputs.first();
         let defuzz = match first.and_then(|o| o.defuzzifier) {
             Some(Defuzzifier::Centroid { .. } | Defuzzifier::CentroidExact) => "centroid",
-            Some(Defuzzifier::Bisector { .. }) => "bisector",
+            Some(Defuzzifier::Bisector { .. } | Defuzzifier::BisectorExact) => "bisector",
             Some(Defuzzifier::MeanOfMaximum { .. }) => "mom",
             Some(Defuzzifier::LargestOfMaximum { .. }) => "lom",
             Some(Defuzzifier::SmallestOfMaximum { .. }) => "som",

@@ -109,3 +109,34 @@ fn fll_round_trip_preserves_meaning() {
         assert_eq!(text, b.to_fll());
     }
 }
+
+#[test]
+fn exact_bisector_is_the_limit_of_the_sampled_one() {
+    for file in [
+        "assets/fuzzy/seed000_joint_velocity.fll",
+        "assets/fuzzy/seed003_e_de.fll",
+    ] {
+        let text = std::fs::read_to_string(root().join(file))
+            .expect("exists")
+            .replace("Centroid 1000", "Bisector 1000");
+        let mut exact = Engine::from_fll(&text, file).expect("loads");
+        exact.set_exact().expect("piecewise linear");
+        let mut fine = Engine::from_fll(&text, file).expect("loads");
+        fine.set_resolution(100_000);
+        let (mut ye, mut yf) = ([0.0], [0.0]);
+        for i in 0..=10 {
+            for j in 0..=10 {
+                let x = [-1.0 + i as f64 / 5.0, -1.0 + j as f64 / 5.0 + 0.0123];
+                exact.process(&x, &mut ye).expect("arity");
+                fine.process(&x, &mut yf).expect("arity");
+                // The sampled bisector is within a sample (2e-5) of the true one.
+                assert!(
+                    (ye[0] - yf[0]).abs() < 5e-5,
+                    "{file} {x:?}: exact {} sampled {}",
+                    ye[0],
+                    yf[0]
+                );
+            }
+        }
+    }
+}
