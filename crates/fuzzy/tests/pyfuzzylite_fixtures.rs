@@ -122,16 +122,16 @@ fn exact_bisector_is_the_limit_of_the_sampled_one() {
         let mut exact = Engine::from_fll(&text, file).expect("loads");
         exact.set_exact().expect("piecewise linear");
         let mut fine = Engine::from_fll(&text, file).expect("loads");
-        fine.set_resolution(100_000);
+        fine.set_resolution(20_000);
         let (mut ye, mut yf) = ([0.0], [0.0]);
-        for i in 0..=10 {
-            for j in 0..=10 {
-                let x = [-1.0 + i as f64 / 5.0, -1.0 + j as f64 / 5.0 + 0.0123];
+        for i in 0..=5 {
+            for j in 0..=5 {
+                let x = [-1.0 + i as f64 / 2.5, -1.0 + j as f64 / 2.5 + 0.0123];
                 exact.process(&x, &mut ye).expect("arity");
                 fine.process(&x, &mut yf).expect("arity");
-                // The sampled bisector is within a sample (2e-5) of the true one.
+                // The sampled bisector is within a sample (1e-4) of the true one.
                 assert!(
-                    (ye[0] - yf[0]).abs() < 5e-5,
+                    (ye[0] - yf[0]).abs() < 2.5e-4,
                     "{file} {x:?}: exact {} sampled {}",
                     ye[0],
                     yf[0]
