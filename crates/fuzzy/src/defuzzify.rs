@@ -81,6 +81,10 @@ pub enum Defuzzifier {
 /// fuzzylite's default resolution for integral defuzzifiers.
 pub const DEFAULT_RESOLUTION: usize = 1000;
 
+/// The largest resolution an engine may ask for: beyond it one evaluation would take seconds,
+/// which a control loop (or a file from elsewhere) must not be able to demand.
+pub const MAX_RESOLUTION: usize = 1_000_000;
+
 impl Defuzzifier {
     /// The FLL class name.
     pub fn class(self) -> &'static str {
@@ -139,8 +143,10 @@ impl Defuzzifier {
             Some(r) => r
                 .parse::<usize>()
                 .ok()
-                .filter(|r| *r > 0)
-                .ok_or_else(|| format!("resolution must be a positive integer, found `{r}`")),
+                .filter(|r| (1..=MAX_RESOLUTION).contains(r))
+                .ok_or_else(|| {
+                    format!("resolution must be an integer from 1 to {MAX_RESOLUTION}, found `{r}`")
+                }),
         };
         let weighted = || {
             match parameter {

@@ -569,10 +569,12 @@ impl Engine {
         Ok(())
     }
 
-    /// Set every integral defuzzifier's resolution (weighted ones are unchanged).
+    /// Set every integral defuzzifier's resolution (weighted ones are unchanged), clamped to
+    /// 1..=[`crate::MAX_RESOLUTION`].
     pub fn set_resolution(&mut self, resolution: usize) {
+        let r = resolution.clamp(1, defuzzify::MAX_RESOLUTION);
         for o in &mut self.outputs {
-            o.defuzzifier = o.defuzzifier.map(|d| d.with_resolution(resolution.max(1)));
+            o.defuzzifier = o.defuzzifier.map(|d| d.with_resolution(r));
         }
     }
 

@@ -681,6 +681,9 @@ fn proposition<'t>(
     Ok((var, hedges, Some(term), i + 1))
 }
 
+/// Deepest parenthesis nesting a rule may use.
+const MAX_NESTING: usize = 32;
+
 type Level =
     fn(&Ctx<'_>, &Engine, &PendingRule, &[Tok<'_>], &mut usize) -> Result<Expr, FuzzyError>;
 
@@ -735,6 +738,16 @@ fn parse_atom(
 ) -> Result<Expr, FuzzyError> {
     if toks.get(*pos).is_some_and(|t| t.text == "(") {
         let open = toks[*pos].col;
+        // Bound the recursion (parser and evaluation) whatever the file says.
+        let depth = toks[..*pos].iter().filter(|t| t.text == "(").count()
+            - toks[..*pos].iter().filter(|t| t.text == ")").count();
+        if depth >= MAX_NESTING {
+            return Err(cx.err(
+                p.line,
+                open,
+                format!("parentheses nested deeper than {MAX_NESTING}"),
+            ));
+        }
         *pos += 1;
         let inner = parse_or(cx, e, p, toks, pos)?;
         if toks.get(*pos).is_some_and(|t| t.text == ")") {

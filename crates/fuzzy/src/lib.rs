@@ -10,7 +10,7 @@ mod norm;
 mod term;
 
 pub use compile::{Compiled, MAX_TABLE_POINTS};
-pub use defuzzify::{DEFAULT_RESOLUTION, Defuzzifier, WeightedType};
+pub use defuzzify::{DEFAULT_RESOLUTION, Defuzzifier, MAX_RESOLUTION, WeightedType};
 pub use engine::{
     Activation, Comparator, Conclusion, Engine, Expr, InputVariable, OutputVariable, Rule,
     RuleBlock,

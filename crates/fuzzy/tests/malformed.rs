@@ -131,3 +131,23 @@ fn arbitrary_text_never_panics() {
         }
     }
 }
+
+#[test]
+fn resource_limits_are_errors_not_hangs() {
+    let (_, _, msg) = err_of(&GOOD.replace("Centroid 100", "Centroid 99999999999"));
+    assert!(msg.contains("99999999999"), "{msg}");
+    let deep = format!(
+        "if {}e is N{} then u is P",
+        "( ".repeat(40),
+        " )".repeat(40)
+    );
+    let (line, _, msg) = err_of(&GOOD.replace("if e is N then u is P", &deep));
+    assert_eq!(line, 17);
+    assert!(msg.contains("nested"), "{msg}");
+    let ok = format!(
+        "if {}e is N{} then u is P",
+        "( ".repeat(10),
+        " )".repeat(10)
+    );
+    assert!(Engine::from_fll(&GOOD.replace("if e is N then u is P", &ok), "t.fll").is_ok());
+}
