@@ -168,13 +168,7 @@ impl Compiled {
         let cells: usize = self.axes.iter().map(|a| a.2 - 1).product();
         let mut x = vec![0.0; ni];
         let (mut want, mut got) = (vec![0.0; no], vec![0.0; no]);
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = uniform_sequence(0x9e37_79b9_7f4a_7c15);
         let random = 1000usize;
         let centres = cells.min(200_000);
         for p in 0..centres + random {
@@ -239,6 +233,18 @@ impl Compiled {
             s.push('\n');
         }
         s
+    }
+}
+
+/// A seeded sequence of uniform numbers in [0, 1) (xorshift64): reproducible probes without
+/// pulling in a random-number crate.
+pub(crate) fn uniform_sequence(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed | 1;
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 

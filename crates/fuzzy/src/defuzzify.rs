@@ -661,13 +661,7 @@ mod tests {
                 )
             })
             .collect();
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::compile::uniform_sequence(0x2545_f491_4f6c_dd1d);
         for case in 0..500 {
             for (imp, agg) in [
                 (TNorm::Minimum, SNorm::Maximum),

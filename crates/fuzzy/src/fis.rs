@@ -18,6 +18,18 @@ struct Section {
     keys: Vec<(String, String, usize, usize)>,
 }
 
+/// FIS names of the norms and defuzzifiers that map both ways.
+const FIS_TNORMS: [(&str, TNorm); 2] = [("min", TNorm::Minimum), ("prod", TNorm::AlgebraicProduct)];
+const FIS_SNORMS: [(&str, SNorm); 3] = [
+    ("max", SNorm::Maximum),
+    ("probor", SNorm::AlgebraicSum),
+    ("sum", SNorm::UnboundedSum),
+];
+
+fn names<T>(table: &[(&str, T)]) -> String {
+    table.iter().map(|t| t.0).collect::<Vec<_>>().join(", ")
+}
+
 fn err(source: &str, line: usize, column: usize, message: impl Into<String>) -> FuzzyError {
     FuzzyError::Parse {
         source_name: source.to_owned(),
@@ -122,34 +134,45 @@ impl Engine {
         let tnorm = |key: &str, default: TNorm| -> Result<Option<TNorm>, FuzzyError> {
             match get(system, key) {
                 None => Ok(Some(default)),
-                Some((v, l, c)) => match unquote(v) {
-                    "min" => Ok(Some(TNorm::Minimum)),
-                    "prod" => Ok(Some(TNorm::AlgebraicProduct)),
-                    "" | "none" => Ok(None),
-                    other => Err(err(
-                        source,
-                        l,
-                        c,
-                        format!("{key} `{other}` is not supported (min, prod)"),
-                    )),
-                },
+                Some((v, _, _)) if matches!(unquote(v), "" | "none") => Ok(None),
+                Some((v, l, c)) => FIS_TNORMS
+                    .iter()
+                    .find(|t| t.0 == unquote(v))
+                    .map(|t| Some(t.1))
+                    .ok_or_else(|| {
+                        err(
+                            source,
+                            l,
+                            c,
+                            format!(
+                                "{key} `{}` is not supported ({})",
+                                unquote(v),
+                                names(&FIS_TNORMS)
+                            ),
+                        )
+                    }),
             }
         };
         let snorm = |key: &str, default: SNorm| -> Result<Option<SNorm>, FuzzyError> {
             match get(system, key) {
                 None => Ok(Some(default)),
-                Some((v, l, c)) => match unquote(v) {
-                    "max" => Ok(Some(SNorm::Maximum)),
-                    "probor" => Ok(Some(SNorm::AlgebraicSum)),
-                    "sum" => Ok(Some(SNorm::UnboundedSum)),
-                    "" | "none" => Ok(None),
-                    other => Err(err(
-                        source,
-                        l,
-                        c,
-                        format!("{key} `{other}` is not supported (max, probor, sum)"),
-                    )),
-                },
+                Some((v, _, _)) if matches!(unquote(v), "" | "none") => Ok(None),
+                Some((v, l, c)) => FIS_SNORMS
+                    .iter()
+                    .find(|t| t.0 == unquote(v))
+                    .map(|t| Some(t.1))
+                    .ok_or_else(|| {
+                        err(
+                            source,
+                            l,
+                            c,
+                            format!(
+                                "{key} `{}` is not supported ({})",
+                                unquote(v),
+                                names(&FIS_SNORMS)
+                            ),
+                        )
+                    }),
             }
         };
         let conjunction = tnorm("AndMethod", TNorm::Minimum)?;
@@ -548,17 +571,20 @@ impl Engine {
             )
         });
         let t = |n: Option<TNorm>, what: &str| match n {
-            Some(TNorm::Minimum) => Ok("min"),
-            Some(TNorm::AlgebraicProduct) => Ok("prod"),
             None => Ok(""),
-            Some(other) => Err(no(format!("{what} {}", other.name()))),
+            Some(n) => FIS_TNORMS
+                .iter()
+                .find(|t| t.1 == n)
+                .map(|t| t.0)
+                .ok_or_else(|| no(format!("{what} {}", n.name()))),
         };
         let s = |n: Option<SNorm>, what: &str| match n {
-            Some(SNorm::Maximum) => Ok("max"),
-            Some(SNorm::AlgebraicSum) => Ok("probor"),
-            Some(SNorm::UnboundedSum) => Ok("sum"),
             None => Ok(""),
-            Some(other) => Err(no(format!("{what} {}", other.name()))),
+            Some(n) => FIS_SNORMS
+                .iter()
+                .find(|t| t.1 == n)
+                .map(|t| t.0)
+                .ok_or_else(|| no(format!("{what} {}", n.name()))),
         };
         let first = self.outputs.first();
         let defuzz = match first.and_then(|o| o.defuzzifier) {
