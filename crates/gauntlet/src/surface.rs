@@ -29,7 +29,7 @@ pub struct Surface {
     pub y: Option<(String, Vec<f64>)>,
     /// Output name.
     pub output: String,
-    /// z[iy][ix].
+    /// `z[iy][ix]`: the output at `(x[ix], y[iy])`.
     pub z: Vec<Vec<f64>>,
 }
 
