@@ -131,50 +131,33 @@ impl Engine {
                 ));
             }
         };
-        let tnorm = |key: &str, default: TNorm| -> Result<Option<TNorm>, FuzzyError> {
-            match get(system, key) {
-                None => Ok(Some(default)),
-                Some((v, _, _)) if matches!(unquote(v), "" | "none") => Ok(None),
-                Some((v, l, c)) => FIS_TNORMS
-                    .iter()
-                    .find(|t| t.0 == unquote(v))
-                    .map(|t| Some(t.1))
-                    .ok_or_else(|| {
-                        err(
-                            source,
-                            l,
-                            c,
-                            format!(
-                                "{key} `{}` is not supported ({})",
-                                unquote(v),
-                                names(&FIS_TNORMS)
-                            ),
-                        )
-                    }),
+        // A [System] key naming one of `table`'s entries; absent → `default`, '' or 'none' → None.
+        fn operator<T: Copy>(
+            source: &str,
+            system: &Section,
+            key: &str,
+            table: &[(&str, T)],
+            default: T,
+        ) -> Result<Option<T>, FuzzyError> {
+            let Some((v, l, c)) = get(system, key) else {
+                return Ok(Some(default));
+            };
+            let v = unquote(v);
+            if matches!(v, "" | "none") {
+                return Ok(None);
             }
-        };
-        let snorm = |key: &str, default: SNorm| -> Result<Option<SNorm>, FuzzyError> {
-            match get(system, key) {
-                None => Ok(Some(default)),
-                Some((v, _, _)) if matches!(unquote(v), "" | "none") => Ok(None),
-                Some((v, l, c)) => FIS_SNORMS
-                    .iter()
-                    .find(|t| t.0 == unquote(v))
-                    .map(|t| Some(t.1))
-                    .ok_or_else(|| {
-                        err(
-                            source,
-                            l,
-                            c,
-                            format!(
-                                "{key} `{}` is not supported ({})",
-                                unquote(v),
-                                names(&FIS_SNORMS)
-                            ),
-                        )
-                    }),
+            match table.iter().find(|t| t.0 == v) {
+                Some(t) => Ok(Some(t.1)),
+                None => Err(err(
+                    source,
+                    l,
+                    c,
+                    format!("{key} `{v}` is not supported ({})", names(table)),
+                )),
             }
-        };
+        }
+        let tnorm = |key: &str, default| operator(source, system, key, &FIS_TNORMS, default);
+        let snorm = |key: &str, default| operator(source, system, key, &FIS_SNORMS, default);
         let conjunction = tnorm("AndMethod", TNorm::Minimum)?;
         let disjunction = snorm("OrMethod", SNorm::Maximum)?;
         let implication = if sugeno {
