@@ -678,31 +678,27 @@ impl Engine {
                 p.iter().map(|v| n(*v)).collect::<Vec<_>>().join(" ")
             ))
         };
-        for (k, v) in self.inputs.iter().enumerate() {
+        let sections = self
+            .inputs
+            .iter()
+            .enumerate()
+            .map(|(k, v)| ("Input", k, &v.name, v.range, &v.terms))
+            .chain(
+                self.outputs
+                    .iter()
+                    .enumerate()
+                    .map(|(k, v)| ("Output", k, &v.name, v.range, &v.terms)),
+            );
+        for (kind, k, name, range, terms) in sections {
             let _ = writeln!(
                 out,
-                "\n[Input{}]\nName='{}'\nRange=[{} {}]\nNumMFs={}",
+                "\n[{kind}{}]\nName='{name}'\nRange=[{} {}]\nNumMFs={}",
                 k + 1,
-                v.name,
-                n(v.range.0),
-                n(v.range.1),
-                v.terms.len()
+                n(range.0),
+                n(range.1),
+                terms.len()
             );
-            for (j, t) in v.terms.iter().enumerate() {
-                let _ = writeln!(out, "MF{}={}", j + 1, mf(t)?);
-            }
-        }
-        for (k, v) in self.outputs.iter().enumerate() {
-            let _ = writeln!(
-                out,
-                "\n[Output{}]\nName='{}'\nRange=[{} {}]\nNumMFs={}",
-                k + 1,
-                v.name,
-                n(v.range.0),
-                n(v.range.1),
-                v.terms.len()
-            );
-            for (j, t) in v.terms.iter().enumerate() {
+            for (j, t) in terms.iter().enumerate() {
                 let _ = writeln!(out, "MF{}={}", j + 1, mf(t)?);
             }
         }
