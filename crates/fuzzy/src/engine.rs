@@ -82,19 +82,6 @@ impl OutputVariable {
         self.value
     }
 
-    /// μ of the fuzzy output of the last `process` at `x` (the aggregated set a figure plots),
-    /// or NaN without an aggregation.
-    pub fn fuzzy_output(&self, x: f64) -> f64 {
-        self.aggregation.map_or(f64::NAN, |agg| {
-            defuzzify::aggregated(&self.terms, &self.acts, agg, x, &[])
-        })
-    }
-
-    /// The activated terms of the last `process`: (term index, degree), in firing order.
-    pub fn activations(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
-        self.acts.iter().map(|a| (a.0, a.1))
-    }
-
     fn defuzzify(&mut self, inputs: &[f64]) -> f64 {
         if !self.enabled {
             return self.value;

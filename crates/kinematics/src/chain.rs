@@ -65,7 +65,6 @@ pub struct JointLimit {
 #[derive(Debug, Clone)]
 struct Link {
     name: String,
-    joint: String,
     origin: Isometry3<f64>,
     kind: JointKind,
 }
@@ -167,7 +166,6 @@ impl Chain {
             }
             links.push(Link {
                 name: j.child.link.clone(),
-                joint: j.name.clone(),
                 origin,
                 kind,
             });
@@ -222,11 +220,6 @@ impl Chain {
             visit(&l.name, &pose);
         }
         pose
-    }
-
-    /// Names of the joints along the chain, fixed ones included (for diagnostics).
-    pub fn all_joint_names(&self) -> impl Iterator<Item = &str> {
-        self.links.iter().map(|l| l.joint.as_str())
     }
 }
 

@@ -123,11 +123,6 @@ impl<D: ArmDriver<N>, const N: usize> JointLimiter<D, N> {
         self.stats
     }
 
-    /// Re-anchor the position reference to the measured position (after a re-synchronisation).
-    pub fn resync(&mut self) {
-        self.reference = Some(self.inner.state().position);
-    }
-
     /// The limited velocity for `requested`, updating the limiter's state.
     pub fn limit(&mut self, requested: &SVector<f64, N>) -> SVector<f64, N> {
         let q = *self

@@ -96,8 +96,8 @@ enum Activity {
     },
     /// Driving joint `j` continuously in direction `dir`.
     Driving { j: usize, dir: f64 },
-    /// Holding a pulse on joint `j` until `until`.
-    Nudging { j: usize, until: f64 },
+    /// Holding a pulse until `until`.
+    Nudging { until: f64 },
     /// Waiting until `until` (after a gripper gesture or a pulse).
     Waiting { until: f64 },
 }
@@ -126,10 +126,6 @@ pub struct SimOperator {
     rng: SmallRng,
     finished_at: Option<f64>,
 }
-
-/// Table 1's right-hand channel for each joint, and the left-hand direction and gripper
-/// channels: the same tables the pipeline reads.
-const RIGHT_FOR_JOINT: [usize; 6] = TABLE1;
 
 /// Errors below this many tolerances are closed with short pulses instead of a continuous
 /// motion, as people do for fine positioning.
@@ -221,7 +217,7 @@ impl SimOperator {
     }
 
     fn straighten_right(&mut self) {
-        for c in RIGHT_FOR_JOINT {
+        for c in TABLE1 {
             self.right.aim(c, -1.0);
         }
     }
@@ -266,7 +262,7 @@ impl SimOperator {
                 if (self.left.felt(LEFT_RING) - ring).abs() > 0.1 {
                     return;
                 }
-                let channel = RIGHT_FOR_JOINT[j];
+                let channel = TABLE1[j];
                 self.activity = match nudge {
                     None => {
                         self.right.aim(channel, 1.0);
@@ -275,7 +271,6 @@ impl SimOperator {
                     Some(duration) => {
                         self.right.aim(channel, self.curve.flexion_for(NUDGE_SPEED));
                         Activity::Nudging {
-                            j,
                             until: t + duration,
                         }
                     }
@@ -293,10 +288,9 @@ impl SimOperator {
                 }
                 let want = (e_ahead.abs() / (self.cfg.approach_s * self.speed_scale[j]))
                     .min(self.curve.max_speed());
-                self.right
-                    .aim(RIGHT_FOR_JOINT[j], self.curve.flexion_for(want));
+                self.right.aim(TABLE1[j], self.curve.flexion_for(want));
             }
-            (Action::MoveTo(_), Activity::Nudging { until, .. }) => {
+            (Action::MoveTo(_), Activity::Nudging { until }) => {
                 if t >= until {
                     self.straighten_right();
                     self.activity = Activity::Waiting {

@@ -24,7 +24,6 @@ pub struct WorkcellState {
 pub struct Workcell {
     chain: Chain,
     closure: f64,
-    command_closed: bool,
     held_offset: Option<Vector3<f64>>,
     object: Point3<f64>,
     rest_z: f64,
@@ -45,7 +44,6 @@ impl Workcell {
         Self {
             chain,
             closure: 0.0,
-            command_closed: false,
             held_offset: None,
             rest_z: object.z,
             object,
@@ -55,14 +53,8 @@ impl Workcell {
         }
     }
 
-    /// TCP pose for joint values `q`.
-    pub fn tcp_for(&self, q: &[f64]) -> Isometry3<f64> {
-        self.chain.forward(q)
-    }
-
     /// Advance by `dt` with the arm at `q` and the gripper commanded closed or open.
     pub fn advance(&mut self, dt: f64, q: &[f64], close: bool) {
-        self.command_closed = close;
         self.tcp = self.chain.forward(q);
         let goal = if close { 1.0 } else { 0.0 };
         let step = Self::SPEED * dt;
