@@ -109,15 +109,12 @@ impl GloveSample {
 
     /// The first channel that holds NaN or an infinity, if any.
     pub fn first_non_finite(&self) -> Option<usize> {
-        if !self.t.is_finite() {
-            return Some(usize::MAX);
-        }
         self.raw.iter().position(|v| !v.is_finite())
     }
 
     /// Whether the timestamp and every channel are finite.
     pub fn is_finite(&self) -> bool {
-        self.first_non_finite().is_none()
+        self.t.is_finite() && self.first_non_finite().is_none()
     }
 }
 

@@ -43,7 +43,7 @@ pub enum SampleError {
 #[derive(Debug, Clone)]
 struct HandState {
     filter: LowPass,
-    primed: bool,
+    /// Time of the last accepted sample; −∞ until the first (the filter is primed then).
     t: f64,
     filtered: [f64; GLOVE_CHANNELS],
     normalised: [f64; GLOVE_CHANNELS],
@@ -67,7 +67,6 @@ impl<C: JointVelocityController> Pipeline<C> {
     pub fn new(design: &Butterworth, calibration: Calibration, mapper: IntentMapper<C>) -> Self {
         let hand = HandState {
             filter: LowPass::new(design, GLOVE_CHANNELS),
-            primed: false,
             t: f64::NEG_INFINITY,
             filtered: [0.0; GLOVE_CHANNELS],
             normalised: [0.0; GLOVE_CHANNELS],
@@ -91,12 +90,14 @@ impl<C: JointVelocityController> Pipeline<C> {
         sample: &GloveSample,
         tap: &mut impl Tap,
     ) -> Result<(), SampleError> {
-        if let Some(i) = sample.first_non_finite() {
-            let (what, value) = if i == usize::MAX {
-                ("timestamp".to_owned(), sample.t)
-            } else {
-                (channel_name(i), sample.raw[i])
-            };
+        let bad = if !sample.t.is_finite() {
+            Some(("timestamp".to_owned(), sample.t))
+        } else {
+            sample
+                .first_non_finite()
+                .map(|i| (channel_name(i), sample.raw[i]))
+        };
+        if let Some((what, value)) = bad {
             return Err(SampleError::NonFinite {
                 hand: sample.hand,
                 t: sample.t,
@@ -113,11 +114,10 @@ impl<C: JointVelocityController> Pipeline<C> {
                 previous: h.t,
             });
         }
-        if !h.primed {
+        if h.t == f64::NEG_INFINITY {
             // Start the filter at steady state on the first sample: no start-up transient
             // that would read as a finger bending.
             h.filter.prime(&sample.raw);
-            h.primed = true;
         }
         h.filter.step(&sample.raw, &mut h.filtered);
         self.calibration
@@ -136,7 +136,7 @@ impl<C: JointVelocityController> Pipeline<C> {
     /// evaluated at most once per call, and only when a sample arrived since the last one —
     /// however many gloves delivered in between.
     pub fn command(&mut self, now: f64, tap: &mut impl Tap) -> JointVelocityCommand<ARM_JOINTS> {
-        if self.fresh && self.hands.iter().all(|h| h.primed) {
+        if self.fresh && self.hands.iter().all(|h| h.t > f64::NEG_INFINITY) {
             let intent = self
                 .gestures
                 .read(&self.hands[0].normalised, &self.hands[1].normalised);
