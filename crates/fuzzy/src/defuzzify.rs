@@ -232,6 +232,7 @@ pub(crate) fn integral(
     aggregation: SNorm,
     (min, max): (f64, f64),
     inputs: &[f64],
+    samples: &mut Vec<f64>,
 ) -> f64 {
     let Some(resolution) = kind.resolution() else {
         return f64::NAN;
@@ -250,38 +251,31 @@ pub(crate) fn integral(
             sxy / sy
         }
         Defuzzifier::Bisector { .. } => {
-            // numpy: area = nancumsum(y); |area/area[-1] − ½|; mean x at the minimum.
-            let mut total = 0.0;
-            for i in 0..resolution {
-                let v = y(i);
+            // numpy: area = nancumsum(y); |area/area[-1] − ½|; mean x at the minimum. Each
+            // sample is evaluated once; the buffer then holds |area/total − ½|.
+            samples.clear();
+            samples.extend((0..resolution).map(y));
+            let total = samples
+                .iter()
+                .filter(|v| !v.is_nan())
+                .fold(0.0, |a, v| a + v);
+            let mut cum = 0.0;
+            for v in samples.iter_mut() {
                 if !v.is_nan() {
-                    total += v;
+                    cum += *v;
                 }
+                *v = (cum / total - 0.5).abs();
             }
-            let (mut best, mut cum) = (f64::INFINITY, 0.0);
-            let mut any_nan = false;
-            for i in 0..resolution {
-                let v = y(i);
-                if !v.is_nan() {
-                    cum += v;
-                }
-                let d = (cum / total - 0.5).abs();
-                if d.is_nan() {
-                    any_nan = true;
-                } else if d < best {
-                    best = d;
-                }
-            }
-            if any_nan || !best.is_finite() {
+            if samples.iter().any(|d| d.is_nan()) {
                 return f64::NAN;
             }
-            let (mut cum, mut sum, mut n) = (0.0, 0.0, 0usize);
-            for i in 0..resolution {
-                let v = y(i);
-                if !v.is_nan() {
-                    cum += v;
-                }
-                if (cum / total - 0.5).abs() == best {
+            let best = samples.iter().fold(f64::INFINITY, |m, d| m.min(*d));
+            if !best.is_finite() {
+                return f64::NAN;
+            }
+            let (mut sum, mut n) = (0.0, 0usize);
+            for (i, d) in samples.iter().enumerate() {
+                if *d == best {
                     sum += midpoint(min, dx, i);
                     n += 1;
                 }
@@ -291,20 +285,18 @@ pub(crate) fn integral(
         Defuzzifier::LargestOfMaximum { .. }
         | Defuzzifier::MeanOfMaximum { .. }
         | Defuzzifier::SmallestOfMaximum { .. } => {
-            let mut top = f64::NEG_INFINITY;
-            for i in 0..resolution {
-                let v = y(i);
-                if v.is_nan() {
-                    return f64::NAN;
-                }
-                top = top.max(v);
+            samples.clear();
+            samples.extend((0..resolution).map(y));
+            if samples.iter().any(|v| v.is_nan()) {
+                return f64::NAN;
             }
+            let top = samples.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v));
             if !(top > 0.0) {
                 return f64::NAN;
             }
             let (mut lo, mut hi, mut sum, mut n) = (f64::NAN, f64::NAN, 0.0, 0usize);
-            for i in 0..resolution {
-                if y(i) == top {
+            for (i, v) in samples.iter().enumerate() {
+                if *v == top {
                     let x = midpoint(min, dx, i);
                     if n == 0 {
                         lo = x;
@@ -415,6 +407,8 @@ pub(crate) struct ExactScratch {
     active: Vec<usize>,
     /// The aggregated set as straight pieces (x0, x1, y0, y1).
     pieces: Vec<(f64, f64, f64, f64)>,
+    /// Samples of the aggregated set, for the defuzzifiers that look at them more than once.
+    pub(crate) samples: Vec<f64>,
     pub(crate) groups: Vec<(usize, f64)>,
 }
 
@@ -678,7 +672,7 @@ mod tests {
                     .collect();
                 for n in [7, 100, 1000] {
                     let kind = Defuzzifier::Centroid { resolution: n };
-                    let a = integral(kind, &terms, &acts, agg, (-1.0, 1.0), &[]);
+                    let a = integral(kind, &terms, &acts, agg, (-1.0, 1.0), &[], &mut Vec::new());
                     let b = full_sweep(&terms, &acts, agg, (-1.0, 1.0), n);
                     assert!(
                         a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),

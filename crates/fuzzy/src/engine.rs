@@ -128,12 +128,19 @@ impl OutputVariable {
                         agg,
                         self.range,
                         inputs,
+                        &mut self.scratch.samples,
                     )
                 })
             }
-            (Some(kind), Some(agg)) => {
-                defuzzify::integral(kind, &self.terms, &self.acts, agg, self.range, inputs)
-            }
+            (Some(kind), Some(agg)) => defuzzify::integral(
+                kind,
+                &self.terms,
+                &self.acts,
+                agg,
+                self.range,
+                inputs,
+                &mut self.scratch.samples,
+            ),
             _ => f64::NAN,
         };
         let mut v = raw;

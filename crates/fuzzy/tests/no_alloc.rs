@@ -34,14 +34,18 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn process_allocates_nothing_once_warm() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    for (file, exact) in [
-        ("assets/fuzzy/seed000_joint_velocity.fll", false),
-        ("assets/fuzzy/seed000_joint_velocity.fll", true),
-        ("assets/fuzzy/seed003_e_de.fll", false),
-        ("crates/fuzzy/tests/fixtures/mixed.fll", false),
-        ("assets/fuzzy/bench_5in.fll", false),
+    for (file, exact, defuzzifier) in [
+        ("assets/fuzzy/seed000_joint_velocity.fll", false, "Centroid"),
+        ("assets/fuzzy/seed000_joint_velocity.fll", true, "Centroid"),
+        ("assets/fuzzy/seed003_e_de.fll", false, "Centroid"),
+        ("assets/fuzzy/seed003_e_de.fll", false, "Bisector"),
+        ("assets/fuzzy/seed003_e_de.fll", false, "MeanOfMaximum"),
+        ("crates/fuzzy/tests/fixtures/mixed.fll", false, "Centroid"),
+        ("assets/fuzzy/bench_5in.fll", false, "Centroid"),
     ] {
-        let text = std::fs::read_to_string(root.join(file)).expect("exists");
+        let text = std::fs::read_to_string(root.join(file))
+            .expect("exists")
+            .replace("Centroid 1000", &format!("{defuzzifier} 1000"));
         let mut e = Engine::from_fll(&text, file).expect("loads");
         if exact {
             e.set_exact().expect("piecewise linear");
@@ -66,7 +70,7 @@ fn process_allocates_nothing_once_warm() {
         assert_eq!(
             after - before,
             0,
-            "{file} (exact {exact}) allocated {} times in 200 evaluations",
+            "{file} ({defuzzifier}, exact {exact}) allocated {} times in 200 evaluations",
             after - before
         );
     }
