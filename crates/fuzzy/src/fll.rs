@@ -376,20 +376,42 @@ impl Engine {
             }
             let _ = writeln!(s, "  term: {} {} {}", t.name, t.class(), params.join(" "));
         };
+        // What input and output variables share.
+        let header = |s: &mut String,
+                      kind: &str,
+                      name: &str,
+                      description: &str,
+                      enabled: bool,
+                      range: (f64, f64),
+                      lock_range: bool| {
+            let _ = writeln!(s, "{kind}: {name}");
+            let _ = writeln!(s, "  description: {description}");
+            let _ = writeln!(s, "  enabled: {}", b(enabled));
+            let _ = writeln!(s, "  range: {} {}", fmt_num(range.0), fmt_num(range.1));
+            let _ = writeln!(s, "  lock-range: {}", b(lock_range));
+        };
         for v in &self.inputs {
-            let _ = writeln!(s, "InputVariable: {}", v.name);
-            let _ = writeln!(s, "  description: {}", v.description);
-            let _ = writeln!(s, "  enabled: {}", b(v.enabled));
-            let _ = writeln!(s, "  range: {} {}", fmt_num(v.range.0), fmt_num(v.range.1));
-            let _ = writeln!(s, "  lock-range: {}", b(v.lock_range));
+            header(
+                &mut s,
+                "InputVariable",
+                &v.name,
+                &v.description,
+                v.enabled,
+                v.range,
+                v.lock_range,
+            );
             v.terms.iter().for_each(|t| term(&mut s, t));
         }
         for v in &self.outputs {
-            let _ = writeln!(s, "OutputVariable: {}", v.name);
-            let _ = writeln!(s, "  description: {}", v.description);
-            let _ = writeln!(s, "  enabled: {}", b(v.enabled));
-            let _ = writeln!(s, "  range: {} {}", fmt_num(v.range.0), fmt_num(v.range.1));
-            let _ = writeln!(s, "  lock-range: {}", b(v.lock_range));
+            header(
+                &mut s,
+                "OutputVariable",
+                &v.name,
+                &v.description,
+                v.enabled,
+                v.range,
+                v.lock_range,
+            );
             let _ = writeln!(
                 s,
                 "  aggregation: {}",

@@ -140,3 +140,21 @@ fn exact_bisector_is_the_limit_of_the_sampled_one() {
         }
     }
 }
+
+#[test]
+fn batch_processing_equals_row_by_row() {
+    let mut batch = load("assets/fuzzy/seed003_e_de.fll");
+    let mut rows = load("assets/fuzzy/seed003_e_de.fll");
+    let inputs: Vec<f64> = (0..40).map(|k| ((k * 7) as f64 * 0.31).sin()).collect();
+    let mut out = vec![0.0; 20];
+    batch
+        .process_batch(&inputs, &mut out)
+        .expect("20 rows of 2 inputs, 1 output");
+    for (x, y) in inputs.chunks(2).zip(&out) {
+        let mut one = [0.0];
+        rows.process(x, &mut one).expect("arity");
+        assert_eq!(one[0], *y);
+    }
+    assert!(batch.process_batch(&inputs[..39], &mut out).is_err());
+    assert!(batch.process_batch(&inputs, &mut out[..19]).is_err());
+}
