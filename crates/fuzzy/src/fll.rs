@@ -210,6 +210,18 @@ impl Engine {
                                 "`term` needs a name, a class and parameters, found `{value}`"
                             )));
                         };
+                        if !Term::CLASSES.contains(&class.text) {
+                            // Checked before the parameters, so `Function sin(x)` names the class.
+                            return Err(cx.err(
+                                ln,
+                                class.col,
+                                format!(
+                                    "term class `{}` is not supported (supported: {})",
+                                    class.text,
+                                    Term::CLASSES.join(", ")
+                                ),
+                            ));
+                        }
                         let params = t[2..]
                             .iter()
                             .map(|p| num(*p))

@@ -151,3 +151,10 @@ fn resource_limits_are_errors_not_hangs() {
     );
     assert!(Engine::from_fll(&GOOD.replace("if e is N then u is P", &ok), "t.fll").is_ok());
 }
+
+#[test]
+fn function_terms_are_refused_by_class() {
+    let (line, col, msg) = err_of(&GOOD.replacen("Triangle -2 -1 1", "Function sin(e) + 1", 1));
+    assert_eq!((line, col), (4, 11), "{msg}");
+    assert!(msg.contains("`Function`"), "{msg}");
+}
