@@ -227,7 +227,7 @@ impl Compiled {
             let row: Vec<String> = x
                 .iter()
                 .chain(&self.values[cell * no..(cell + 1) * no])
-                .map(|v| crate::fll::fmt_num(*v))
+                .map(|v| crate::fll::format_number(*v))
                 .collect();
             s.push_str(&row.join(","));
             s.push('\n');

@@ -620,7 +620,7 @@ impl Engine {
             s(first.and_then(|o| o.aggregation), "aggregation")?
         );
         let _ = writeln!(out, "DefuzzMethod='{defuzz}'");
-        let n = crate::fll::fmt_num;
+        let n = crate::fll::format_number;
         let mf = |t: &Term| -> Result<String, FuzzyError> {
             if t.height != 1.0 {
                 return Err(no(format!("term `{}` has height {}", t.name, t.height)));

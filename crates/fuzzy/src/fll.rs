@@ -61,8 +61,8 @@ fn tokens(s: &str, base_col: usize) -> Vec<Tok<'_>> {
     out
 }
 
-/// Parse an FLL number: decimal, `nan`, `inf`, `-inf`.
-fn number(text: &str) -> Option<f64> {
+/// Parse a number as FLL (and Gauntlet's CSV) writes them: decimal, `nan`, `inf`, `-inf`.
+pub fn parse_number(text: &str) -> Option<f64> {
     match text {
         "nan" | "NaN" => Some(f64::NAN),
         "inf" | "+inf" => Some(f64::INFINITY),
@@ -71,7 +71,8 @@ fn number(text: &str) -> Option<f64> {
     }
 }
 
-pub(crate) fn fmt_num(x: f64) -> String {
+/// Format a number so it reads back to the same f64, spelling NaN and ∞ as fuzzylite does.
+pub fn format_number(x: f64) -> String {
     if x.is_nan() {
         "nan".into()
     } else if x == f64::INFINITY {
@@ -186,7 +187,7 @@ impl Engine {
                         ))),
                     };
                     let num = |t: Tok<'_>| {
-                        number(t.text).ok_or_else(|| {
+                        parse_number(t.text).ok_or_else(|| {
                             cx.err(ln, t.col, format!("expected a number, found `{}`", t.text))
                         })
                     };
@@ -298,7 +299,7 @@ impl Engine {
                                 "term" => v.terms.push(term()?),
                                 "aggregation" => v.aggregation = snorm()?,
                                 "default" => {
-                                    v.default = number(value).ok_or_else(|| {
+                                    v.default = parse_number(value).ok_or_else(|| {
                                         at(format!("`default` must be a number, found `{value}`"))
                                     })?
                                 }
@@ -382,9 +383,9 @@ impl Engine {
             let _ = writeln!(s, "description: {}", self.description);
         }
         let term = |s: &mut String, t: &Term| {
-            let mut params: Vec<String> = t.parameters().into_iter().map(fmt_num).collect();
+            let mut params: Vec<String> = t.parameters().into_iter().map(format_number).collect();
             if t.height != 1.0 && !t.is_takagi_sugeno() {
-                params.push(fmt_num(t.height));
+                params.push(format_number(t.height));
             }
             let _ = writeln!(s, "  term: {} {} {}", t.name, t.class(), params.join(" "));
         };
@@ -399,7 +400,12 @@ impl Engine {
             let _ = writeln!(s, "{kind}: {name}");
             let _ = writeln!(s, "  description: {description}");
             let _ = writeln!(s, "  enabled: {}", b(enabled));
-            let _ = writeln!(s, "  range: {} {}", fmt_num(range.0), fmt_num(range.1));
+            let _ = writeln!(
+                s,
+                "  range: {} {}",
+                format_number(range.0),
+                format_number(range.1)
+            );
             let _ = writeln!(s, "  lock-range: {}", b(lock_range));
         };
         for v in &self.inputs {
@@ -431,7 +437,7 @@ impl Engine {
             );
             let d = v.defuzzifier.map_or("none".to_owned(), Defuzzifier::to_fll);
             let _ = writeln!(s, "  defuzzifier: {d}");
-            let _ = writeln!(s, "  default: {}", fmt_num(v.default));
+            let _ = writeln!(s, "  default: {}", format_number(v.default));
             let _ = writeln!(s, "  lock-previous: {}", b(v.lock_previous));
             v.terms.iter().for_each(|t| term(&mut s, t));
         }
@@ -480,7 +486,7 @@ impl Engine {
             .collect();
         s.push_str(&parts.join(" and "));
         if r.weight != 1.0 {
-            let _ = write!(s, " with {}", fmt_num(r.weight));
+            let _ = write!(s, " with {}", format_number(r.weight));
         }
         s
     }
@@ -525,7 +531,7 @@ fn parse_activation(value: &str) -> Result<Activation, String> {
     };
     let num_at = |i: usize, default: f64| -> Result<f64, String> {
         parts.get(i).map_or(Ok(default), |p| {
-            number(p).ok_or_else(|| format!("`{p}` is not a number"))
+            parse_number(p).ok_or_else(|| format!("`{p}` is not a number"))
         })
     };
     let arity = |n: usize| {
@@ -606,12 +612,14 @@ fn parse_rule(cx: &Ctx<'_>, engine: &Engine, p: &PendingRule) -> Result<Rule, Fu
         let wt = rest
             .get(w + 1)
             .ok_or_else(|| err(rest[w].col, "`with` needs a weight".into()))?;
-        weight = number(wt.text).filter(|x| x.is_finite()).ok_or_else(|| {
-            err(
-                wt.col,
-                format!("weight must be a finite number, found `{}`", wt.text),
-            )
-        })?;
+        weight = parse_number(wt.text)
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| {
+                err(
+                    wt.col,
+                    format!("weight must be a finite number, found `{}`", wt.text),
+                )
+            })?;
         if rest.len() > w + 2 {
             return Err(err(
                 rest[w + 2].col,

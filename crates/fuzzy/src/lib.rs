@@ -16,5 +16,6 @@ pub use engine::{
     RuleBlock,
 };
 pub use error::FuzzyError;
+pub use fll::{format_number, parse_number};
 pub use norm::{Hedge, SNorm, TNorm};
 pub use term::{Shape, Term};

@@ -289,7 +289,7 @@ fn run(cli: Cli) -> Result<()> {
                 },
         } => {
             gauntlet::tools::fuzzy_eval(
-                &file.display().to_string(),
+                &file,
                 resolution,
                 exact,
                 std::io::stdin().lock(),

@@ -123,14 +123,14 @@ impl Surface {
         };
         for (iy, row) in self.z.iter().enumerate() {
             for (ix, z) in row.iter().enumerate() {
-                let x = crate::tools::fmt_exact(self.x.1[ix]);
+                let x = gauntlet_fuzzy::format_number(self.x.1[ix]);
                 match &self.y {
                     Some((_, ys)) => s.push_str(&format!(
                         "{x},{},{}\n",
-                        crate::tools::fmt_exact(ys[iy]),
-                        crate::tools::fmt_exact(*z)
+                        gauntlet_fuzzy::format_number(ys[iy]),
+                        gauntlet_fuzzy::format_number(*z)
                     )),
-                    None => s.push_str(&format!("{x},{}\n", crate::tools::fmt_exact(*z))),
+                    None => s.push_str(&format!("{x},{}\n", gauntlet_fuzzy::format_number(*z))),
                 }
             }
         }

@@ -3,30 +3,12 @@
 use std::io::{Read, Write};
 
 use anyhow::{Context, Result, bail};
-use gauntlet_fuzzy::Engine;
+use gauntlet_fuzzy::{Engine, MAX_RESOLUTION, format_number, parse_number};
 use gauntlet_signal::{Butterworth, LowPass};
 
-/// Format a number so it reads back to the same f64 (and as fuzzylite spells NaN and ∞).
-pub fn fmt_exact(x: f64) -> String {
-    if x.is_nan() {
-        "nan".into()
-    } else if x.is_infinite() {
-        if x > 0.0 { "inf".into() } else { "-inf".into() }
-    } else {
-        format!("{x:?}")
-    }
-}
-
 fn parse_cell(cell: &str, line: u64, column: &str) -> Result<f64> {
-    let c = cell.trim();
-    match c {
-        "nan" | "NaN" => Ok(f64::NAN),
-        "inf" | "+inf" => Ok(f64::INFINITY),
-        "-inf" => Ok(f64::NEG_INFINITY),
-        _ => c.parse::<f64>().map_err(|_| {
-            anyhow::anyhow!("stdin line {line}, column `{column}`: `{cell}` is not a number")
-        }),
-    }
+    parse_number(cell.trim())
+        .with_context(|| format!("stdin line {line}, column `{column}`: `{cell}` is not a number"))
 }
 
 /// Read CSV with a header: column names and rows of numbers. Errors name line and column.
@@ -102,16 +84,17 @@ pub fn convert(from: &std::path::Path, to: &std::path::Path) -> Result<()> {
 
 /// `gauntlet fuzzy eval`: inputs CSV → inputs and outputs CSV.
 pub fn fuzzy_eval(
-    fll_path: &str,
+    path: &std::path::Path,
     resolution: Option<usize>,
     exact: bool,
     input: impl Read,
     output: impl Write,
 ) -> Result<u64> {
-    let mut engine = load_engine(std::path::Path::new(fll_path))?;
+    let mut engine = load_engine(path)?;
+    let fll_path = path.display();
     if let Some(r) = resolution {
-        if r == 0 {
-            bail!("--resolution 0: must be at least 1");
+        if !(1..=MAX_RESOLUTION).contains(&r) {
+            bail!("--resolution {r}: must be from 1 to {MAX_RESOLUTION}");
         }
         engine.set_resolution(r);
     }
@@ -148,7 +131,7 @@ pub fn fuzzy_eval(
             *xi = row[k];
         }
         engine.process(&x, &mut y)?;
-        out.write_record(x.iter().chain(&y).map(|v| fmt_exact(*v)))?;
+        out.write_record(x.iter().chain(&y).map(|v| format_number(*v)))?;
         n += 1;
         Ok(())
     })?;
@@ -186,7 +169,7 @@ pub fn lowpass(
             filter.prime(row);
         }
         filter.step(row, &mut y);
-        out.write_record(y.iter().map(|v| fmt_exact(*v)))?;
+        out.write_record(y.iter().map(|v| format_number(*v)))?;
         n += 1;
         Ok(())
     })?;

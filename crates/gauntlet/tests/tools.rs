@@ -9,7 +9,7 @@ fn root(p: &str) -> String {
 fn eval(csv: &str, resolution: Option<usize>, exact: bool) -> anyhow::Result<String> {
     let mut out = Vec::new();
     fuzzy_eval(
-        &root("assets/fuzzy/seed000_joint_velocity.fll"),
+        std::path::Path::new(&root("assets/fuzzy/seed000_joint_velocity.fll")),
         resolution,
         exact,
         csv.as_bytes(),
@@ -77,9 +77,15 @@ fn fuzzy_eval_errors_name_the_place() {
         .to_string();
     assert!(e.contains("extra"), "{e}");
     let mut out = Vec::new();
-    let e = fuzzy_eval("/nonexistent.fll", None, false, "a\n".as_bytes(), &mut out)
-        .unwrap_err()
-        .to_string();
+    let e = fuzzy_eval(
+        std::path::Path::new("/nonexistent.fll"),
+        None,
+        false,
+        "a\n".as_bytes(),
+        &mut out,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("/nonexistent.fll"), "{e}");
 }
 
