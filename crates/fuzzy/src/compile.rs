@@ -73,13 +73,7 @@ impl Engine {
         let mut x = vec![0.0; axes.len()];
         let mut y = vec![0.0; no];
         for cell in 0..total {
-            let mut rest = cell;
-            for d in (0..axes.len()).rev() {
-                let (lo, hi, n) = axes[d];
-                let i = rest % n;
-                rest /= n;
-                x[d] = lo + (hi - lo) * i as f64 / (n - 1) as f64;
-            }
+            grid_point(&axes, cell, 0, &mut x);
             self.process(&x, &mut y)?;
             values[cell * no..(cell + 1) * no].copy_from_slice(&y);
         }
@@ -173,13 +167,7 @@ impl Compiled {
         let centres = cells.min(200_000);
         for p in 0..centres + random {
             if p < centres {
-                let mut rest = p * cells / centres.max(1);
-                for d in (0..ni).rev() {
-                    let (lo, hi, n) = self.axes[d];
-                    let i = rest % (n - 1);
-                    rest /= n - 1;
-                    x[d] = lo + (hi - lo) * (i as f64 + 0.5) / (n - 1) as f64;
-                }
+                grid_point(&self.axes, p * cells / centres.max(1), 1, &mut x);
             } else {
                 for (d, xd) in x.iter_mut().enumerate() {
                     let (lo, hi, _) = self.axes[d];
@@ -215,15 +203,9 @@ impl Compiled {
         s.push('\n');
         let no = self.outputs.len();
         let total: usize = self.axes.iter().map(|a| a.2).product();
+        let mut x = vec![0.0; self.axes.len()];
         for cell in 0..total {
-            let mut rest = cell;
-            let mut x = vec![0.0; self.axes.len()];
-            for d in (0..self.axes.len()).rev() {
-                let (lo, hi, n) = self.axes[d];
-                let i = rest % n;
-                rest /= n;
-                x[d] = lo + (hi - lo) * i as f64 / (n - 1) as f64;
-            }
+            grid_point(&self.axes, cell, 0, &mut x);
             let row: Vec<String> = x
                 .iter()
                 .chain(&self.values[cell * no..(cell + 1) * no])
@@ -233,6 +215,19 @@ impl Compiled {
             s.push('\n');
         }
         s
+    }
+}
+
+/// The abscissae of grid point `index` (row-major, last axis fastest): with `centre == 0` a
+/// grid node, with `centre == 1` the centre of cell `index` (cells are one fewer per axis).
+fn grid_point(axes: &[(f64, f64, usize)], index: usize, centre: usize, x: &mut [f64]) {
+    let mut rest = index;
+    for d in (0..axes.len()).rev() {
+        let (lo, hi, n) = axes[d];
+        let count = n - centre;
+        let i = rest % count;
+        rest /= count;
+        x[d] = lo + (hi - lo) * (i as f64 + 0.5 * centre as f64) / (n - 1) as f64;
     }
 }
 
