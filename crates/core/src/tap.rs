@@ -51,3 +51,12 @@ impl<T: Tap + ?Sized> Tap for &mut T {
         (**self).record(stage, t, values);
     }
 }
+
+/// Two taps in one: each record goes to both, the first first.
+impl<A: Tap, B: Tap> Tap for (A, B) {
+    #[inline(always)]
+    fn record(&mut self, stage: Stage, t: f64, values: &[f64]) {
+        self.0.record(stage, t, values);
+        self.1.record(stage, t, values);
+    }
+}

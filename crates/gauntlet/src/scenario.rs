@@ -458,7 +458,7 @@ fn run_with<C: JointVelocityController>(
     let mut t = 0.0;
     let mut finished = false;
     for k in 0..steps_max {
-        t = k as f64 * a.dt;
+        t = gauntlet_core::clock::on_clock(k as f64 * a.dt);
         a.world_step(t);
         let started = Instant::now();
         match a.control_step(t, &mut metrics) {

@@ -124,8 +124,9 @@ impl GloveSource for SimGlove {
         }
         let k = due as u64;
         self.next_index = k + 1;
-        // Never stamp a sample later than the moment it is read (rounding of k·period).
-        let t = (k as f64 * self.period_s).min(now);
+        // Stamped on the nanosecond clock, and never later than the moment it is read
+        // (rounding of k·period).
+        let t = gauntlet_core::clock::on_clock(k as f64 * self.period_s).min(now);
         let mut raw = [0.0; GLOVE_CHANNELS];
         for (i, r) in raw.iter_mut().enumerate() {
             let k = constraint_of(ALL_JOINTS[i % 4]);

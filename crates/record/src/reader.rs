@@ -1,0 +1,287 @@
+//! A damage-tolerant MCAP reader: walks the file record by record, delivers every message of
+//! every intact chunk in file order, and names the byte offset where damage starts.
+
+use std::collections::BTreeMap;
+
+use mcap::records::Record;
+
+use crate::cdr;
+
+/// A channel of the file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChannelInfo {
+    /// Topic.
+    pub topic: String,
+    /// Schema name (empty: none).
+    pub schema: String,
+    /// Message encoding.
+    pub encoding: String,
+}
+
+/// One message.
+#[derive(Debug, Clone, Copy)]
+pub struct Message<'a> {
+    /// Its channel.
+    pub channel: &'a ChannelInfo,
+    /// Log time, ns.
+    pub log_time: u64,
+    /// Encoded message.
+    pub data: &'a [u8],
+}
+
+/// Where a file stops being readable, and why.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Damage {
+    /// Byte offset of the first record that could not be read.
+    pub offset: u64,
+    /// What was wrong there.
+    pub what: String,
+}
+
+impl std::fmt::Display for Damage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "at byte {}: {}", self.offset, self.what)
+    }
+}
+
+/// What a walk over a file found besides its messages.
+#[derive(Debug, Clone, Default)]
+pub struct Contents {
+    /// Metadata records by name (a later record of the same name wins).
+    pub metadata: BTreeMap<String, BTreeMap<String, String>>,
+    /// Channels by id.
+    pub channels: BTreeMap<u16, ChannelInfo>,
+    /// Messages delivered.
+    pub messages: u64,
+    /// The file ended properly (footer and closing magic).
+    pub complete: bool,
+    /// Where reading stopped early, if it did.
+    pub damage: Option<Damage>,
+    /// File size, bytes.
+    pub bytes: u64,
+}
+
+/// A file that is not MCAP at all.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "not an MCAP file: it starts with {start:02x?}, an MCAP file starts with 89 4D 43 41 50 30 0D 0A"
+)]
+pub struct NotMcap {
+    /// The file's first bytes.
+    pub start: Vec<u8>,
+}
+
+const MAGIC: &[u8; 8] = b"\x89MCAP0\r\n";
+const OP_FOOTER: u8 = 0x02;
+
+/// Walk `file`, handing each message to `visit` in file order. Returns what was found; stops
+/// at the first damage (recorded in [`Contents::damage`]). Only a file that does not start as
+/// MCAP is an error.
+pub fn walk(file: &[u8], mut visit: impl FnMut(Message<'_>)) -> Result<Contents, NotMcap> {
+    if file.len() < MAGIC.len() || &file[..MAGIC.len()] != MAGIC {
+        return Err(NotMcap {
+            start: file[..file.len().min(8)].to_vec(),
+        });
+    }
+    let mut c = Contents {
+        bytes: file.len() as u64,
+        ..Contents::default()
+    };
+    let mut schemas: BTreeMap<u16, String> = BTreeMap::new();
+    let mut at = MAGIC.len();
+    let damage = |offset: usize, what: String| {
+        Some(Damage {
+            offset: offset as u64,
+            what,
+        })
+    };
+    while at < file.len() {
+        let rest = &file[at..];
+        if rest.len() < 9 {
+            c.damage = damage(
+                at,
+                format!(
+                    "file ends inside a record header ({} bytes left): truncated",
+                    rest.len()
+                ),
+            );
+            return Ok(c);
+        }
+        let op = rest[0];
+        let mut len = [0u8; 8];
+        len.copy_from_slice(&rest[1..9]);
+        let len = u64::from_le_bytes(len);
+        if len > (rest.len() - 9) as u64 {
+            c.damage = damage(
+                at,
+                format!(
+                    "record (opcode {op:#04x}) claims {len} bytes, only {} are left: truncated or corrupted",
+                    rest.len() - 9
+                ),
+            );
+            return Ok(c);
+        }
+        let body = &rest[9..9 + len as usize];
+        let record = match mcap::read::parse_record(op, body) {
+            Ok(r) => r,
+            Err(e) => {
+                c.damage = damage(at, format!("record (opcode {op:#04x}) does not parse: {e}"));
+                return Ok(c);
+            }
+        };
+        let next = at + 9 + len as usize;
+        match record {
+            Record::Chunk { header, data } => {
+                // Decode the whole chunk (its CRC is checked at its end) before delivering any
+                // of it: a damaged chunk delivers nothing.
+                let mut inner = Vec::new();
+                let reader = match mcap::read::ChunkReader::new(header, &data) {
+                    Ok(r) => r,
+                    Err(e) => {
+                        c.damage = damage(at, format!("chunk: {e}"));
+                        return Ok(c);
+                    }
+                };
+                for r in reader {
+                    match r {
+                        Ok(r) => inner.push(r),
+                        Err(e) => {
+                            c.damage = damage(at, format!("chunk does not decode: {e}"));
+                            return Ok(c);
+                        }
+                    }
+                }
+                for r in inner {
+                    if let Err(what) = take(r, &mut schemas, &mut c, &mut visit) {
+                        c.damage = damage(at, what);
+                        return Ok(c);
+                    }
+                }
+            }
+            Record::Footer(_) => {
+                if &file[next..] == MAGIC {
+                    c.complete = true;
+                } else {
+                    c.damage = damage(next, "footer not followed by the closing magic".into());
+                }
+                return Ok(c);
+            }
+            r => {
+                if let Err(what) = take(r, &mut schemas, &mut c, &mut visit) {
+                    c.damage = damage(at, what);
+                    return Ok(c);
+                }
+            }
+        }
+        debug_assert_ne!(op, OP_FOOTER);
+        at = next;
+    }
+    c.damage = damage(
+        at,
+        "file ends without a footer: the recording was cut short".into(),
+    );
+    Ok(c)
+}
+
+fn take(
+    r: Record<'_>,
+    schemas: &mut BTreeMap<u16, String>,
+    c: &mut Contents,
+    visit: &mut impl FnMut(Message<'_>),
+) -> Result<(), String> {
+    match r {
+        Record::Schema { header, .. } => {
+            schemas.insert(header.id, header.name);
+        }
+        Record::Channel(ch) => {
+            let schema = if ch.schema_id == 0 {
+                String::new()
+            } else {
+                schemas.get(&ch.schema_id).cloned().ok_or_else(|| {
+                    format!("channel {} names unknown schema {}", ch.topic, ch.schema_id)
+                })?
+            };
+            c.channels.insert(
+                ch.id,
+                ChannelInfo {
+                    topic: ch.topic,
+                    schema,
+                    encoding: ch.message_encoding,
+                },
+            );
+        }
+        Record::Message { header, data } => {
+            let channel = c
+                .channels
+                .get(&header.channel_id)
+                .ok_or_else(|| format!("message on unknown channel {}", header.channel_id))?;
+            visit(Message {
+                channel,
+                log_time: header.log_time,
+                data: &data,
+            });
+            c.messages += 1;
+        }
+        Record::Metadata(m) => {
+            c.metadata.insert(m.name, m.metadata);
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// A decoded `sensor_msgs/msg/JointState`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct JointStateMsg {
+    /// Stamp, ns.
+    pub stamp: u64,
+    /// Entry names.
+    pub name: Vec<String>,
+    /// Positions.
+    pub position: Vec<f64>,
+    /// Velocities.
+    pub velocity: Vec<f64>,
+    /// Efforts.
+    pub effort: Vec<f64>,
+}
+
+impl JointStateMsg {
+    /// Decode CDR.
+    pub fn decode(data: &[u8]) -> Result<Self, cdr::DecodeError> {
+        let mut r = cdr::Reader::new(data)?;
+        let stamp = r.stamp()?;
+        r.string()?;
+        Ok(Self {
+            stamp,
+            name: r.strings()?,
+            position: r.f64s()?,
+            velocity: r.f64s()?,
+            effort: r.f64s()?,
+        })
+    }
+}
+
+/// A decoded `gauntlet_msgs/msg/SupervisorDecision`.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct DecisionMsg {
+    /// Stamp, ns.
+    pub stamp: u64,
+    /// Joint names.
+    pub name: Vec<String>,
+    /// Flags per joint.
+    pub flags: Vec<u8>,
+}
+
+impl DecisionMsg {
+    /// Decode CDR.
+    pub fn decode(data: &[u8]) -> Result<Self, cdr::DecodeError> {
+        let mut r = cdr::Reader::new(data)?;
+        let stamp = r.stamp()?;
+        r.string()?;
+        Ok(Self {
+            stamp,
+            name: r.strings()?,
+            flags: r.u8s()?,
+        })
+    }
+}

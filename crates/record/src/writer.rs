@@ -1,0 +1,443 @@
+//! The recorder: a [`Tap`] on the control thread that only copies into a lock-free ring, and a
+//! thread that encodes and writes the MCAP file.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::thread::JoinHandle;
+
+use gauntlet_core::clock::nanos;
+use gauntlet_core::{GLOVE_CHANNELS, Stage, Tap, channel_name};
+use gauntlet_kinematics::Chain;
+use mcap::records::{MessageHeader, Metadata};
+
+use crate::{FORMAT_VERSION, RecordError, cdr, schema, topic};
+
+/// Values per record: the widest stage (a glove sample).
+const WIDTH: usize = GLOVE_CHANNELS;
+/// Ring capacity in records (≈ 12 MB): several seconds of every stream at 1 kHz.
+const RING: usize = 1 << 16;
+/// A chunk is closed and flushed to the file after this many messages (≈ 0.3 s of a 500 Hz
+/// run), or when it reaches [`CHUNK_BYTES`]: a killed process loses at most that.
+pub const FLUSH_EVERY: u64 = 4096;
+/// Largest uncompressed chunk.
+const CHUNK_BYTES: u64 = 1 << 20;
+
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    stage: Stage,
+    t: f64,
+    n: u8,
+    values: [f64; WIDTH],
+}
+
+/// What the control thread does when the ring is full (the writer has fallen behind).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Overflow {
+    /// Wait for room: nothing is lost, the loop slows down. For simulation run as fast as
+    /// the machine allows, where no deadline exists.
+    Wait,
+    /// Drop the record and count it: the loop never waits. For real-time runs.
+    Drop,
+}
+
+/// What a recording is of.
+#[derive(Debug, Clone, Default)]
+pub struct RecordingInfo {
+    /// Key–value metadata stored in the file's `gauntlet` metadata record (scenario text,
+    /// rule base, calibration, seed, controller, …). `version` and `format` are added.
+    pub metadata: BTreeMap<String, String>,
+    /// Joint names of the arm, in chain order.
+    pub joint_names: Vec<String>,
+    /// The arm's chain, for the link poses on `/tf` (none: no `/tf`).
+    pub chain: Option<Chain>,
+    /// The arm's URDF, recorded once on `/robot_description`.
+    pub urdf: Option<String>,
+}
+
+/// What a finished recording holds.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct RecordingStats {
+    /// Messages written.
+    pub messages: u64,
+    /// Records dropped because the ring was full ([`Overflow::Drop`] only).
+    pub dropped: u64,
+    /// File size, bytes.
+    pub bytes: u64,
+}
+
+/// Records every stage it is handed to an MCAP file. Create with [`Recorder::create`], pass as
+/// the pipeline's tap, end with [`Recorder::finish`]. Dropped without `finish`, the file is
+/// still closed properly (without a summary).
+#[derive(Debug)]
+pub struct Recorder {
+    producer: rtrb::Producer<Entry>,
+    overflow: Overflow,
+    dropped: u64,
+    summary: mpsc::Sender<String>,
+    thread: JoinHandle<Result<u64, RecordError>>,
+    path: PathBuf,
+}
+
+impl Tap for Recorder {
+    #[inline]
+    fn record(&mut self, stage: Stage, t: f64, values: &[f64]) {
+        let n = values.len().min(WIDTH);
+        let mut entry = Entry {
+            stage,
+            t,
+            n: n as u8,
+            values: [0.0; WIDTH],
+        };
+        entry.values[..n].copy_from_slice(&values[..n]);
+        loop {
+            match self.producer.push(entry) {
+                Ok(()) => return,
+                Err(rtrb::PushError::Full(e)) => {
+                    if self.overflow == Overflow::Drop || self.thread.is_finished() {
+                        self.dropped += 1;
+                        return;
+                    }
+                    entry = e;
+                    std::thread::yield_now();
+                }
+            }
+        }
+    }
+}
+
+impl Recorder {
+    /// Start recording to `path` (created or truncated).
+    pub fn create(
+        path: &Path,
+        info: RecordingInfo,
+        overflow: Overflow,
+    ) -> Result<Self, RecordError> {
+        let file = File::create(path).map_err(|e| RecordError::Io {
+            path: path.to_owned(),
+            source: e,
+        })?;
+        let mut out = Output::start(BufWriter::new(file), info).map_err(|e| RecordError::Mcap {
+            path: path.to_owned(),
+            source: e,
+        })?;
+        let (producer, mut consumer) = rtrb::RingBuffer::<Entry>::new(RING);
+        let (summary, summary_rx) = mpsc::channel::<String>();
+        let at = path.to_owned();
+        let thread = std::thread::Builder::new()
+            .name("gauntlet-recorder".into())
+            .spawn(move || -> Result<u64, RecordError> {
+                let wrap = |e| RecordError::Mcap {
+                    path: at.clone(),
+                    source: e,
+                };
+                loop {
+                    match consumer.pop() {
+                        Ok(e) => out.write(&e).map_err(wrap)?,
+                        Err(_) if consumer.is_abandoned() => {
+                            // The producer is gone: drain what it left, then close.
+                            while let Ok(e) = consumer.pop() {
+                                out.write(&e).map_err(wrap)?;
+                            }
+                            break;
+                        }
+                        Err(_) => std::thread::sleep(std::time::Duration::from_micros(500)),
+                    }
+                }
+                if let Ok(text) = summary_rx.try_recv() {
+                    out.metadata("summary", [("json".to_owned(), text)].into())
+                        .map_err(wrap)?;
+                }
+                out.writer.finish().map_err(wrap)?;
+                Ok(out.messages)
+            })
+            .map_err(|e| RecordError::Io {
+                path: path.to_owned(),
+                source: e,
+            })?;
+        Ok(Self {
+            producer,
+            overflow,
+            dropped: 0,
+            summary,
+            thread,
+            path: path.to_owned(),
+        })
+    }
+
+    /// Records dropped so far.
+    pub fn dropped(&self) -> u64 {
+        self.dropped
+    }
+
+    /// Where the recording goes.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Write everything still queued, store `summary` (the run's figures, JSON) in a `summary`
+    /// metadata record, and close the file.
+    pub fn finish(self, summary: Option<String>) -> Result<RecordingStats, RecordError> {
+        let Self {
+            producer,
+            dropped,
+            summary: tx,
+            thread,
+            path,
+            ..
+        } = self;
+        if let Some(s) = summary {
+            // The thread reads it after the ring is drained; a send fails only if it died.
+            let _ = tx.send(s);
+        }
+        drop(producer);
+        let messages = thread
+            .join()
+            .map_err(|_| RecordError::WriterPanicked { path: path.clone() })??;
+        let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        Ok(RecordingStats {
+            messages,
+            dropped,
+            bytes,
+        })
+    }
+}
+
+/// Stage names per record: which entry of the message's name list each value is.
+struct Stream {
+    channel: u16,
+    sequence: u32,
+    names: Vec<String>,
+    velocity: bool,
+    decision: bool,
+}
+
+/// The writing side, on the recorder thread.
+struct Output {
+    writer: mcap::Writer<BufWriter<File>>,
+    streams: Vec<(Stage, Stream)>,
+    joint_states: Stream,
+    tf: Option<(Stream, Chain)>,
+    pending_position: Option<(f64, [f64; WIDTH], usize)>,
+    cdr: cdr::Writer,
+    messages: u64,
+    since_flush: u64,
+}
+
+impl Output {
+    fn start(w: BufWriter<File>, info: RecordingInfo) -> Result<Self, mcap::McapError> {
+        let mut writer = mcap::WriteOptions::new()
+            .profile("ros2")
+            .library(format!("gauntlet {}", env!("CARGO_PKG_VERSION")))
+            .compression(Some(mcap::Compression::Lz4))
+            .chunk_size(Some(CHUNK_BYTES))
+            .create(w)?;
+        let mut meta = info.metadata;
+        meta.insert("version".into(), env!("CARGO_PKG_VERSION").into());
+        meta.insert("format".into(), FORMAT_VERSION.to_string());
+        writer.write_metadata(&Metadata {
+            name: "gauntlet".into(),
+            metadata: meta,
+        })?;
+        let mut schemas = BTreeMap::new();
+        let mut channel = |w: &mut mcap::Writer<_>, topic: &str, ty: &str| {
+            let id = match schemas.get(ty) {
+                Some(id) => *id,
+                None => {
+                    let text = schema::definition(ty).unwrap_or_default();
+                    let id = w.add_schema(ty, "ros2msg", text.as_bytes())?;
+                    schemas.insert(ty.to_owned(), id);
+                    id
+                }
+            };
+            w.add_channel(id, topic, "cdr", &BTreeMap::new())
+        };
+        let glove_names: Vec<String> = (0..GLOVE_CHANNELS).map(channel_name).collect();
+        let mut streams = Vec::new();
+        for stage in topic::STAGES {
+            let Some((name, velocity)) = topic::of(stage) else {
+                continue;
+            };
+            let decision = stage == Stage::SupervisorDecision;
+            let ty = if decision {
+                schema::DECISION
+            } else {
+                schema::JOINT_STATE
+            };
+            let names = match stage {
+                Stage::GloveRaw(_) | Stage::GloveFiltered(_) | Stage::Normalised(_) => {
+                    glove_names.clone()
+                }
+                Stage::Gripper => vec!["closure".into(), "holding".into()],
+                _ => info.joint_names.clone(),
+            };
+            let id = channel(&mut writer, name, ty)?;
+            streams.push((
+                stage,
+                Stream {
+                    channel: id,
+                    sequence: 0,
+                    names,
+                    velocity,
+                    decision,
+                },
+            ));
+        }
+        let joint_states = Stream {
+            channel: channel(&mut writer, topic::JOINT_STATES, schema::JOINT_STATE)?,
+            sequence: 0,
+            names: info.joint_names.clone(),
+            velocity: false,
+            decision: false,
+        };
+        let tf = match info.chain {
+            Some(chain) => Some((
+                Stream {
+                    channel: channel(&mut writer, topic::TF, schema::TF_MESSAGE)?,
+                    sequence: 0,
+                    names: Vec::new(),
+                    velocity: false,
+                    decision: false,
+                },
+                chain,
+            )),
+            None => None,
+        };
+        let mut out = Self {
+            writer,
+            streams,
+            joint_states,
+            tf,
+            pending_position: None,
+            cdr: cdr::Writer::default(),
+            messages: 0,
+            since_flush: 0,
+        };
+        if let Some(urdf) = info.urdf {
+            let mut s = Stream {
+                channel: channel(&mut out.writer, topic::ROBOT_DESCRIPTION, schema::STRING)?,
+                sequence: 0,
+                names: Vec::new(),
+                velocity: false,
+                decision: false,
+            };
+            out.cdr.start().string(&urdf);
+            Self::emit(&mut out.writer, &mut s, 0, out.cdr.bytes())?;
+            out.messages += 1;
+        }
+        Ok(out)
+    }
+
+    fn metadata(
+        &mut self,
+        name: &str,
+        metadata: BTreeMap<String, String>,
+    ) -> Result<(), mcap::McapError> {
+        self.writer.write_metadata(&Metadata {
+            name: name.into(),
+            metadata,
+        })
+    }
+
+    fn emit(
+        w: &mut mcap::Writer<BufWriter<File>>,
+        s: &mut Stream,
+        ns: u64,
+        data: &[u8],
+    ) -> Result<(), mcap::McapError> {
+        w.write_to_known_channel(
+            &MessageHeader {
+                channel_id: s.channel,
+                sequence: s.sequence,
+                log_time: ns,
+                publish_time: ns,
+            },
+            data,
+        )?;
+        s.sequence = s.sequence.wrapping_add(1);
+        Ok(())
+    }
+
+    fn joint_message(c: &mut cdr::Writer, s: &Stream, ns: u64, position: &[f64], velocity: &[f64]) {
+        c.start()
+            .stamp(ns)
+            .string("")
+            .strings(&s.names[..position.len().max(velocity.len()).min(s.names.len())])
+            .f64s(position)
+            .f64s(velocity)
+            .f64s(&[]);
+    }
+
+    fn write(&mut self, e: &Entry) -> Result<(), mcap::McapError> {
+        let ns = nanos(e.t);
+        let v = &e.values[..usize::from(e.n)];
+        match e.stage {
+            Stage::RobotPosition => {
+                self.pending_position = Some((e.t, e.values, v.len()));
+                return Ok(());
+            }
+            Stage::RobotVelocity => {
+                let (position, n) = match self.pending_position.take() {
+                    Some((t, p, n)) if t == e.t => (p, n),
+                    _ => ([0.0; WIDTH], 0),
+                };
+                Self::joint_message(&mut self.cdr, &self.joint_states, ns, &position[..n], v);
+                Self::emit(
+                    &mut self.writer,
+                    &mut self.joint_states,
+                    ns,
+                    self.cdr.bytes(),
+                )?;
+                self.count()?;
+                if let Some((s, chain)) = &mut self.tf
+                    && n > 0
+                {
+                    let c = &mut self.cdr;
+                    let mut links = 0u32;
+                    chain.walk(&position[..n], |_, _| links += 1);
+                    c.start().u32(links);
+                    chain.walk(&position[..n], |name, pose| {
+                        let (p, q) = (pose.translation.vector, pose.rotation.coords);
+                        c.stamp(ns).string("base_link").string(name);
+                        c.f64(p.x).f64(p.y).f64(p.z);
+                        c.f64(q.x).f64(q.y).f64(q.z).f64(q.w);
+                    });
+                    Self::emit(&mut self.writer, s, ns, c.bytes())?;
+                    self.count()?;
+                }
+                return Ok(());
+            }
+            _ => {}
+        }
+        let Some((_, s)) = self.streams.iter_mut().find(|(st, _)| *st == e.stage) else {
+            return Ok(());
+        };
+        if s.decision {
+            let flags: Vec<u8> = v.iter().map(|f| *f as u8).collect();
+            self.cdr
+                .start()
+                .stamp(ns)
+                .string("")
+                .strings(&s.names[..v.len().min(s.names.len())])
+                .u8s(&flags);
+        } else if s.velocity {
+            Self::joint_message(&mut self.cdr, s, ns, &[], v);
+        } else {
+            Self::joint_message(&mut self.cdr, s, ns, v, &[]);
+        }
+        Self::emit(&mut self.writer, s, ns, self.cdr.bytes())?;
+        self.count()
+    }
+
+    fn count(&mut self) -> Result<(), mcap::McapError> {
+        self.messages += 1;
+        self.since_flush += 1;
+        if self.since_flush >= FLUSH_EVERY {
+            self.since_flush = 0;
+            self.writer.flush()?;
+        }
+        Ok(())
+    }
+}
