@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Creates tools/.venv with the reference packages (scipy, pyfuzzylite) from PyPI.
+# Creates tools/.venv with the reference packages (scipy, pyfuzzylite, mcap) from PyPI.
 # Only needed to regenerate fixtures or run the side-by-side benchmarks; the tests read the
 # committed fixtures and need no Python.
 set -euo pipefail

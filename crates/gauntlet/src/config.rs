@@ -160,6 +160,8 @@ pub struct Task {
 pub struct Loaded {
     /// The parsed scenario.
     pub scenario: Scenario,
+    /// Scenario text and where it came from.
+    pub text: (String, String),
     /// Rule base text and where it came from.
     pub fll: (String, String),
     /// URDF text and where it came from.
@@ -292,7 +294,25 @@ impl Loaded {
                 DEFAULT_CALIBRATION,
                 "calibration",
             )?,
+            text: (text.to_owned(), origin.to_owned()),
             scenario,
+        })
+    }
+
+    /// A scenario from its texts (as a recording stores them); `origin` names it in errors.
+    pub fn from_texts(
+        scenario: &str,
+        fll: &str,
+        urdf: &str,
+        calibration: &str,
+        origin: &str,
+    ) -> Result<Self> {
+        Ok(Self {
+            scenario: Scenario::parse(scenario, origin)?,
+            text: (scenario.to_owned(), origin.to_owned()),
+            fll: (fll.to_owned(), format!("{origin}: rule base")),
+            urdf: (urdf.to_owned(), format!("{origin}: robot description")),
+            calibration: (calibration.to_owned(), format!("{origin}: calibration")),
         })
     }
 }

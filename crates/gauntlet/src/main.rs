@@ -44,6 +44,29 @@ enum Command {
         /// Print the summary as JSON.
         #[arg(long)]
         json: bool,
+        /// Record every stream to this MCAP file (default: `runs/<scenario>-<UTC time>.mcap`).
+        #[arg(long, value_name = "FILE.mcap", conflicts_with = "no_record")]
+        record: Option<PathBuf>,
+        /// Do not record.
+        #[arg(long)]
+        no_record: bool,
+    },
+    /// Re-drive the pipeline from a recording's glove samples and check that every command
+    /// reproduces bit for bit (exit status 0 if so, 2 if not).
+    Replay {
+        /// The recording.
+        file: PathBuf,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Summarise a recording: metadata, channels, rates, gaps, damage and the run's figures.
+    Inspect {
+        /// The recording.
+        file: PathBuf,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Fuzzy-logic tools.
     Fuzzy {
@@ -216,6 +239,133 @@ fn print_summary(s: &Summary) {
     println!("rejected samples    {}", s.rejected_samples);
 }
 
+/// `runs/<scenario>-<YYYYmmdd-HHMMSS>.mcap`, UTC.
+fn default_recording(scenario: &str) -> PathBuf {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
+    let days = (secs / 86_400) as i64 + 719_468;
+    let era = days.div_euclid(146_097);
+    let doe = days.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    let s = secs % 86_400;
+    PathBuf::from("runs").join(format!(
+        "{scenario}-{y:04}{m:02}{d:02}-{:02}{:02}{:02}.mcap",
+        s / 3600,
+        s / 60 % 60,
+        s % 60
+    ))
+}
+
+fn print_replay(file: &std::path::Path, r: &gauntlet::replay::ReplayReport) {
+    println!(
+        "replay              {} (recorded by Gauntlet {})",
+        file.display(),
+        r.recorded_by
+    );
+    println!("glove samples       {}", r.samples);
+    println!(
+        "commands            {} of {} identical to the last bit",
+        r.identical, r.commands
+    );
+    if let Some(m) = &r.first_mismatch {
+        println!(
+            "first difference    t = {} s: recorded {:?}, replayed {:?}",
+            m.t, m.recorded, m.replayed
+        );
+    }
+    if let Some(d) = &r.damage {
+        println!("damage              {d} (replayed up to there)");
+    }
+    println!(
+        "result              {}",
+        if r.reproduced() {
+            "reproduced bit for bit"
+        } else {
+            "NOT reproduced"
+        }
+    );
+}
+
+fn inspection_text(i: &gauntlet::replay::Inspection) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(s, "file      {} ({} bytes)", i.file, i.bytes);
+    let _ = writeln!(
+        s,
+        "state     {}",
+        match (&i.damage, i.complete) {
+            (None, true) => "complete".to_owned(),
+            (Some(d), _) => format!("DAMAGED {d}; everything before is readable"),
+            (None, false) => "incomplete".to_owned(),
+        }
+    );
+    for k in [
+        "version",
+        "format",
+        "scenario",
+        "controller",
+        "seed",
+        "scenario_origin",
+    ] {
+        if let Some(v) = i.metadata.get(k) {
+            let _ = writeln!(s, "{k:<9} {v}");
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n{:<26} {:<38} {:>8} {:>10} {:>9} {:>16}",
+        "topic", "schema", "messages", "rate (Hz)", "span (s)", "largest gap (s)"
+    );
+    for c in &i.channels {
+        let _ = writeln!(
+            s,
+            "{:<26} {:<38} {:>8} {:>10.1} {:>9.2} {:>8.4} at {:.2}",
+            c.topic,
+            c.schema,
+            c.messages,
+            c.rate_hz,
+            c.span_s.1 - c.span_s.0,
+            c.largest_gap_s.0,
+            c.largest_gap_s.1
+        );
+    }
+    let peak: Vec<String> = i
+        .peak_joint_speed_deg_s
+        .iter()
+        .map(|v| format!("{v:.1}"))
+        .collect();
+    let _ = writeln!(s, "\npeak joint speed    {} deg/s", peak.join("  "));
+    let _ = writeln!(
+        s,
+        "supervisor          {} commands altered",
+        i.supervised_commands_altered
+    );
+    match &i.summary {
+        Some(j) => {
+            let f = |k: &str| j.get(k).map(|v| v.to_string()).unwrap_or_default();
+            let _ = writeln!(
+                s,
+                "run summary         task_success {}, placement_error_mm {}, task_time_s {}, steps {}",
+                f("task_success"),
+                f("placement_error_mm"),
+                f("task_time_s"),
+                f("steps")
+            );
+        }
+        None => {
+            let _ = writeln!(s, "run summary         none (the run did not finish)");
+        }
+    }
+    s
+}
+
 fn main() {
     if let Err(e) = run(Cli::parse()) {
         // `gauntlet … | head` closes the pipe early: that is not an error worth a message.
@@ -246,6 +396,8 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             realtime,
             json,
+            record,
+            no_record,
         } => {
             if show_default_config {
                 emit(DEFAULT_SCENARIO)?;
@@ -262,6 +414,11 @@ fn run(cli: Cli) -> Result<()> {
             let summary = scenario::run(
                 &loaded,
                 RunOptions {
+                    record: match record {
+                        Some(p) => Some(p),
+                        None if no_record => None,
+                        None => Some(default_recording(&loaded.scenario.name)),
+                    },
                     controller,
                     seed,
                     realtime,
@@ -276,8 +433,42 @@ fn run(cli: Cli) -> Result<()> {
             } else {
                 print_summary(&summary);
             }
+            if let Some(r) = &summary.recording {
+                eprintln!(
+                    "recorded to {} ({} messages, {:.1} MB{})",
+                    r.path.display(),
+                    r.messages,
+                    r.bytes as f64 / 1e6,
+                    if r.dropped > 0 {
+                        format!(", {} records DROPPED: the writer fell behind", r.dropped)
+                    } else {
+                        String::new()
+                    }
+                );
+            }
             if !summary.task_success {
                 std::process::exit(2);
+            }
+        }
+        Command::Replay { file, json } => {
+            let rec = gauntlet::replay::Recording::open(&file)?;
+            let r = gauntlet::replay::replay(&rec)?;
+            if json {
+                emit(&format!("{}\n", serde_json::to_string_pretty(&r)?))?;
+            } else {
+                print_replay(&file, &r);
+            }
+            if !r.reproduced() {
+                std::process::exit(2);
+            }
+        }
+        Command::Inspect { file, json } => {
+            let rec = gauntlet::replay::Recording::open(&file)?;
+            let i = gauntlet::replay::inspect(&rec)?;
+            if json {
+                emit(&format!("{}\n", serde_json::to_string_pretty(&i)?))?;
+            } else {
+                emit(&inspection_text(&i))?;
             }
         }
         Command::Fuzzy {

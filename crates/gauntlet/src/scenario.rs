@@ -1,5 +1,6 @@
 //! The `glove-fuzzy-ur3e` scenario: assembly, the control loop, and the summary.
 
+use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
@@ -8,6 +9,7 @@ use gauntlet_kinematics::Chain;
 use gauntlet_mapping::{
     ARM_JOINTS, Fuzzy, Gripper, IntentMapper, JointVelocityController, Piecewise,
 };
+use gauntlet_record::{Overflow, Recorder, RecordingInfo, RecordingStats};
 use gauntlet_safety::{ArmLimits, Supervisor, SupervisorStats};
 use gauntlet_signal::{Butterworth, Calibration, ChannelRange};
 use gauntlet_sim::{Action, OperatorConfig, SimArm, SimGlove, SimOperator, SpeedCurve, Workcell};
@@ -18,8 +20,10 @@ use crate::config::{ControllerKind, Loaded};
 use crate::pipeline::Pipeline;
 
 /// Run options from the command line.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Default)]
 pub struct RunOptions {
+    /// Record every stream to this MCAP file.
+    pub record: Option<PathBuf>,
     /// Override the scenario's controller.
     pub controller: Option<ControllerKind>,
     /// Override the scenario's seed.
@@ -94,6 +98,33 @@ pub struct Summary {
     pub steps: u64,
     /// Wall-clock duration of the run, s.
     pub wall_time_s: f64,
+    /// The recording, if the run was recorded.
+    pub recording: Option<RecordingSummary>,
+}
+
+/// Where a run was recorded and what the file holds.
+#[derive(Debug, Clone, Serialize)]
+pub struct RecordingSummary {
+    /// The MCAP file.
+    pub path: PathBuf,
+    /// Messages written.
+    pub messages: u64,
+    /// Records dropped because the writer fell behind (real-time runs only; otherwise the
+    /// loop waits and nothing is dropped).
+    pub dropped: u64,
+    /// File size, bytes.
+    pub bytes: u64,
+}
+
+impl RecordingSummary {
+    fn new(path: PathBuf, s: RecordingStats) -> Self {
+        Self {
+            path,
+            messages: s.messages,
+            dropped: s.dropped,
+            bytes: s.bytes,
+        }
+    }
 }
 
 /// Supervisor counters in the summary.
@@ -419,17 +450,110 @@ impl Tap for Metrics {
     }
 }
 
+/// The tap of a run: the summary's metrics, and the recorder when recording.
+struct RunTap<'a> {
+    metrics: &'a mut Metrics,
+    recorder: Option<&'a mut Recorder>,
+}
+
+impl Tap for RunTap<'_> {
+    #[inline]
+    fn record(&mut self, stage: Stage, t: f64, values: &[f64]) {
+        self.metrics.record(stage, t, values);
+        if let Some(r) = &mut self.recorder {
+            r.record(stage, t, values);
+        }
+    }
+}
+
+/// The metadata a recording of this run stores, enough to rebuild the pipeline for a replay.
+pub fn recording_info(loaded: &Loaded, kind: ControllerKind, seed: u64) -> Result<RecordingInfo> {
+    let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
+        .with_context(|| format!("robot description {}", loaded.urdf.1))?;
+    let metadata = [
+        ("scenario", loaded.scenario.name.clone()),
+        ("scenario_toml", loaded.text.0.clone()),
+        ("scenario_origin", loaded.text.1.clone()),
+        ("fll", loaded.fll.0.clone()),
+        ("urdf", loaded.urdf.0.clone()),
+        ("calibration", loaded.calibration.0.clone()),
+        (
+            "controller",
+            match kind {
+                ControllerKind::Fuzzy => "fuzzy",
+                ControllerKind::Piecewise => "piecewise",
+            }
+            .to_owned(),
+        ),
+        ("seed", seed.to_string()),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_owned(), v))
+    .collect();
+    Ok(RecordingInfo {
+        metadata,
+        joint_names: chain.joint_names().to_vec(),
+        chain: Some(chain),
+        urdf: Some(loaded.urdf.0.clone()),
+    })
+}
+
 /// Run the scenario to completion and summarise.
 pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut impl Progress) -> Result<Summary> {
     let kind = opts.controller.unwrap_or(loaded.scenario.controller);
     let seed = opts.seed.unwrap_or(loaded.scenario.seed);
-    match kind {
+    let mut recorder = match &opts.record {
+        Some(path) => {
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir)
+                    .with_context(|| format!("creating the recording folder {}", dir.display()))?;
+            }
+            let overflow = if opts.realtime {
+                Overflow::Drop
+            } else {
+                Overflow::Wait
+            };
+            Some(Recorder::create(
+                path,
+                recording_info(loaded, kind, seed)?,
+                overflow,
+            )?)
+        }
+        None => None,
+    };
+    let summary = match kind {
         ControllerKind::Fuzzy => {
             let c = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1)?;
-            run_with(loaded, c, seed, opts.realtime, progress)
+            run_with(loaded, c, seed, opts.realtime, recorder.as_mut(), progress)
         }
-        ControllerKind::Piecewise => run_with(loaded, Piecewise, seed, opts.realtime, progress),
-    }
+        ControllerKind::Piecewise => run_with(
+            loaded,
+            Piecewise,
+            seed,
+            opts.realtime,
+            recorder.as_mut(),
+            progress,
+        ),
+    };
+    // A failed run still closes its recording: nothing recorded is lost.
+    let summary = match (summary, recorder) {
+        (Ok(s), Some(r)) => {
+            let path = r.path().to_owned();
+            let stats = r.finish(Some(serde_json::to_string(&s)?))?;
+            Summary {
+                recording: Some(RecordingSummary::new(path, stats)),
+                ..s
+            }
+        }
+        (Err(e), Some(r)) => {
+            let path = r.path().display().to_string();
+            r.finish(None)
+                .with_context(|| format!("after the run failed: {e:#}"))?;
+            return Err(e.context(format!("the run was recorded up to the failure in {path}")));
+        }
+        (s, None) => s?,
+    };
+    Ok(summary)
 }
 
 fn run_with<C: JointVelocityController>(
@@ -437,6 +561,7 @@ fn run_with<C: JointVelocityController>(
     controller: C,
     seed: u64,
     realtime: bool,
+    recorder: Option<&mut Recorder>,
     progress: &mut impl Progress,
 ) -> Result<Summary> {
     let name = controller.name();
@@ -446,6 +571,10 @@ fn run_with<C: JointVelocityController>(
     let mut metrics = Metrics {
         dt: a.dt,
         ..Metrics::default()
+    };
+    let mut tap = RunTap {
+        metrics: &mut metrics,
+        recorder,
     };
     let mut step_us = Vec::with_capacity(steps_max.min(1 << 22) as usize);
     let mut latency_ms = Vec::with_capacity(step_us.capacity());
@@ -461,7 +590,7 @@ fn run_with<C: JointVelocityController>(
         t = gauntlet_core::clock::on_clock(k as f64 * a.dt);
         a.world_step(t);
         let started = Instant::now();
-        match a.control_step(t, &mut metrics) {
+        match a.control_step(t, &mut tap) {
             Ok(r) => rejected += r,
             Err(e) => {
                 failure = Some(format!("arm refused a command at t = {t:.3} s: {e}"));
@@ -471,7 +600,7 @@ fn run_with<C: JointVelocityController>(
         let elapsed = started.elapsed().as_secs_f64();
         step_us.push(elapsed * 1e6);
         latency_ms.push((t - a.pipeline.newest_sample_t() + elapsed) * 1e3);
-        a.physics_step(t, &mut metrics);
+        a.physics_step(t, &mut tap);
         steps += 1;
         let index = a.operator.step_index();
         if index != shown {
@@ -533,5 +662,6 @@ fn run_with<C: JointVelocityController>(
         rejected_samples: rejected,
         steps,
         wall_time_s: wall.elapsed().as_secs_f64(),
+        recording: None,
     })
 }

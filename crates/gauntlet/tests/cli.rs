@@ -71,7 +71,15 @@ fn a_bad_config_is_refused_with_the_key() {
 #[test]
 fn json_summary_and_fuzzy_eval_through_the_binary() {
     let (code, out, _) = gauntlet(
-        &["run", "--controller", "piecewise", "--seed", "2", "--json"],
+        &[
+            "run",
+            "--controller",
+            "piecewise",
+            "--seed",
+            "2",
+            "--json",
+            "--no-record",
+        ],
         "",
     );
     assert_eq!(code, 0, "{out}");

@@ -10,6 +10,7 @@ fn opts(controller: ControllerKind, seed: u64) -> RunOptions {
         controller: Some(controller),
         seed: Some(seed),
         realtime: false,
+        record: None,
     }
 }
 

@@ -20,7 +20,8 @@ const WIDTH: usize = GLOVE_CHANNELS;
 /// Ring capacity in records (≈ 12 MB): several seconds of every stream at 1 kHz.
 const RING: usize = 1 << 16;
 /// A chunk is closed and flushed to the file after this many messages (≈ 0.3 s of a 500 Hz
-/// run), or when it reaches [`CHUNK_BYTES`]: a killed process loses at most that.
+/// run), after a second of wall time, or when it reaches 1 MiB uncompressed: a killed process
+/// loses at most that.
 pub const FLUSH_EVERY: u64 = 4096;
 /// Largest uncompressed chunk.
 const CHUNK_BYTES: u64 = 1 << 20;
@@ -143,7 +144,13 @@ impl Recorder {
                             }
                             break;
                         }
-                        Err(_) => std::thread::sleep(std::time::Duration::from_micros(500)),
+                        Err(_) => {
+                            // Idle: a slow (real-time) run still gets its data to disk
+                            // within a second.
+                            out.flush_if_older_than(std::time::Duration::from_secs(1))
+                                .map_err(wrap)?;
+                            std::thread::sleep(std::time::Duration::from_micros(500));
+                        }
                     }
                 }
                 if let Ok(text) = summary_rx.try_recv() {
@@ -224,6 +231,7 @@ struct Output {
     cdr: cdr::Writer,
     messages: u64,
     since_flush: u64,
+    flushed_at: std::time::Instant,
 }
 
 impl Output {
@@ -314,6 +322,7 @@ impl Output {
             cdr: cdr::Writer::default(),
             messages: 0,
             since_flush: 0,
+            flushed_at: std::time::Instant::now(),
         };
         if let Some(urdf) = info.urdf {
             let mut s = Stream {
@@ -435,8 +444,20 @@ impl Output {
         self.messages += 1;
         self.since_flush += 1;
         if self.since_flush >= FLUSH_EVERY {
-            self.since_flush = 0;
-            self.writer.flush()?;
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<(), mcap::McapError> {
+        self.since_flush = 0;
+        self.flushed_at = std::time::Instant::now();
+        self.writer.flush()
+    }
+
+    fn flush_if_older_than(&mut self, age: std::time::Duration) -> Result<(), mcap::McapError> {
+        if self.since_flush > 0 && self.flushed_at.elapsed() >= age {
+            self.flush()?;
         }
         Ok(())
     }
