@@ -9,6 +9,7 @@ use gauntlet::scenario::assemble;
 use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSample, Hand, NullTap, Stage, Tap};
 use gauntlet_fuzzy::Engine;
 use gauntlet_mapping::Fuzzy;
+use gauntlet_record::{Overflow, Recorder};
 use std::hint::black_box;
 
 /// 64 input rows spread over [−1, 1]ⁿ (a low-discrepancy sequence), as a stream of glove
@@ -84,25 +85,6 @@ fn fuzzy(c: &mut Criterion) {
     }
 }
 
-/// What a recorder's producer side does on the loop: copy every stage's values into a
-/// preallocated ring for another thread to write out.
-struct CopyTap {
-    ring: Vec<(Stage, f64, [f64; GLOVE_CHANNELS], usize)>,
-    next: usize,
-}
-
-impl Tap for CopyTap {
-    fn record(&mut self, stage: Stage, t: f64, values: &[f64]) {
-        let slot = &mut self.ring[self.next];
-        let n = values.len().min(GLOVE_CHANNELS);
-        slot.0 = stage;
-        slot.1 = t;
-        slot.2[..n].copy_from_slice(&values[..n]);
-        slot.3 = n;
-        self.next = (self.next + 1) % self.ring.len();
-    }
-}
-
 fn control_step(c: &mut Criterion) {
     let loaded = Loaded::embedded().expect("embedded scenario");
     let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("loads");
@@ -132,12 +114,14 @@ fn control_step(c: &mut Criterion) {
             a.arm.command(black_box(&cmd)).expect("sim arm accepts");
         })
     });
-    // The same with every stage copied out, as the recorder will (DESIGN.md: recording must
-    // cost the loop next to nothing).
-    let mut tap = CopyTap {
-        ring: vec![(Stage::Command, 0.0, [0.0; GLOVE_CHANNELS], 0); 4096],
-        next: 0,
-    };
+    // The same with every stage going to the MCAP recorder (the loop's side copies into the
+    // ring; the writer thread encodes and writes). Records the writer cannot keep up with at
+    // this rate, far above 500 Hz, are dropped rather than waited for, as in a real-time run.
+    let path = std::env::temp_dir().join(format!("gauntlet-bench-{}.mcap", std::process::id()));
+    let info =
+        gauntlet::scenario::recording_info(&loaded, gauntlet::config::ControllerKind::Fuzzy, 1)
+            .expect("info");
+    let mut tap = Recorder::create(&path, info, Overflow::Drop).expect("recorder");
     g.bench_function("both_gloves_new_sample_recorded", |b| {
         b.iter(|| {
             let (t, left, right) = samples();
@@ -146,8 +130,15 @@ fn control_step(c: &mut Criterion) {
             let cmd = a.pipeline.command(t, &mut tap);
             a.arm.command(black_box(&cmd)).expect("sim arm accepts");
             tap.record(Stage::Command, t, a.arm.inner().last_command().as_slice());
+            tap.publish();
         })
     });
+    let stats = tap.finish(None).expect("finishes");
+    eprintln!(
+        "recorded {} messages ({} records dropped by the benchmark's overload)",
+        stats.messages, stats.dropped
+    );
+    std::fs::remove_file(&path).ok();
     // The common case at 500 Hz with 90 Hz gloves: no new sample, the request is re-sent.
     let (t, _, _) = samples();
     g.bench_function("no_new_sample", |b| {

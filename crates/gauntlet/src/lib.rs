@@ -7,6 +7,7 @@
 pub mod config;
 pub mod pipeline;
 pub mod replay;
+pub mod report;
 pub mod scenario;
 pub mod surface;
 pub mod tools;

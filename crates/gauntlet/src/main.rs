@@ -68,6 +68,15 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write an HTML report of a recording (inline SVG, no network): seed 000's figures for
+    /// that run and its latency histogram.
+    Report {
+        /// The recording.
+        file: PathBuf,
+        /// Where to write the page (default: the recording's name with `.html`).
+        #[arg(long, short, value_name = "FILE.html")]
+        out: Option<PathBuf>,
+    },
     /// Fuzzy-logic tools.
     Fuzzy {
         #[command(subcommand)]
@@ -470,6 +479,19 @@ fn run(cli: Cli) -> Result<()> {
             } else {
                 emit(&inspection_text(&i))?;
             }
+        }
+        Command::Report { file, out } => {
+            let rec = gauntlet::replay::Recording::open(&file)?;
+            let html = gauntlet::report::report(&rec)?;
+            let out = out.unwrap_or_else(|| file.with_extension("html"));
+            std::fs::write(&out, html).with_context(|| format!("writing {}", out.display()))?;
+            if let Some(d) = &rec.contents.damage {
+                eprintln!(
+                    "{}: damaged {d}; the report covers what came before",
+                    file.display()
+                );
+            }
+            eprintln!("report written to {}", out.display());
         }
         Command::Fuzzy {
             command:

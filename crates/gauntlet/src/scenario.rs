@@ -98,6 +98,9 @@ pub struct Summary {
     pub steps: u64,
     /// Wall-clock duration of the run, s.
     pub wall_time_s: f64,
+    /// Wall-clock time of handing one iteration's records to the recorder thread, µs (after
+    /// the command has been sent; recorded runs only).
+    pub recording_handoff_us: Option<Percentiles>,
     /// The recording, if the run was recorded.
     pub recording: Option<RecordingSummary>,
 }
@@ -578,6 +581,11 @@ fn run_with<C: JointVelocityController>(
     };
     let mut step_us = Vec::with_capacity(steps_max.min(1 << 22) as usize);
     let mut latency_ms = Vec::with_capacity(step_us.capacity());
+    let mut handoff_us = Vec::with_capacity(if tap.recorder.is_some() {
+        step_us.capacity()
+    } else {
+        0
+    });
     let mut rejected = 0u64;
     let mut failure = None;
     let wall = Instant::now();
@@ -601,6 +609,12 @@ fn run_with<C: JointVelocityController>(
         step_us.push(elapsed * 1e6);
         latency_ms.push((t - a.pipeline.newest_sample_t() + elapsed) * 1e3);
         a.physics_step(t, &mut tap);
+        if let Some(r) = &mut tap.recorder {
+            // After the command has left: the hand-over to the writer thread never delays it.
+            let started = Instant::now();
+            r.publish();
+            handoff_us.push(started.elapsed().as_secs_f64() * 1e6);
+        }
         steps += 1;
         let index = a.operator.step_index();
         if index != shown {
@@ -662,6 +676,7 @@ fn run_with<C: JointVelocityController>(
         rejected_samples: rejected,
         steps,
         wall_time_s: wall.elapsed().as_secs_f64(),
+        recording_handoff_us: (!handoff_us.is_empty()).then(|| Percentiles::of(&mut handoff_us)),
         recording: None,
     })
 }

@@ -1,0 +1,114 @@
+//! `gauntlet report`: the HTML page loads in headless Chromium with no errors and every
+//! figure is drawn.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use gauntlet::config::{DEFAULT_CALIBRATION, DEFAULT_FLL, DEFAULT_SCENARIO, DEFAULT_URDF, Loaded};
+use gauntlet::scenario::{RunOptions, run};
+
+fn chromium() -> Option<PathBuf> {
+    ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|p| p.exists())
+}
+
+fn recorded(dir: &Path) -> PathBuf {
+    let text = DEFAULT_SCENARIO.replace("time_limit_s = 300.0", "time_limit_s = 20.0");
+    let loaded = Loaded::from_texts(
+        &text,
+        DEFAULT_FLL,
+        DEFAULT_URDF,
+        DEFAULT_CALIBRATION,
+        "test",
+    )
+    .expect("loads");
+    let path = dir.join("run.mcap");
+    let opts = RunOptions {
+        record: Some(path.clone()),
+        ..RunOptions::default()
+    };
+    run(&loaded, opts, &mut ()).expect("runs");
+    path
+}
+
+#[test]
+fn the_report_draws_every_figure_in_headless_chromium() {
+    let dir = std::env::temp_dir().join(format!("gauntlet-report-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let mcap = recorded(&dir);
+    let html = dir.join("report.html");
+    let out = Command::new(env!("CARGO_BIN_EXE_gauntlet"))
+        .args([
+            "report".as_ref(),
+            mcap.as_os_str(),
+            "--out".as_ref(),
+            html.as_os_str(),
+        ])
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let page = std::fs::read_to_string(&html).expect("written");
+    assert_eq!(page.matches("<figure").count(), 7);
+    assert!(
+        !page.contains("http://") && !page.contains("https://") || !page.contains("src=\"http")
+    );
+    for id in [
+        "fig4", "fig8-10", "fig13-14", "fig15-18", "fig17", "fig19", "latency",
+    ] {
+        assert!(page.contains(&format!("id=\"{id}\"")), "{id}");
+    }
+
+    let Some(browser) = chromium() else {
+        // tools/setup.sh installs Chromium from Debian; the CI test command runs it first.
+        assert!(
+            std::env::var_os("GAUNTLET_REFERENCE_PYTHON").is_none(),
+            "tools/setup.sh ran but /usr/bin/chromium is missing"
+        );
+        eprintln!("chromium not installed: browser check skipped (tools/setup.sh installs it)");
+        return;
+    };
+    let profile = dir.join("profile");
+    let out = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--virtual-time-budget=5000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg("--dump-dom")
+        .arg(format!("file://{}", html.display()))
+        .output()
+        .expect("chromium runs");
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{log}");
+    let body = dom
+        .lines()
+        .find(|l| l.contains("<body"))
+        .unwrap_or_else(|| panic!("no body in the dumped DOM: {dom:.400}"));
+    assert!(!body.contains("data-errors"), "script errors: {body}");
+    assert!(
+        body.contains("data-figures=\"7\"") && body.contains("data-drawn=\"7\""),
+        "not every figure drawn: {body}"
+    );
+    let console_errors: Vec<&str> = log
+        .lines()
+        .filter(|l| l.contains("CONSOLE") && (l.contains("Uncaught") || l.contains("rror")))
+        .collect();
+    assert!(console_errors.is_empty(), "{console_errors:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
