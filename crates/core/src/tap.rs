@@ -28,6 +28,8 @@ pub enum Stage {
     RobotVelocity,
     /// Gripper: opening command (0 open … 1 closed) and whether an object is held.
     Gripper,
+    /// Position of the manipulated object in the robot's base frame, m (x, y, z).
+    ObjectPosition,
 }
 
 /// Receives each stage's output as it is produced.

@@ -50,6 +50,10 @@ enum Command {
         /// Do not record.
         #[arg(long)]
         no_record: bool,
+        /// Serve a live 3-D view for the Foxglove app on ws://127.0.0.1:PORT while the run goes
+        /// on (implies --realtime).
+        #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "8765")]
+        live: Option<u16>,
     },
     /// Re-drive the pipeline from a recording's glove samples and check that every command
     /// reproduces bit for bit (exit status 0 if so, 2 if not).
@@ -192,6 +196,13 @@ impl Progress for Bar {
                 bar.set_message(format!("{what} (t = {t:.1} s)"));
             }
             None => eprintln!("[{t:7.2} s] step {}: {what}", index + 1),
+        }
+    }
+
+    fn note(&mut self, what: &str) {
+        match &self.0 {
+            Some(bar) => bar.println(what),
+            None => eprintln!("{what}"),
         }
     }
 }
@@ -407,6 +418,7 @@ fn run(cli: Cli) -> Result<()> {
             json,
             record,
             no_record,
+            live,
         } => {
             if show_default_config {
                 emit(DEFAULT_SCENARIO)?;
@@ -428,6 +440,7 @@ fn run(cli: Cli) -> Result<()> {
                         None if no_record => None,
                         None => Some(default_recording(&loaded.scenario.name)),
                     },
+                    live,
                     controller,
                     seed,
                     realtime,

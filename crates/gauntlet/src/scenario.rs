@@ -24,6 +24,9 @@ use crate::pipeline::Pipeline;
 pub struct RunOptions {
     /// Record every stream to this MCAP file.
     pub record: Option<PathBuf>,
+    /// Serve a live view (Foxglove WebSocket) on this port of 127.0.0.1 (0: any free port).
+    /// Implies real-time pacing.
+    pub live: Option<u16>,
     /// Override the scenario's controller.
     pub controller: Option<ControllerKind>,
     /// Override the scenario's seed.
@@ -163,6 +166,8 @@ pub trait Progress {
     fn start(&mut self, steps: usize);
     /// Now at plan step `index`, named `what`, at simulated time `t`.
     fn update(&mut self, index: usize, what: &str, t: f64);
+    /// Something the user should know before the run goes on (where the live view is).
+    fn note(&mut self, _what: &str) {}
 }
 
 impl Progress for () {
@@ -413,6 +418,8 @@ impl<C: JointVelocityController> Assembly<C> {
             t,
             &[w.closure, f64::from(u8::from(w.holding))],
         );
+        let o = w.object_in_world;
+        tap.record(Stage::ObjectPosition, t, &[o.x, o.y, o.z]);
     }
 }
 
@@ -505,40 +512,81 @@ pub fn recording_info(loaded: &Loaded, kind: ControllerKind, seed: u64) -> Resul
 pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut impl Progress) -> Result<Summary> {
     let kind = opts.controller.unwrap_or(loaded.scenario.controller);
     let seed = opts.seed.unwrap_or(loaded.scenario.seed);
-    let mut recorder = match &opts.record {
-        Some(path) => {
-            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                std::fs::create_dir_all(dir)
-                    .with_context(|| format!("creating the recording folder {}", dir.display()))?;
-            }
-            let overflow = if opts.realtime {
-                Overflow::Drop
-            } else {
-                Overflow::Wait
+    let realtime = opts.realtime || opts.live.is_some();
+    let (live, mirror) = match opts.live {
+        Some(port) => {
+            let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
+                .with_context(|| format!("robot description {}", loaded.urdf.1))?;
+            let at = |pose: [f64; 6]| {
+                Point3::from(chain.forward(deg(pose).as_slice()).translation.vector)
             };
-            Some(Recorder::create(
-                path,
-                recording_info(loaded, kind, seed)?,
-                overflow,
-            )?)
+            let t = &loaded.scenario.task;
+            let (view, mirror) = crate::live::start(
+                "127.0.0.1",
+                port,
+                &loaded.urdf.0,
+                at(t.grasp_deg),
+                at(t.place_deg),
+            )?;
+            progress.note(&format!(
+                "live view on ws://127.0.0.1:{} (Foxglove: open connection, Foxglove WebSocket; \
+                 3-D panel display frame `view`)",
+                view.port()
+            ));
+            (Some(view), Some(mirror))
         }
-        None => None,
+        None => (None, None),
+    };
+    let mut recorder = if opts.record.is_some() || mirror.is_some() {
+        if let Some(dir) = opts
+            .record
+            .as_deref()
+            .and_then(|p| p.parent())
+            .filter(|d| !d.as_os_str().is_empty())
+        {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("creating the recording folder {}", dir.display()))?;
+        }
+        let overflow = if realtime {
+            Overflow::Drop
+        } else {
+            Overflow::Wait
+        };
+        Some(Recorder::start(
+            opts.record.as_deref(),
+            recording_info(loaded, kind, seed)?,
+            overflow,
+            mirror,
+        )?)
+    } else {
+        None
     };
     let summary = match kind {
         ControllerKind::Fuzzy => {
             let c = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1)?;
-            run_with(loaded, c, seed, opts.realtime, recorder.as_mut(), progress)
+            run_with(loaded, c, seed, realtime, recorder.as_mut(), progress)
         }
         ControllerKind::Piecewise => run_with(
             loaded,
             Piecewise,
             seed,
-            opts.realtime,
+            realtime,
             recorder.as_mut(),
             progress,
         ),
     };
     // A failed run still closes its recording: nothing recorded is lost.
+    let recorder = match (recorder, &opts.record) {
+        (Some(r), None) => {
+            // Live view only: no file to report.
+            r.finish(None)?;
+            None
+        }
+        (r, _) => r,
+    };
+    if let Some(view) = live {
+        view.stop();
+    }
     let summary = match (summary, recorder) {
         (Ok(s), Some(r)) => {
             let path = r.path().to_owned();

@@ -11,6 +11,7 @@ fn opts(controller: ControllerKind, seed: u64) -> RunOptions {
         seed: Some(seed),
         realtime: false,
         record: None,
+        live: None,
     }
 }
 

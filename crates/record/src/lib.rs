@@ -9,7 +9,7 @@ mod writer;
 use std::path::PathBuf;
 
 pub use reader::{Contents, Damage, DecisionMsg, JointStateMsg, Message, NotMcap, walk};
-pub use writer::{FLUSH_EVERY, Overflow, Recorder, RecordingInfo, RecordingStats};
+pub use writer::{FLUSH_EVERY, Mirror, Overflow, Recorder, RecordingInfo, RecordingStats};
 
 /// Version of the recording layout (topics, schemas, metadata keys). A reader refuses to
 /// replay a recording of another format version.

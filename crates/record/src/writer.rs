@@ -30,7 +30,7 @@ pub const FLUSH_EVERY: u64 = 4096;
 const CHUNK_BYTES: u64 = 1 << 20;
 
 /// The stages a recording carries, by their code in the ring.
-const CODES: [Stage; 12] = [
+const CODES: [Stage; 13] = [
     Stage::GloveRaw(gauntlet_core::Hand::Left),
     Stage::GloveFiltered(gauntlet_core::Hand::Left),
     Stage::Normalised(gauntlet_core::Hand::Left),
@@ -43,7 +43,17 @@ const CODES: [Stage; 12] = [
     Stage::Gripper,
     Stage::RobotPosition,
     Stage::RobotVelocity,
+    Stage::ObjectPosition,
 ];
+
+/// A second destination for every encoded message, fed on the recorder thread (the live
+/// view). Same topics, schemas and CDR bytes as the file.
+pub trait Mirror: Send {
+    /// A channel exists: `schema` is its `ros2msg` schema's name, `definition` its text.
+    fn channel(&mut self, topic: &str, schema: &str, definition: &str);
+    /// A message on `topic`, stamped `ns`.
+    fn message(&mut self, topic: &str, ns: u64, data: &[u8]);
+}
 
 #[inline]
 fn code_of(stage: Stage) -> Option<u64> {
@@ -146,11 +156,28 @@ impl Recorder {
         info: RecordingInfo,
         overflow: Overflow,
     ) -> Result<Self, RecordError> {
-        let file = File::create(path).map_err(|e| RecordError::Io {
-            path: path.to_owned(),
-            source: e,
-        })?;
-        let mut out = Output::start(BufWriter::new(file), info).map_err(|e| RecordError::Mcap {
+        Self::start(Some(path), info, overflow, None)
+    }
+
+    /// Start recording to `path` (none: no file), mirroring every message to `mirror`.
+    pub fn start(
+        path: Option<&Path>,
+        info: RecordingInfo,
+        overflow: Overflow,
+        mirror: Option<Box<dyn Mirror>>,
+    ) -> Result<Self, RecordError> {
+        let file = match path {
+            Some(p) => Some(BufWriter::new(File::create(p).map_err(|e| {
+                RecordError::Io {
+                    path: p.to_owned(),
+                    source: e,
+                }
+            })?)),
+            None => None,
+        };
+        let path = path.map(Path::to_owned).unwrap_or_default();
+        let path = path.as_path();
+        let mut out = Output::start(file, info, mirror).map_err(|e| RecordError::Mcap {
             path: path.to_owned(),
             source: e,
         })?;
@@ -188,7 +215,9 @@ impl Recorder {
                     out.metadata("summary", [("json".to_owned(), text)].into())
                         .map_err(wrap)?;
                 }
-                out.writer.finish().map_err(wrap)?;
+                if let Some(w) = &mut out.writer {
+                    w.finish().map_err(wrap)?;
+                }
                 Ok(out.messages)
             })
             .map_err(|e| RecordError::Io {
@@ -279,8 +308,9 @@ impl Recorder {
     }
 }
 
-/// Stage names per record: which entry of the message's name list each value is.
+/// One channel of the output.
 struct Stream {
+    topic: &'static str,
     channel: u16,
     sequence: u32,
     names: Vec<String>,
@@ -288,12 +318,16 @@ struct Stream {
     decision: bool,
 }
 
-/// The writing side, on the recorder thread.
+type McapOut = mcap::Writer<BufWriter<File>>;
+
+/// The writing side, on the recorder thread: the MCAP file and the mirror.
 struct Output {
-    writer: mcap::Writer<BufWriter<File>>,
+    writer: Option<McapOut>,
+    mirror: Option<Box<dyn Mirror>>,
     streams: Vec<(Stage, Stream)>,
     joint_states: Stream,
-    tf: Option<(Stream, Chain)>,
+    tf: Stream,
+    chain: Option<Chain>,
     pending_position: Option<(f64, [f64; WIDTH], usize)>,
     cdr: cdr::Writer,
     messages: u64,
@@ -301,33 +335,81 @@ struct Output {
     flushed_at: std::time::Instant,
 }
 
+/// Sink-independent channel registration: the file's schema and channel records, the
+/// mirror's channel.
+struct Channels<'a> {
+    writer: &'a mut Option<McapOut>,
+    mirror: &'a mut Option<Box<dyn Mirror>>,
+    schemas: BTreeMap<&'static str, u16>,
+}
+
+impl Channels<'_> {
+    fn add(
+        &mut self,
+        topic: &'static str,
+        ty: &'static str,
+        names: Vec<String>,
+    ) -> Result<Stream, mcap::McapError> {
+        let text = schema::definition(ty).unwrap_or_default();
+        let channel = match self.writer {
+            Some(w) => {
+                let id = match self.schemas.get(ty) {
+                    Some(id) => *id,
+                    None => {
+                        let id = w.add_schema(ty, "ros2msg", text.as_bytes())?;
+                        self.schemas.insert(ty, id);
+                        id
+                    }
+                };
+                w.add_channel(id, topic, "cdr", &BTreeMap::new())?
+            }
+            None => 0,
+        };
+        if let Some(m) = self.mirror {
+            m.channel(topic, ty, &text);
+        }
+        Ok(Stream {
+            topic,
+            channel,
+            sequence: 0,
+            names,
+            velocity: false,
+            decision: false,
+        })
+    }
+}
+
 impl Output {
-    fn start(w: BufWriter<File>, info: RecordingInfo) -> Result<Self, mcap::McapError> {
-        let mut writer = mcap::WriteOptions::new()
-            .profile("ros2")
-            .library(format!("gauntlet {}", env!("CARGO_PKG_VERSION")))
-            .compression(Some(mcap::Compression::Lz4))
-            .chunk_size(Some(CHUNK_BYTES))
-            .create(w)?;
-        let mut meta = info.metadata;
-        meta.insert("version".into(), env!("CARGO_PKG_VERSION").into());
-        meta.insert("format".into(), FORMAT_VERSION.to_string());
-        writer.write_metadata(&Metadata {
-            name: "gauntlet".into(),
-            metadata: meta,
-        })?;
-        let mut schemas = BTreeMap::new();
-        let mut channel = |w: &mut mcap::Writer<_>, topic: &str, ty: &str| {
-            let id = match schemas.get(ty) {
-                Some(id) => *id,
-                None => {
-                    let text = schema::definition(ty).unwrap_or_default();
-                    let id = w.add_schema(ty, "ros2msg", text.as_bytes())?;
-                    schemas.insert(ty.to_owned(), id);
-                    id
-                }
-            };
-            w.add_channel(id, topic, "cdr", &BTreeMap::new())
+    fn start(
+        file: Option<BufWriter<File>>,
+        info: RecordingInfo,
+        mirror: Option<Box<dyn Mirror>>,
+    ) -> Result<Self, mcap::McapError> {
+        let mut writer = match file {
+            Some(f) => Some(
+                mcap::WriteOptions::new()
+                    .profile("ros2")
+                    .library(format!("gauntlet {}", env!("CARGO_PKG_VERSION")))
+                    .compression(Some(mcap::Compression::Lz4))
+                    .chunk_size(Some(CHUNK_BYTES))
+                    .create(f)?,
+            ),
+            None => None,
+        };
+        if let Some(w) = &mut writer {
+            let mut meta = info.metadata;
+            meta.insert("version".into(), env!("CARGO_PKG_VERSION").into());
+            meta.insert("format".into(), FORMAT_VERSION.to_string());
+            w.write_metadata(&Metadata {
+                name: "gauntlet".into(),
+                metadata: meta,
+            })?;
+        }
+        let mut mirror = mirror;
+        let mut ch = Channels {
+            writer: &mut writer,
+            mirror: &mut mirror,
+            schemas: BTreeMap::new(),
         };
         let glove_names: Vec<String> = (0..GLOVE_CHANNELS).map(channel_name).collect();
         let mut streams = Vec::new();
@@ -348,59 +430,33 @@ impl Output {
                 Stage::Gripper => vec!["closure".into(), "holding".into()],
                 _ => info.joint_names.clone(),
             };
-            let id = channel(&mut writer, name, ty)?;
-            streams.push((
-                stage,
-                Stream {
-                    channel: id,
-                    sequence: 0,
-                    names,
-                    velocity,
-                    decision,
-                },
-            ));
+            let mut s = ch.add(name, ty, names)?;
+            s.velocity = velocity;
+            s.decision = decision;
+            streams.push((stage, s));
         }
-        let joint_states = Stream {
-            channel: channel(&mut writer, topic::JOINT_STATES, schema::JOINT_STATE)?,
-            sequence: 0,
-            names: info.joint_names.clone(),
-            velocity: false,
-            decision: false,
-        };
-        let tf = match info.chain {
-            Some(chain) => Some((
-                Stream {
-                    channel: channel(&mut writer, topic::TF, schema::TF_MESSAGE)?,
-                    sequence: 0,
-                    names: Vec::new(),
-                    velocity: false,
-                    decision: false,
-                },
-                chain,
-            )),
+        let joint_states = ch.add(topic::JOINT_STATES, schema::JOINT_STATE, info.joint_names)?;
+        let tf = ch.add(topic::TF, schema::TF_MESSAGE, Vec::new())?;
+        let description = match &info.urdf {
+            Some(_) => Some(ch.add(topic::ROBOT_DESCRIPTION, schema::STRING, Vec::new())?),
             None => None,
         };
         let mut out = Self {
             writer,
+            mirror,
             streams,
             joint_states,
             tf,
+            chain: info.chain,
             pending_position: None,
             cdr: cdr::Writer::default(),
             messages: 0,
             since_flush: 0,
             flushed_at: std::time::Instant::now(),
         };
-        if let Some(urdf) = info.urdf {
-            let mut s = Stream {
-                channel: channel(&mut out.writer, topic::ROBOT_DESCRIPTION, schema::STRING)?,
-                sequence: 0,
-                names: Vec::new(),
-                velocity: false,
-                decision: false,
-            };
+        if let (Some(urdf), Some(mut s)) = (info.urdf, description) {
             out.cdr.start().string(&urdf);
-            Self::emit(&mut out.writer, &mut s, 0, out.cdr.bytes())?;
+            Self::emit(&mut out.writer, &mut out.mirror, &mut s, 0, out.cdr.bytes())?;
             out.messages += 1;
         }
         Ok(out)
@@ -411,27 +467,36 @@ impl Output {
         name: &str,
         metadata: BTreeMap<String, String>,
     ) -> Result<(), mcap::McapError> {
-        self.writer.write_metadata(&Metadata {
-            name: name.into(),
-            metadata,
-        })
+        match &mut self.writer {
+            Some(w) => w.write_metadata(&Metadata {
+                name: name.into(),
+                metadata,
+            }),
+            None => Ok(()),
+        }
     }
 
     fn emit(
-        w: &mut mcap::Writer<BufWriter<File>>,
+        w: &mut Option<McapOut>,
+        mirror: &mut Option<Box<dyn Mirror>>,
         s: &mut Stream,
         ns: u64,
         data: &[u8],
     ) -> Result<(), mcap::McapError> {
-        w.write_to_known_channel(
-            &MessageHeader {
-                channel_id: s.channel,
-                sequence: s.sequence,
-                log_time: ns,
-                publish_time: ns,
-            },
-            data,
-        )?;
+        if let Some(w) = w {
+            w.write_to_known_channel(
+                &MessageHeader {
+                    channel_id: s.channel,
+                    sequence: s.sequence,
+                    log_time: ns,
+                    publish_time: ns,
+                },
+                data,
+            )?;
+        }
+        if let Some(m) = mirror {
+            m.message(s.topic, ns, data);
+        }
         s.sequence = s.sequence.wrapping_add(1);
         Ok(())
     }
@@ -444,6 +509,12 @@ impl Output {
             .f64s(position)
             .f64s(velocity)
             .f64s(&[]);
+    }
+
+    fn transform(c: &mut cdr::Writer, ns: u64, child: &str, p: [f64; 3], q: [f64; 4]) {
+        c.stamp(ns).string("base_link").string(child);
+        c.f64(p[0]).f64(p[1]).f64(p[2]);
+        c.f64(q[0]).f64(q[1]).f64(q[2]).f64(q[3]);
     }
 
     fn write(&mut self, stage: Stage, t: f64, v: &[f64]) -> Result<(), mcap::McapError> {
@@ -463,12 +534,13 @@ impl Output {
                 Self::joint_message(&mut self.cdr, &self.joint_states, ns, &position[..n], v);
                 Self::emit(
                     &mut self.writer,
+                    &mut self.mirror,
                     &mut self.joint_states,
                     ns,
                     self.cdr.bytes(),
                 )?;
                 self.count()?;
-                if let Some((s, chain)) = &mut self.tf
+                if let Some(chain) = &self.chain
                     && n > 0
                 {
                     let c = &mut self.cdr;
@@ -477,14 +549,36 @@ impl Output {
                     c.start().u32(links);
                     chain.walk(&position[..n], |name, pose| {
                         let (p, q) = (pose.translation.vector, pose.rotation.coords);
-                        c.stamp(ns).string("base_link").string(name);
-                        c.f64(p.x).f64(p.y).f64(p.z);
-                        c.f64(q.x).f64(q.y).f64(q.z).f64(q.w);
+                        Self::transform(c, ns, name, [p.x, p.y, p.z], [q.x, q.y, q.z, q.w]);
                     });
-                    Self::emit(&mut self.writer, s, ns, c.bytes())?;
+                    Self::emit(
+                        &mut self.writer,
+                        &mut self.mirror,
+                        &mut self.tf,
+                        ns,
+                        c.bytes(),
+                    )?;
                     self.count()?;
                 }
                 return Ok(());
+            }
+            Stage::ObjectPosition if v.len() == 3 => {
+                self.cdr.start().u32(1);
+                Self::transform(
+                    &mut self.cdr,
+                    ns,
+                    "object",
+                    [v[0], v[1], v[2]],
+                    [0.0, 0.0, 0.0, 1.0],
+                );
+                Self::emit(
+                    &mut self.writer,
+                    &mut self.mirror,
+                    &mut self.tf,
+                    ns,
+                    self.cdr.bytes(),
+                )?;
+                return self.count();
             }
             _ => {}
         }
@@ -504,7 +598,7 @@ impl Output {
         } else {
             Self::joint_message(&mut self.cdr, s, ns, v, &[]);
         }
-        Self::emit(&mut self.writer, s, ns, self.cdr.bytes())?;
+        Self::emit(&mut self.writer, &mut self.mirror, s, ns, self.cdr.bytes())?;
         self.count()
     }
 
@@ -520,7 +614,10 @@ impl Output {
     fn flush(&mut self) -> Result<(), mcap::McapError> {
         self.since_flush = 0;
         self.flushed_at = std::time::Instant::now();
-        self.writer.flush()
+        match &mut self.writer {
+            Some(w) => w.flush(),
+            None => Ok(()),
+        }
     }
 
     fn flush_if_older_than(&mut self, age: std::time::Duration) -> Result<(), mcap::McapError> {

@@ -1,0 +1,151 @@
+//! The live view speaks the Foxglove WebSocket protocol: a client sees the run's channels
+//! advertised with their schemas, subscribes, and receives the recorder's messages.
+
+use std::net::TcpStream;
+use std::time::{Duration, Instant};
+
+use gauntlet::config::{ControllerKind, DEFAULT_URDF, Loaded};
+use gauntlet::scenario::recording_info;
+use gauntlet_core::{Stage, Tap};
+use gauntlet_record::{JointStateMsg, Overflow, Recorder};
+use nalgebra::Point3;
+use tungstenite::client::IntoClientRequest;
+use tungstenite::stream::MaybeTlsStream;
+use tungstenite::{Message, WebSocket};
+
+fn read(ws: &mut WebSocket<MaybeTlsStream<TcpStream>>) -> Option<Message> {
+    match ws.read() {
+        Ok(m) => Some(m),
+        Err(tungstenite::Error::Io(e))
+            if matches!(
+                e.kind(),
+                std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+            ) =>
+        {
+            None
+        }
+        Err(e) => panic!("websocket: {e}"),
+    }
+}
+
+#[test]
+fn a_foxglove_client_sees_the_channels_and_receives_the_run() {
+    let (view, mirror) = gauntlet::live::start(
+        "127.0.0.1",
+        0,
+        DEFAULT_URDF,
+        Point3::new(0.3, 0.0, 0.05),
+        Point3::new(0.3, 0.2, 0.05),
+    )
+    .expect("server starts");
+    let mut request = format!("ws://127.0.0.1:{}", view.port())
+        .into_client_request()
+        .expect("request");
+    request.headers_mut().insert(
+        "Sec-WebSocket-Protocol",
+        "foxglove.sdk.v1".parse().expect("header"),
+    );
+    let (mut ws, response) = tungstenite::connect(request).expect("connects");
+    assert_eq!(
+        response.headers()["sec-websocket-protocol"],
+        "foxglove.sdk.v1"
+    );
+    if let MaybeTlsStream::Plain(s) = ws.get_mut() {
+        s.set_read_timeout(Some(Duration::from_millis(50)))
+            .expect("timeout");
+    }
+
+    let loaded = Loaded::embedded().expect("embedded");
+    let info = recording_info(&loaded, ControllerKind::Fuzzy, 1).expect("info");
+    let mut rec = Recorder::start(None, info, Overflow::Wait, Some(mirror)).expect("recorder");
+
+    // Channels: id → (topic, schema name, encoding).
+    let mut channels = std::collections::BTreeMap::new();
+    let wanted = [
+        "/joint_states",
+        "/tf",
+        "/scene",
+        "/view",
+        "/glove/left/normalised",
+        "/arm/supervisor",
+    ];
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while !wanted.iter().all(|w| {
+        channels
+            .values()
+            .any(|(t, _, _): &(String, String, String)| t == w)
+    }) {
+        assert!(Instant::now() < deadline, "advertised so far: {channels:?}");
+        if let Some(Message::Text(text)) = read(&mut ws) {
+            let j: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+            if j["op"] == "advertise" {
+                for c in j["channels"].as_array().expect("channels") {
+                    channels.insert(
+                        c["id"].as_u64().expect("id"),
+                        (
+                            c["topic"].as_str().unwrap_or("").to_owned(),
+                            c["schemaName"].as_str().unwrap_or("").to_owned(),
+                            c["encoding"].as_str().unwrap_or("").to_owned(),
+                        ),
+                    );
+                }
+            }
+        }
+    }
+    let id_of = |topic: &str| {
+        channels
+            .iter()
+            .find(|(_, (t, _, _))| t == topic)
+            .map(|(id, _)| *id)
+            .expect("advertised")
+    };
+    assert_eq!(
+        channels[&id_of("/joint_states")].1,
+        "sensor_msgs/msg/JointState"
+    );
+    assert_eq!(channels[&id_of("/joint_states")].2, "cdr");
+    assert_eq!(channels[&id_of("/scene")].1, "foxglove.SceneUpdate");
+    let subscribe = serde_json::json!({
+        "op": "subscribe",
+        "subscriptions": [
+            {"id": 1, "channelId": id_of("/joint_states")},
+            {"id": 2, "channelId": id_of("/view")},
+        ]
+    });
+    ws.send(Message::Text(subscribe.to_string().into()))
+        .expect("subscribe");
+
+    let q = [0.1, -1.2, 1.0, -0.5, 0.2, 0.3];
+    let (mut state, mut camera) = (None, None);
+    let mut k = 0u64;
+    while state.is_none() || camera.is_none() {
+        assert!(
+            Instant::now() < deadline,
+            "state {state:?} camera {camera:?}"
+        );
+        let t = k as f64 * 0.002;
+        rec.record(Stage::RobotPosition, t, &q);
+        rec.record(Stage::RobotVelocity, t, &[0.0; 6]);
+        rec.record(Stage::Gripper, t, &[0.0, 0.0]);
+        rec.publish();
+        k += 1;
+        match read(&mut ws) {
+            Some(Message::Binary(b)) if b.first() == Some(&1) && b.len() > 13 => {
+                let sub = u32::from_le_bytes([b[1], b[2], b[3], b[4]]);
+                let payload = &b[13..];
+                if sub == 1 {
+                    state = Some(JointStateMsg::decode(payload).expect("CDR JointState"));
+                } else if sub == 2 {
+                    camera = Some(String::from_utf8_lossy(payload).into_owned());
+                }
+            }
+            _ => std::thread::sleep(Duration::from_millis(2)),
+        }
+    }
+    let state = state.expect("received");
+    assert_eq!(state.position, q);
+    assert_eq!(state.name[0], "shoulder_pan_joint");
+    assert!(camera.expect("view").contains("\"camera\":\"world\""));
+    rec.finish(None).expect("finishes");
+    view.stop();
+}
