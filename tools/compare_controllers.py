@@ -27,7 +27,7 @@ def main() -> None:
         runs = []
         for seed in range(1, args.seeds + 1):
             out = subprocess.run(
-                [args.binary, "run", "--controller", controller, "--seed", str(seed), "--json"],
+                [args.binary, "run", "--controller", controller, "--seed", str(seed), "--json", "--no-record"],
                 capture_output=True,
                 text=True,
             )

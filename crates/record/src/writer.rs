@@ -329,6 +329,7 @@ struct Output {
     tf: Stream,
     chain: Option<Chain>,
     pending_position: Option<(f64, [f64; WIDTH], usize)>,
+    last_object: Option<([f64; 3], u64)>,
     cdr: cdr::Writer,
     messages: u64,
     since_flush: u64,
@@ -449,6 +450,7 @@ impl Output {
             tf,
             chain: info.chain,
             pending_position: None,
+            last_object: None,
             cdr: cdr::Writer::default(),
             messages: 0,
             since_flush: 0,
@@ -563,6 +565,15 @@ impl Output {
                 return Ok(());
             }
             Stage::ObjectPosition if v.len() == 3 => {
+                // Only when it moves (and once a second): the object rests most of a run.
+                let p = [v[0], v[1], v[2]];
+                if self
+                    .last_object
+                    .is_some_and(|(q, at)| q == p && ns < at + 1_000_000_000)
+                {
+                    return Ok(());
+                }
+                self.last_object = Some((p, ns));
                 self.cdr.start().u32(1);
                 Self::transform(
                     &mut self.cdr,
