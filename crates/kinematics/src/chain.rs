@@ -1,6 +1,6 @@
 //! URDF → serial chain → forward kinematics.
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, SMatrix, SVector, Translation3, Unit, UnitQuaternion, Vector3};
 
 /// Errors from reading a chain.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -67,6 +67,9 @@ struct Link {
     name: String,
     origin: Isometry3<f64>,
     kind: JointKind,
+    /// Which chain variable drives the joint, and how: value = multiplier · q[index] + offset
+    /// (1 and 0 for an independent joint; a URDF `<mimic>` otherwise). `None` when fixed.
+    var: Option<(usize, f64, f64)>,
 }
 
 /// A serial chain from a base link to a tip link.
@@ -102,6 +105,14 @@ impl Chain {
             at = j.parent.link.clone();
         }
         path.reverse();
+        // Mimic joints follow another joint of the chain and are not variables of their own.
+        let independent: Vec<&str> = path
+            .iter()
+            .filter(|j| {
+                j.mimic.is_none() && !matches!(j.joint_type, urdf_rs::JointType::Fixed)
+            })
+            .map(|j| j.name.as_str())
+            .collect();
         let mut links = Vec::new();
         let mut movable = Vec::new();
         let mut limits = Vec::new();
@@ -135,7 +146,29 @@ impl Chain {
                     });
                 }
             };
-            if kind != JointKind::Fixed {
+            let mut var = None;
+            if kind != JointKind::Fixed
+                && let Some(m) = &j.mimic
+            {
+                let Some(k) = independent.iter().position(|n| *n == m.joint) else {
+                    return Err(KinematicsError::BadJoint {
+                        joint: j.name.clone(),
+                        reason: format!(
+                            "mimics `{}`, which is not an independent joint of this chain",
+                            m.joint
+                        ),
+                    });
+                };
+                let (mul, off) = (m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0));
+                if !(mul.is_finite() && off.is_finite()) {
+                    return Err(KinematicsError::BadJoint {
+                        joint: j.name.clone(),
+                        reason: format!("mimic multiplier {mul} / offset {off} not finite"),
+                    });
+                }
+                var = Some((k, mul, off));
+            } else if kind != JointKind::Fixed {
+                var = Some((movable.len(), 1.0, 0.0));
                 let continuous = matches!(j.joint_type, urdf_rs::JointType::Continuous);
                 let l = JointLimit {
                     lower: if continuous {
@@ -168,6 +201,7 @@ impl Chain {
                 name: j.child.link.clone(),
                 origin,
                 kind,
+                var,
             });
         }
         Ok(Self {
@@ -201,25 +235,70 @@ impl Chain {
     /// Like [`Chain::forward`], also handing each link's pose (name, pose in base) to `visit`.
     pub fn walk(&self, q: &[f64], mut visit: impl FnMut(&str, &Isometry3<f64>)) -> Isometry3<f64> {
         let mut pose = Isometry3::identity();
-        let mut k = 0;
         for l in &self.links {
             pose *= l.origin;
+            let value = l
+                .var
+                .map_or(0.0, |(k, mul, off)| mul * q.get(k).copied().unwrap_or(0.0) + off);
             match l.kind {
                 JointKind::Fixed => {}
-                JointKind::Revolute(axis) => {
-                    pose *=
-                        UnitQuaternion::from_axis_angle(&axis, q.get(k).copied().unwrap_or(0.0));
-                    k += 1;
-                }
+                JointKind::Revolute(axis) => pose *= UnitQuaternion::from_axis_angle(&axis, value),
                 JointKind::Prismatic(axis) => {
-                    pose *=
-                        Translation3::from(axis.into_inner() * q.get(k).copied().unwrap_or(0.0));
-                    k += 1;
+                    pose *= Translation3::from(axis.into_inner() * value)
                 }
             }
             visit(&l.name, &pose);
         }
         pose
+    }
+
+    /// The tip pose and the geometric Jacobian at `q`: column `k` is the tip's linear
+    /// (rows 0–2) and angular (rows 3–5) velocity in the base frame per unit speed of joint
+    /// `k` (mimic joints add to the column of the joint they follow). Allocates nothing.
+    pub fn jacobian<const N: usize>(
+        &self,
+        q: &SVector<f64, N>,
+    ) -> (Isometry3<f64>, SMatrix<f64, 6, N>) {
+        let tip = self.forward(q.as_slice());
+        let mut j = SMatrix::<f64, 6, N>::zeros();
+        let mut pose = Isometry3::identity();
+        for l in &self.links {
+            pose *= l.origin;
+            let Some((k, mul, off)) = l.var else {
+                continue;
+            };
+            if k >= N {
+                continue;
+            }
+            let value = mul * q[k] + off;
+            match l.kind {
+                JointKind::Fixed => {}
+                JointKind::Revolute(axis) => {
+                    let z = pose.rotation * axis.into_inner();
+                    let r = tip.translation.vector - pose.translation.vector;
+                    let lin = z.cross(&r) * mul;
+                    for i in 0..3 {
+                        j[(i, k)] += lin[i];
+                        j[(i + 3, k)] += z[i] * mul;
+                    }
+                    pose *= UnitQuaternion::from_axis_angle(&axis, value);
+                }
+                JointKind::Prismatic(axis) => {
+                    let z = pose.rotation * axis.into_inner();
+                    for i in 0..3 {
+                        j[(i, k)] += z[i] * mul;
+                    }
+                    pose *= Translation3::from(axis.into_inner() * value);
+                }
+            }
+        }
+        (tip, j)
+    }
+
+    /// Names of the links the chain passes through, base side first (the base link itself not
+    /// included).
+    pub fn link_names(&self) -> impl Iterator<Item = &str> {
+        self.links.iter().map(|l| l.name.as_str())
     }
 }
 

@@ -1,0 +1,308 @@
+//! Measures of a configuration (manipulability, condition number) and damped least-squares
+//! inverse kinematics with adaptive damping. Fixed-size types throughout: nothing allocates.
+
+use nalgebra::{Isometry3, SMatrix, SVector, Vector3, Vector6};
+
+use crate::Chain;
+
+/// The Jacobian's singular values, largest first (min(6, N) of them), from the eigenvalues of
+/// the fixed-size 6×6 J Jᵀ. Allocates nothing.
+pub fn singular_values<const N: usize>(j: &SMatrix<f64, 6, N>) -> ([f64; 6], usize) {
+    let jjt = j * j.transpose();
+    let mut ev = jjt.symmetric_eigenvalues();
+    let mut out = [0.0; 6];
+    for (o, e) in out.iter_mut().zip(ev.iter_mut()) {
+        *o = e.max(0.0).sqrt();
+    }
+    out.sort_by(|a, b| b.total_cmp(a));
+    (out, N.min(6))
+}
+
+/// Yoshikawa's manipulability, the product of the singular values (√det(J Jᵀ) for six or more
+/// joints): 0 at a singularity.
+pub fn manipulability<const N: usize>(j: &SMatrix<f64, 6, N>) -> f64 {
+    let (sv, n) = singular_values(j);
+    sv[..n].iter().product()
+}
+
+/// Condition number σ_max / σ_min of the Jacobian (∞ at a singularity), the measure MoveIt
+/// Servo thresholds.
+pub fn condition_number<const N: usize>(j: &SMatrix<f64, 6, N>) -> f64 {
+    let (sv, n) = singular_values(j);
+    let lo = sv[n.max(1) - 1];
+    if lo <= 1e-300 { f64::INFINITY } else { sv[0] / lo }
+}
+
+/// The pose error from `current` to `target`: translation (m) and rotation (axis · angle, rad),
+/// both in the base frame.
+pub fn pose_error(current: &Isometry3<f64>, target: &Isometry3<f64>) -> Vector6<f64> {
+    let dp = target.translation.vector - current.translation.vector;
+    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
+    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+}
+
+/// Damped least-squares IK settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DlsIk {
+    /// Largest damping λ, used at a singularity (m).
+    pub lambda_max: f64,
+    /// Smallest singular value below which damping starts (Chiaverini's ε).
+    pub sigma_threshold: f64,
+    /// Iterations of [`DlsIk::solve`].
+    pub max_iterations: usize,
+    /// Position tolerance, m.
+    pub tolerance_m: f64,
+    /// Orientation tolerance, rad.
+    pub tolerance_rad: f64,
+    /// Largest joint change of one iteration, rad (keeps far targets stable).
+    pub max_step_rad: f64,
+}
+
+impl Default for DlsIk {
+    fn default() -> Self {
+        Self {
+            lambda_max: 0.05,
+            sigma_threshold: 0.04,
+            max_iterations: 100,
+            tolerance_m: 1e-5,
+            tolerance_rad: 1e-4,
+            max_step_rad: 0.3,
+        }
+    }
+}
+
+/// What one solve found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkSolution<const N: usize> {
+    /// Joint values (within the chain's limits).
+    pub q: SVector<f64, N>,
+    /// Within both tolerances.
+    pub converged: bool,
+    /// Remaining position error, m.
+    pub residual_m: f64,
+    /// Remaining orientation error, rad.
+    pub residual_rad: f64,
+    /// Iterations used.
+    pub iterations: usize,
+}
+
+impl DlsIk {
+    /// One damped least-squares step from `q` toward `target`: Δq = Jᵀ(J Jᵀ + λ² I)⁻¹ e, with
+    /// λ² = (1 − (σ_min/ε)²) λ_max² when the smallest singular value σ_min is below ε
+    /// (Chiaverini's adaptive damping) and 0 otherwise. Returns Δq and the error `e` it was
+    /// computed from.
+    pub fn delta<const N: usize>(
+        &self,
+        chain: &Chain,
+        q: &SVector<f64, N>,
+        target: &Isometry3<f64>,
+    ) -> (SVector<f64, N>, Vector6<f64>) {
+        let (pose, j) = chain.jacobian(q);
+        let e = pose_error(&pose, target);
+        let (sv, n) = singular_values(&j);
+        let sigma_min = sv[n.max(1) - 1];
+        let lambda2 = if sigma_min < self.sigma_threshold {
+            let r = sigma_min / self.sigma_threshold;
+            (1.0 - r * r) * self.lambda_max * self.lambda_max
+        } else {
+            0.0
+        };
+        let jjt = j * j.transpose() + SMatrix::<f64, 6, 6>::identity() * lambda2.max(1e-12);
+        let dq = match jjt.cholesky() {
+            Some(c) => j.transpose() * c.solve(&e),
+            None => SVector::zeros(),
+        };
+        (dq, e)
+    }
+
+    /// Solve for `target` from `q0`, respecting the chain's joint limits.
+    pub fn solve<const N: usize>(
+        &self,
+        chain: &Chain,
+        target: &Isometry3<f64>,
+        q0: &SVector<f64, N>,
+    ) -> IkSolution<N> {
+        let limits = chain.limits();
+        let clamp = |q: &mut SVector<f64, N>| {
+            for (k, l) in limits.iter().enumerate().take(N) {
+                q[k] = q[k].clamp(l.lower, l.upper);
+            }
+        };
+        let mut q = *q0;
+        clamp(&mut q);
+        for it in 0..self.max_iterations {
+            let (mut dq, e) = self.delta(chain, &q, target);
+            if self.within(&e) {
+                return self.result(q, &e, true, it);
+            }
+            let biggest = dq.amax();
+            if biggest > self.max_step_rad {
+                dq *= self.max_step_rad / biggest;
+            }
+            q += dq;
+            clamp(&mut q);
+        }
+        let e_final = pose_error(&chain.forward(q.as_slice()), target);
+        self.result(q, &e_final, self.within(&e_final), self.max_iterations)
+    }
+
+    fn within(&self, e: &Vector6<f64>) -> bool {
+        let (p, r) = split(e);
+        p.norm() <= self.tolerance_m && r.norm() <= self.tolerance_rad
+    }
+
+    fn result<const N: usize>(
+        &self,
+        q: SVector<f64, N>,
+        e: &Vector6<f64>,
+        converged: bool,
+        iterations: usize,
+    ) -> IkSolution<N> {
+        let (p, r) = split(e);
+        IkSolution {
+            q,
+            converged,
+            residual_m: p.norm(),
+            residual_rad: r.norm(),
+            iterations,
+        }
+    }
+
+    /// One streaming step for teleoperation: the DLS step toward `target`, with the joint
+    /// velocities that blow up near a singularity limited as seed 002 does — the whole step is
+    /// scaled so that no joint exceeds `max_dq[k]` — and the joint limits respected. The pose
+    /// this reaches may differ from the target; the caller (the supervisor) decides what that
+    /// error means. Returns the new joint values and the remaining pose error.
+    pub fn track<const N: usize>(
+        &self,
+        chain: &Chain,
+        q: &SVector<f64, N>,
+        target: &Isometry3<f64>,
+        max_dq: &SVector<f64, N>,
+    ) -> (SVector<f64, N>, Vector6<f64>) {
+        let (mut dq, _) = self.delta(chain, q, target);
+        let mut scale = 1.0f64;
+        for k in 0..N {
+            if dq[k].abs() > max_dq[k] {
+                scale = scale.min(max_dq[k] / dq[k].abs());
+            }
+        }
+        if !scale.is_finite() {
+            scale = 0.0;
+        }
+        dq *= scale;
+        let mut next = q + dq;
+        for (k, l) in chain.limits().iter().enumerate().take(N) {
+            next[k] = next[k].clamp(l.lower, l.upper);
+        }
+        let e = pose_error(&chain.forward(next.as_slice()), target);
+        (next, e)
+    }
+}
+
+/// Position and orientation parts of a pose error.
+pub fn split(e: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        Vector3::new(e[0], e[1], e[2]),
+        Vector3::new(e[3], e[4], e[5]),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    const URDF: &str = include_str!("../../../assets/robots/ur3e_gripper.urdf");
+
+    fn ur3e() -> Chain {
+        Chain::from_urdf(URDF, "base_link", "tcp").expect("chain")
+    }
+
+    proptest! {
+        #[test]
+        fn the_jacobian_matches_finite_differences(q in proptest::array::uniform6(-3.0f64..3.0)) {
+            let c = ur3e();
+            let q = SVector::<f64, 6>::from(q);
+            let (pose, j) = c.jacobian(&q);
+            let h = 1e-6;
+            for k in 0..6 {
+                let mut qp = q;
+                qp[k] += h;
+                let e = pose_error(&pose, &c.forward(qp.as_slice())) / h;
+                for i in 0..6 {
+                    prop_assert!((e[i] - j[(i, k)]).abs() < 1e-5, "J[{i},{k}] {} vs {}", j[(i, k)], e[i]);
+                }
+            }
+        }
+
+        #[test]
+        fn ik_reaches_reachable_targets(q in proptest::array::uniform6(-2.5f64..2.5)) {
+            let c = ur3e();
+            let q = SVector::<f64, 6>::from(q);
+            let (_, j) = c.jacobian(&q);
+            // Targets away from singularities: the solver must find them from a nearby start.
+            prop_assume!(condition_number(&j) < 50.0);
+            let target = c.forward(q.as_slice());
+            let start = q.map(|v| v + 0.2);
+            let s = DlsIk::default().solve(&c, &target, &start);
+            prop_assert!(s.converged, "{s:?}");
+            let back = pose_error(&c.forward(s.q.as_slice()), &target);
+            prop_assert!(split(&back).0.norm() < 2e-5);
+        }
+
+        #[test]
+        fn a_tracking_step_never_exceeds_its_joint_limit(
+            q in proptest::array::uniform6(-3.0f64..3.0),
+            dx in -0.5f64..0.5, dz in -0.5f64..0.5,
+        ) {
+            let c = ur3e();
+            let q = SVector::<f64, 6>::from(q);
+            let mut target = c.forward(q.as_slice());
+            target.translation.vector += Vector3::new(dx, 0.0, dz);
+            let max = SVector::<f64, 6>::repeat(0.01);
+            let (next, e) = DlsIk::default().track(&c, &q, &target, &max);
+            prop_assert!(e.iter().all(|v| v.is_finite()));
+            for k in 0..6 {
+                prop_assert!((next[k] - q[k]).abs() <= 0.01 + 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn measures_see_the_wrist_singularity() {
+        let c = ur3e();
+        // Wrist 2 at 0 aligns the wrist 1 and wrist 3 axes: a wrist singularity of the UR arms.
+        let singular = SVector::<f64, 6>::from([0.3, -1.2, 1.5, -1.0, 0.0, 0.4]);
+        let regular = SVector::<f64, 6>::from([0.3, -1.2, 1.5, -1.0, 1.2, 0.4]);
+        let (_, js) = c.jacobian(&singular);
+        let (_, jr) = c.jacobian(&regular);
+        assert!(condition_number(&js) > 1e6, "{}", condition_number(&js));
+        assert!(manipulability(&js) < 1e-8);
+        assert!(condition_number(&jr) < 30.0, "{}", condition_number(&jr));
+        assert!(manipulability(&jr) > 1e-4);
+    }
+
+    #[test]
+    fn mimic_joints_follow_their_leader() {
+        let urdf = r#"<robot name="m">
+          <link name="a"/><link name="b"/><link name="c"/>
+          <joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+            <axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+          <joint name="j2" type="revolute"><parent link="b"/><child link="c"/>
+            <origin xyz="1 0 0"/><axis xyz="0 0 1"/>
+            <limit lower="-3" upper="3" velocity="1" effort="1"/>
+            <mimic joint="j1" multiplier="2" offset="0.1"/></joint>
+        </robot>"#;
+        let c = Chain::from_urdf(urdf, "a", "c").expect("chain");
+        assert_eq!(c.dof(), 1);
+        let q = SVector::<f64, 1>::new(0.3);
+        let (tip, j) = c.jacobian(&q);
+        // Tip: rotation 0.3 + (2·0.3 + 0.1) = 1.0 rad about z, at (cos 0.3, sin 0.3, 0).
+        assert!((tip.rotation.angle() - 1.0).abs() < 1e-12);
+        assert!((tip.translation.vector - Vector3::new(0.3f64.cos(), 0.3f64.sin(), 0.0)).norm() < 1e-12);
+        assert!((j[(5, 0)] - 3.0).abs() < 1e-12, "dθ/dq = 1 + 2");
+        let bad = urdf.replace(r#"mimic joint="j1""#, r#"mimic joint="nope""#);
+        assert!(Chain::from_urdf(&bad, "a", "c").is_err());
+    }
+}
