@@ -86,6 +86,11 @@ enum Command {
         #[command(subcommand)]
         command: FuzzyCommand,
     },
+    /// Kinematics tools: forward and inverse kinematics of a URDF chain, CSV in and out.
+    Kin {
+        #[command(subcommand)]
+        command: KinCommand,
+    },
     /// Signal tools.
     Signal {
         #[command(subcommand)]
@@ -152,6 +157,45 @@ enum FuzzyCommand {
         /// Write the table here (default: stdout).
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
+    },
+}
+
+#[derive(clap::Args)]
+struct ChainArgs {
+    /// The robot description.
+    #[arg(long, value_name = "FILE")]
+    urdf: PathBuf,
+    /// First link of the chain.
+    #[arg(long, default_value = "base_link")]
+    base: String,
+    /// Last link of the chain.
+    #[arg(long, default_value = "tcp")]
+    tip: String,
+}
+
+#[derive(Subcommand)]
+enum KinCommand {
+    /// Joint values on stdin (CSV, one column per joint: named by the joints' names, or in
+    /// chain order), tip poses `x,y,z,qx,qy,qz,qw` on stdout (m, unit quaternion).
+    Fk {
+        #[command(flatten)]
+        chain: ChainArgs,
+    },
+    /// Tip poses on stdin (CSV `x,y,z,qx,qy,qz,qw`), joint values, `converged` (1/0),
+    /// `residual_m` and `residual_rad` on stdout. Damped least squares with adaptive damping;
+    /// each row starts from the previous solution.
+    Ik {
+        #[command(flatten)]
+        chain: ChainArgs,
+        /// Iterations per start.
+        #[arg(long, default_value_t = 100)]
+        iterations: usize,
+        /// Position tolerance, m.
+        #[arg(long, default_value_t = 1e-5)]
+        tolerance_m: f64,
+        /// Orientation tolerance, rad.
+        #[arg(long, default_value_t = 1e-4)]
+        tolerance_rad: f64,
     },
 }
 
@@ -600,6 +644,38 @@ fn run(cli: Cli) -> Result<()> {
                     table.probes
                 );
             }
+        }
+        Command::Kin {
+            command: KinCommand::Fk { chain },
+        } => {
+            let c = gauntlet::tools::load_chain(&chain.urdf, &chain.base, &chain.tip)?;
+            gauntlet::tools::kin_fk(&c, std::io::stdin().lock(), std::io::stdout().lock())?;
+        }
+        Command::Kin {
+            command:
+                KinCommand::Ik {
+                    chain,
+                    iterations,
+                    tolerance_m,
+                    tolerance_rad,
+                },
+        } => {
+            for (name, v) in [
+                ("--tolerance-m", tolerance_m),
+                ("--tolerance-rad", tolerance_rad),
+            ] {
+                if !(v.is_finite() && v > 0.0) {
+                    anyhow::bail!("{name} {v}: must be a finite number above 0");
+                }
+            }
+            let c = gauntlet::tools::load_chain(&chain.urdf, &chain.base, &chain.tip)?;
+            let ik = gauntlet_kinematics::DlsIk {
+                max_iterations: iterations.max(1),
+                tolerance_m,
+                tolerance_rad,
+                ..Default::default()
+            };
+            gauntlet::tools::kin_ik(&c, &ik, std::io::stdin().lock(), std::io::stdout().lock())?;
         }
         Command::Signal {
             command:

@@ -176,3 +176,184 @@ pub fn lowpass(
     out.flush()?;
     Ok(n)
 }
+
+/// Read a chain for the `kin` tools.
+pub fn load_chain(
+    urdf: &std::path::Path,
+    base: &str,
+    tip: &str,
+) -> Result<gauntlet_kinematics::Chain> {
+    let name = urdf.display().to_string();
+    let text = std::fs::read_to_string(urdf).with_context(|| format!("reading {name}"))?;
+    gauntlet_kinematics::Chain::from_urdf(&text, base, tip)
+        .with_context(|| format!("{name}: chain {base} → {tip}"))
+}
+
+/// The column of each joint: by name when the header names every joint, else in chain order
+/// when there are exactly as many columns as joints.
+fn joint_columns(chain: &gauntlet_kinematics::Chain, header: &[String]) -> Result<Vec<usize>> {
+    let names = chain.joint_names();
+    let by_name: Option<Vec<usize>> = names
+        .iter()
+        .map(|n| header.iter().position(|h| h == n))
+        .collect();
+    match by_name {
+        Some(cols) => Ok(cols),
+        None if header.len() == names.len() => Ok((0..names.len()).collect()),
+        None => bail!(
+            "stdin: the header ({}) neither names every joint ({}) nor has one column per joint",
+            header.join(","),
+            names.join(",")
+        ),
+    }
+}
+
+const POSE_COLUMNS: [&str; 7] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
+
+fn pose_row(p: &nalgebra::Isometry3<f64>) -> Vec<String> {
+    let (t, q) = (p.translation.vector, p.rotation.coords);
+    [t.x, t.y, t.z, q.x, q.y, q.z, q.w]
+        .iter()
+        .map(|v| format_number(*v))
+        .collect()
+}
+
+/// `gauntlet kin fk`: joint values in (CSV), TCP poses `x,y,z,qx,qy,qz,qw` out.
+pub fn kin_fk(
+    chain: &gauntlet_kinematics::Chain,
+    input: impl Read,
+    output: impl Write,
+) -> Result<()> {
+    let (header, mut reader) = read_table(input)?;
+    let cols = joint_columns(chain, &header)?;
+    let mut out = csv::Writer::from_writer(output);
+    out.write_record(POSE_COLUMNS)?;
+    let mut q = vec![0.0; cols.len()];
+    rows(&mut reader, &header, |v| {
+        for (k, c) in cols.iter().enumerate() {
+            q[k] = v[*c];
+        }
+        out.write_record(pose_row(&chain.forward(&q)))?;
+        Ok(())
+    })?;
+    out.flush()?;
+    Ok(())
+}
+
+/// Starts tried, in order, when the previous row's solution does not converge: the joints'
+/// mid-range (0 for ±2π joints), then elbow-up / elbow-down shapes of a 6-axis arm.
+fn ik_starts<const N: usize>(chain: &gauntlet_kinematics::Chain) -> Vec<nalgebra::SVector<f64, N>> {
+    let mid = nalgebra::SVector::<f64, N>::from_fn(|k, _| {
+        let l = chain.limits()[k];
+        if l.lower.is_finite() && l.upper.is_finite() {
+            (l.lower + l.upper) / 2.0
+        } else {
+            0.0
+        }
+    });
+    let mut starts = vec![mid];
+    for shape in [
+        [0.0, -1.2, 1.6, -1.6, -1.6, 0.0],
+        [0.0, -2.0, -1.6, -1.0, 1.6, 0.0],
+        [1.6, -1.0, 1.0, 0.0, 1.0, 0.0],
+        [-1.6, -1.0, 1.0, 0.0, -1.0, 0.0],
+    ] {
+        starts.push(nalgebra::SVector::<f64, N>::from_fn(|k, _| {
+            shape.get(k).copied().unwrap_or(0.0)
+        }));
+    }
+    starts
+}
+
+fn kin_ik_n<const N: usize>(
+    chain: &gauntlet_kinematics::Chain,
+    ik: &gauntlet_kinematics::DlsIk,
+    input: impl Read,
+    output: impl Write,
+) -> Result<()> {
+    let (header, mut reader) = read_table(input)?;
+    let cols: Vec<usize> = POSE_COLUMNS
+        .iter()
+        .map(|c| {
+            header.iter().position(|h| h == c).with_context(|| {
+                format!(
+                    "stdin: no `{c}` column (the header must name x,y,z,qx,qy,qz,qw; it is {})",
+                    header.join(",")
+                )
+            })
+        })
+        .collect::<Result<_>>()?;
+    let mut out = csv::Writer::from_writer(output);
+    let mut head: Vec<String> = chain.joint_names().to_vec();
+    head.extend(["converged", "residual_m", "residual_rad"].map(String::from));
+    out.write_record(&head)?;
+    let starts = ik_starts::<N>(chain);
+    let mut warm: Option<nalgebra::SVector<f64, N>> = None;
+    let mut line = 1u64;
+    rows(&mut reader, &header, |v| {
+        line += 1;
+        let p = |i: usize| v[cols[i]];
+        let quat = nalgebra::Quaternion::new(p(6), p(3), p(4), p(5));
+        if !(quat.norm() > 1e-9) {
+            bail!(
+                "stdin line {line}: the quaternion ({}, {}, {}, {}) has no direction",
+                p(3),
+                p(4),
+                p(5),
+                p(6)
+            );
+        }
+        let target = nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(p(0), p(1), p(2)),
+            nalgebra::UnitQuaternion::from_quaternion(quat),
+        );
+        let mut best: Option<gauntlet_kinematics::IkSolution<N>> = None;
+        for start in warm.iter().chain(&starts) {
+            let s = ik.solve(chain, &target, start);
+            let better =
+                best.is_none_or(|b| s.residual_m + s.residual_rad < b.residual_m + b.residual_rad);
+            if better {
+                best = Some(s);
+            }
+            if s.converged {
+                break;
+            }
+        }
+        let Some(s) = best else {
+            bail!("no start configuration");
+        };
+        if s.converged {
+            warm = Some(s.q);
+        }
+        let mut row: Vec<String> = s.q.iter().map(|x| format_number(*x)).collect();
+        row.push(u8::from(s.converged).to_string());
+        row.push(format_number(s.residual_m));
+        row.push(format_number(s.residual_rad));
+        out.write_record(&row)?;
+        Ok(())
+    })?;
+    out.flush()?;
+    Ok(())
+}
+
+/// `gauntlet kin ik`: poses in (`x,y,z,qx,qy,qz,qw`), joint values, `converged` (1/0) and the
+/// residuals out. Each row starts from the previous row's solution, then from a few fixed
+/// configurations.
+pub fn kin_ik(
+    chain: &gauntlet_kinematics::Chain,
+    ik: &gauntlet_kinematics::DlsIk,
+    input: impl Read,
+    output: impl Write,
+) -> Result<()> {
+    match chain.dof() {
+        1 => kin_ik_n::<1>(chain, ik, input, output),
+        2 => kin_ik_n::<2>(chain, ik, input, output),
+        3 => kin_ik_n::<3>(chain, ik, input, output),
+        4 => kin_ik_n::<4>(chain, ik, input, output),
+        5 => kin_ik_n::<5>(chain, ik, input, output),
+        6 => kin_ik_n::<6>(chain, ik, input, output),
+        7 => kin_ik_n::<7>(chain, ik, input, output),
+        8 => kin_ik_n::<8>(chain, ik, input, output),
+        n => bail!("kin ik handles chains of 1 to 8 joints; this one has {n}"),
+    }
+}

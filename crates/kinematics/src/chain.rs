@@ -108,9 +108,7 @@ impl Chain {
         // Mimic joints follow another joint of the chain and are not variables of their own.
         let independent: Vec<&str> = path
             .iter()
-            .filter(|j| {
-                j.mimic.is_none() && !matches!(j.joint_type, urdf_rs::JointType::Fixed)
-            })
+            .filter(|j| j.mimic.is_none() && !matches!(j.joint_type, urdf_rs::JointType::Fixed))
             .map(|j| j.name.as_str())
             .collect();
         let mut links = Vec::new();
@@ -237,15 +235,13 @@ impl Chain {
         let mut pose = Isometry3::identity();
         for l in &self.links {
             pose *= l.origin;
-            let value = l
-                .var
-                .map_or(0.0, |(k, mul, off)| mul * q.get(k).copied().unwrap_or(0.0) + off);
+            let value = l.var.map_or(0.0, |(k, mul, off)| {
+                mul * q.get(k).copied().unwrap_or(0.0) + off
+            });
             match l.kind {
                 JointKind::Fixed => {}
                 JointKind::Revolute(axis) => pose *= UnitQuaternion::from_axis_angle(&axis, value),
-                JointKind::Prismatic(axis) => {
-                    pose *= Translation3::from(axis.into_inner() * value)
-                }
+                JointKind::Prismatic(axis) => pose *= Translation3::from(axis.into_inner() * value),
             }
             visit(&l.name, &pose);
         }

@@ -30,7 +30,11 @@ pub fn manipulability<const N: usize>(j: &SMatrix<f64, 6, N>) -> f64 {
 pub fn condition_number<const N: usize>(j: &SMatrix<f64, 6, N>) -> f64 {
     let (sv, n) = singular_values(j);
     let lo = sv[n.max(1) - 1];
-    if lo <= 1e-300 { f64::INFINITY } else { sv[0] / lo }
+    if lo <= 1e-300 {
+        f64::INFINITY
+    } else {
+        sv[0] / lo
+    }
 }
 
 /// The pose error from `current` to `target`: translation (m) and rotation (axis · angle, rad),
@@ -44,10 +48,12 @@ pub fn pose_error(current: &Isometry3<f64>, target: &Isometry3<f64>) -> Vector6<
 /// Damped least-squares IK settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DlsIk {
-    /// Largest damping λ, used at a singularity (m).
+    /// Largest damping λ, used at a singularity.
     pub lambda_max: f64,
-    /// Smallest singular value below which damping starts (Chiaverini's ε).
-    pub sigma_threshold: f64,
+    /// Manipulability below which damping starts (w₀ of Nakamura and Hanafusa). The default,
+    /// 1e-4, is about the 7th percentile of the UR3e's manipulability over random
+    /// configurations.
+    pub manipulability_threshold: f64,
     /// Iterations of [`DlsIk::solve`].
     pub max_iterations: usize,
     /// Position tolerance, m.
@@ -62,7 +68,7 @@ impl Default for DlsIk {
     fn default() -> Self {
         Self {
             lambda_max: 0.05,
-            sigma_threshold: 0.04,
+            manipulability_threshold: 1e-4,
             max_iterations: 100,
             tolerance_m: 1e-5,
             tolerance_rad: 1e-4,
@@ -88,8 +94,9 @@ pub struct IkSolution<const N: usize> {
 
 impl DlsIk {
     /// One damped least-squares step from `q` toward `target`: Δq = Jᵀ(J Jᵀ + λ² I)⁻¹ e, with
-    /// λ² = (1 − (σ_min/ε)²) λ_max² when the smallest singular value σ_min is below ε
-    /// (Chiaverini's adaptive damping) and 0 otherwise. Returns Δq and the error `e` it was
+    /// λ² = λ_max² (1 − w/w₀)² when the manipulability w = √det(J Jᵀ) is below w₀ and 0
+    /// otherwise (Nakamura and Hanafusa's adaptive damping; w comes from the Cholesky factor,
+    /// so no decomposition beyond the one that solves). Returns Δq and the error `e` it was
     /// computed from.
     pub fn delta<const N: usize>(
         &self,
@@ -99,16 +106,21 @@ impl DlsIk {
     ) -> (SVector<f64, N>, Vector6<f64>) {
         let (pose, j) = chain.jacobian(q);
         let e = pose_error(&pose, target);
-        let (sv, n) = singular_values(&j);
-        let sigma_min = sv[n.max(1) - 1];
-        let lambda2 = if sigma_min < self.sigma_threshold {
-            let r = sigma_min / self.sigma_threshold;
-            (1.0 - r * r) * self.lambda_max * self.lambda_max
+        let jjt = j * j.transpose();
+        let eye = SMatrix::<f64, 6, 6>::identity();
+        let w0 = self.manipulability_threshold;
+        let undamped = (jjt + eye * 1e-12).cholesky();
+        // √det(J Jᵀ) is the product of the Cholesky factor's diagonal.
+        let w = undamped
+            .as_ref()
+            .map_or(0.0, |c| c.l_dirty().diagonal().iter().product::<f64>());
+        let factor = if w >= w0 {
+            undamped
         } else {
-            0.0
+            let r = 1.0 - w / w0;
+            (jjt + eye * (self.lambda_max * self.lambda_max * r * r).max(1e-12)).cholesky()
         };
-        let jjt = j * j.transpose() + SMatrix::<f64, 6, 6>::identity() * lambda2.max(1e-12);
-        let dq = match jjt.cholesky() {
+        let dq = match factor {
             Some(c) => j.transpose() * c.solve(&e),
             None => SVector::zeros(),
         };
@@ -130,10 +142,19 @@ impl DlsIk {
         };
         let mut q = *q0;
         clamp(&mut q);
+        // Stop early when the error has not shrunk by 1 % in 10 iterations: stuck against a
+        // joint limit or in a local minimum.
+        let (mut best, mut best_at) = (f64::INFINITY, 0);
         for it in 0..self.max_iterations {
             let (mut dq, e) = self.delta(chain, &q, target);
             if self.within(&e) {
                 return self.result(q, &e, true, it);
+            }
+            let size = e.norm();
+            if size < best * 0.99 {
+                (best, best_at) = (size, it);
+            } else if it - best_at >= 10 {
+                return self.result(q, &e, false, it);
             }
             let biggest = dq.amax();
             if biggest > self.max_step_rad {
@@ -270,6 +291,28 @@ mod tests {
     }
 
     #[test]
+    #[ignore = "prints the distribution of manipulability over random configurations"]
+    fn manipulability_distribution() {
+        let c = ur3e();
+        let mut st = 7u64;
+        let mut v: Vec<f64> = (0..2000)
+            .map(|_| {
+                let q = SVector::<f64, 6>::from_fn(|_, _| {
+                    st ^= st << 13;
+                    st ^= st >> 7;
+                    st ^= st << 17;
+                    ((st >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * 3.1
+                });
+                manipulability(&c.jacobian(&q).1)
+            })
+            .collect();
+        v.sort_by(f64::total_cmp);
+        for p in [0.01, 0.05, 0.1, 0.25, 0.5, 0.75, 0.9] {
+            eprintln!("p{p}: {:.3e}", v[(p * v.len() as f64) as usize]);
+        }
+    }
+
+    #[test]
     fn measures_see_the_wrist_singularity() {
         let c = ur3e();
         // Wrist 2 at 0 aligns the wrist 1 and wrist 3 axes: a wrist singularity of the UR arms.
@@ -300,7 +343,9 @@ mod tests {
         let (tip, j) = c.jacobian(&q);
         // Tip: rotation 0.3 + (2·0.3 + 0.1) = 1.0 rad about z, at (cos 0.3, sin 0.3, 0).
         assert!((tip.rotation.angle() - 1.0).abs() < 1e-12);
-        assert!((tip.translation.vector - Vector3::new(0.3f64.cos(), 0.3f64.sin(), 0.0)).norm() < 1e-12);
+        assert!(
+            (tip.translation.vector - Vector3::new(0.3f64.cos(), 0.3f64.sin(), 0.0)).norm() < 1e-12
+        );
         assert!((j[(5, 0)] - 3.0).abs() < 1e-12, "dθ/dq = 1 + 2");
         let bad = urdf.replace(r#"mimic joint="j1""#, r#"mimic joint="nope""#);
         assert!(Chain::from_urdf(&bad, "a", "c").is_err());
