@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+pub mod collision;
 mod limiter;
 mod limits;
 mod watchdog;

@@ -1,0 +1,471 @@
+//! Collision checking with `parry3d` (f64): each robot's links as the primitive shapes of its
+//! URDF (collision shapes, else visual), a scene of boxes, and checks of self, robot–robot and
+//! robot–environment pairs with a clearance margin, every call. A bounding-sphere test skips
+//! pairs that are far apart; the hot path allocates nothing.
+
+use gauntlet_kinematics::Chain;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use parry3d_f64::math::{Pose, Rot3, Vec3};
+use parry3d_f64::shape::SharedShape;
+
+/// Errors building a collision model.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum CollisionError {
+    /// The URDF does not parse or the chain cannot be built.
+    #[error("collision model: {0}")]
+    Model(String),
+    /// A shape with unusable dimensions.
+    #[error("collision model: link `{link}`: {reason}")]
+    BadShape {
+        /// The link.
+        link: String,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// One primitive shape fixed to a link (or to the world, for the scene).
+#[derive(Clone)]
+struct Part {
+    /// Pose in the link frame.
+    local: Isometry3<f64>,
+    shape: SharedShape,
+    /// Radius of a sphere about `local`'s origin that holds the shape.
+    radius: f64,
+}
+
+impl std::fmt::Debug for Part {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Part")
+            .field("radius", &self.radius)
+            .finish_non_exhaustive()
+    }
+}
+
+fn part(local: Isometry3<f64>, g: &urdf_rs::Geometry, link: &str) -> Result<Option<Part>, CollisionError> {
+    let bad = |reason: String| CollisionError::BadShape {
+        link: link.to_owned(),
+        reason,
+    };
+    let ok = |v: f64| v.is_finite() && v > 0.0;
+    Ok(Some(match g {
+        urdf_rs::Geometry::Box { size } => {
+            let [x, y, z] = **size;
+            if !(ok(x) && ok(y) && ok(z)) {
+                return Err(bad(format!("box size {x} {y} {z}")));
+            }
+            Part {
+                local,
+                shape: SharedShape::cuboid(x / 2.0, y / 2.0, z / 2.0),
+                radius: (x * x + y * y + z * z).sqrt() / 2.0,
+            }
+        }
+        urdf_rs::Geometry::Cylinder { radius, length } | urdf_rs::Geometry::Capsule { radius, length } => {
+            if !(ok(*radius) && ok(*length)) {
+                return Err(bad(format!("cylinder radius {radius} length {length}")));
+            }
+            // URDF cylinders run along z, parry's along y: turn y onto z.
+            let along_z = local
+                * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+            let capsule = matches!(g, urdf_rs::Geometry::Capsule { .. });
+            Part {
+                local: along_z,
+                shape: if capsule {
+                    SharedShape::capsule_y(length / 2.0, *radius)
+                } else {
+                    SharedShape::cylinder(length / 2.0, *radius)
+                },
+                radius: (radius * radius + length * length / 4.0).sqrt()
+                    + if capsule { *radius } else { 0.0 },
+            }
+        }
+        urdf_rs::Geometry::Sphere { radius } => {
+            if !ok(*radius) {
+                return Err(bad(format!("sphere radius {radius}")));
+            }
+            Part {
+                local,
+                shape: SharedShape::ball(*radius),
+                radius: *radius,
+            }
+        }
+        urdf_rs::Geometry::Mesh { .. } => return Ok(None),
+    }))
+}
+
+fn iso(p: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [x, y, z] = *p.xyz;
+    let [r, pi, yaw] = *p.rpy;
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, pi, yaw),
+    )
+}
+
+fn to_parry(p: &Isometry3<f64>) -> Pose {
+    let t = p.translation.vector;
+    let q = p.rotation.coords;
+    Pose::from_parts(Vec3::new(t.x, t.y, t.z), Rot3::from_xyzw(q.x, q.y, q.z, q.w))
+}
+
+/// A body of the checker: a robot link or a scene object.
+#[derive(Debug, Clone)]
+struct Body {
+    name: String,
+    /// Robot index (`None`: scene).
+    robot: Option<usize>,
+    /// Position along the robot's chain (0 = base).
+    index: usize,
+    parts: Vec<Part>,
+}
+
+/// A robot placed in the world.
+#[derive(Debug, Clone)]
+pub struct RobotModel {
+    /// Its name (for reports).
+    pub name: String,
+    chain: Chain,
+    base: Isometry3<f64>,
+    /// Chain link index (+1; 0 is the base link) of each body of this robot.
+    bodies: Vec<usize>,
+}
+
+/// An axis-aligned box of the scene (a table, a wall of a box), world frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneBox {
+    /// Name, for reports.
+    pub name: &'static str,
+    /// Centre, m.
+    pub center: [f64; 3],
+    /// Full size along x, y, z, m.
+    pub size: [f64; 3],
+}
+
+/// The first colliding pair found.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Contact {
+    /// One body ("robot/link" or the scene object's name).
+    pub a: String,
+    /// The other.
+    pub b: String,
+    /// Which kind of pair.
+    pub kind: ContactKind,
+}
+
+/// The kind of a colliding pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ContactKind {
+    /// Two links of one robot.
+    SelfCollision,
+    /// Links of two robots.
+    RobotRobot,
+    /// A link and the scene.
+    Environment,
+}
+
+/// Checks configurations of several robots against each other and a scene.
+#[derive(Debug, Clone)]
+pub struct CollisionChecker {
+    robots: Vec<RobotModel>,
+    bodies: Vec<Body>,
+    /// Pairs of body indices checked, after the allowed-collision filtering.
+    pairs: Vec<(usize, usize)>,
+    /// World pose of each body, reused between calls.
+    poses: Vec<Isometry3<f64>>,
+    margin: f64,
+}
+
+impl CollisionChecker {
+    /// An empty world with clearance `margin` (m): bodies closer than that count as touching.
+    pub fn new(margin: f64) -> Self {
+        Self {
+            robots: Vec::new(),
+            bodies: Vec::new(),
+            pairs: Vec::new(),
+            poses: Vec::new(),
+            margin: margin.max(0.0),
+        }
+    }
+
+    /// Add a robot: the chain `base` → `tip` of `urdf`, its base at `base_pose` in the world.
+    /// Returns its index.
+    pub fn add_robot(
+        &mut self,
+        name: &str,
+        urdf: &str,
+        base: &str,
+        tip: &str,
+        base_pose: Isometry3<f64>,
+    ) -> Result<usize, CollisionError> {
+        let chain = Chain::from_urdf(urdf, base, tip).map_err(|e| CollisionError::Model(e.to_string()))?;
+        let robot = urdf_rs::read_from_string(urdf).map_err(|e| CollisionError::Model(e.to_string()))?;
+        let r = self.robots.len();
+        let mut bodies = Vec::new();
+        let links: Vec<String> = std::iter::once(base.to_owned())
+            .chain(chain.link_names().map(str::to_owned))
+            .collect();
+        for (index, link_name) in links.iter().enumerate() {
+            let Some(link) = robot.links.iter().find(|l| &l.name == link_name) else {
+                continue;
+            };
+            let shapes: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if link.collision.is_empty() {
+                link.visual.iter().map(|v| (&v.origin, &v.geometry)).collect()
+            } else {
+                link.collision.iter().map(|c| (&c.origin, &c.geometry)).collect()
+            };
+            let mut parts = Vec::new();
+            for (o, g) in shapes {
+                if let Some(p) = part(iso(o), g, link_name)? {
+                    parts.push(p);
+                }
+            }
+            if parts.is_empty() {
+                continue;
+            }
+            bodies.push(index);
+            self.bodies.push(Body {
+                name: format!("{name}/{link_name}"),
+                robot: Some(r),
+                index,
+                parts,
+            });
+            self.poses.push(Isometry3::identity());
+        }
+        self.robots.push(RobotModel {
+            name: name.to_owned(),
+            chain,
+            base: base_pose,
+            bodies,
+        });
+        self.rebuild_pairs();
+        Ok(r)
+    }
+
+    /// Add a box to the scene.
+    pub fn add_box(&mut self, b: SceneBox) -> Result<(), CollisionError> {
+        let g = urdf_rs::Geometry::Box {
+            size: urdf_rs::Vec3(b.size),
+        };
+        let local = Isometry3::translation(b.center[0], b.center[1], b.center[2]);
+        let p = part(local, &g, b.name)?.ok_or_else(|| CollisionError::Model("box".into()))?;
+        self.bodies.push(Body {
+            name: b.name.to_owned(),
+            robot: None,
+            index: 0,
+            parts: vec![p],
+        });
+        self.poses.push(Isometry3::identity());
+        self.rebuild_pairs();
+        Ok(())
+    }
+
+    /// The robots, in the order they were added.
+    pub fn robots(&self) -> &[RobotModel] {
+        &self.robots
+    }
+
+    /// Which pairs are checked: every pair of bodies, except two links of one robot next to each
+    /// other on the chain (their shapes meet at the joint), and a robot's base link against the
+    /// scene (it stands on the table). Pairs of one robot that collide in every one of 200 random
+    /// configurations (shapes that always overlap) are left out too, as MoveIt's setup
+    /// assistant does.
+    fn rebuild_pairs(&mut self) {
+        self.pairs.clear();
+        for a in 0..self.bodies.len() {
+            for b in a + 1..self.bodies.len() {
+                let (x, y) = (&self.bodies[a], &self.bodies[b]);
+                let keep = match (x.robot, y.robot) {
+                    (None, None) => false,
+                    (Some(r), Some(s)) if r == s => {
+                        let bodies = &self.robots[r].bodies;
+                        let pa = bodies.iter().position(|i| *i == x.index);
+                        let pb = bodies.iter().position(|i| *i == y.index);
+                        matches!((pa, pb), (Some(pa), Some(pb)) if pa.abs_diff(pb) > 1)
+                    }
+                    (Some(_), None) => x.index != 0,
+                    (None, Some(_)) => y.index != 0,
+                    _ => true,
+                };
+                if keep {
+                    self.pairs.push((a, b));
+                }
+            }
+        }
+        // Self pairs that always overlap.
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut always: Vec<bool> = self
+            .pairs
+            .iter()
+            .map(|(a, b)| self.bodies[*a].robot.is_some() && self.bodies[*a].robot == self.bodies[*b].robot)
+            .collect();
+        if always.iter().any(|x| *x) {
+            for _ in 0..200 {
+                let qs: Vec<Vec<f64>> = self
+                    .robots
+                    .iter()
+                    .map(|r| {
+                        r.chain
+                            .limits()
+                            .iter()
+                            .map(|l| {
+                                state ^= state << 13;
+                                state ^= state >> 7;
+                                state ^= state << 17;
+                                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                                let (lo, hi) = (l.lower.max(-std::f64::consts::PI), l.upper.min(std::f64::consts::PI));
+                                lo + u * (hi - lo)
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let refs: Vec<&[f64]> = qs.iter().map(Vec::as_slice).collect();
+                self.place(&refs);
+                for (k, (a, b)) in self.pairs.iter().enumerate() {
+                    if always[k] && !self.touching(*a, *b) {
+                        always[k] = false;
+                    }
+                }
+            }
+        }
+        let mut k = 0;
+        self.pairs.retain(|_| {
+            let keep = !always[k];
+            k += 1;
+            keep
+        });
+    }
+
+    /// Put every body at its world pose for joint values `q[r]` of robot `r`.
+    fn place(&mut self, q: &[&[f64]]) {
+        for (i, body) in self.bodies.iter().enumerate() {
+            if body.robot.is_none() {
+                self.poses[i] = Isometry3::identity();
+            }
+        }
+        for (r, robot) in self.robots.iter().enumerate() {
+            let qr = q.get(r).copied().unwrap_or(&[]);
+            let base = robot.base;
+            // Index 0 is the base link itself.
+            let mut at = 0usize;
+            let bodies = &self.bodies;
+            let poses = &mut self.poses;
+            let set = |index: usize, pose: &Isometry3<f64>, poses: &mut Vec<Isometry3<f64>>| {
+                for (i, b) in bodies.iter().enumerate() {
+                    if b.robot == Some(r) && b.index == index {
+                        poses[i] = base * pose;
+                    }
+                }
+            };
+            set(0, &Isometry3::identity(), poses);
+            robot.chain.walk(qr, |_, pose| {
+                at += 1;
+                set(at, pose, poses);
+            });
+        }
+    }
+
+    fn touching(&self, a: usize, b: usize) -> bool {
+        let (x, y) = (&self.bodies[a], &self.bodies[b]);
+        for p in &x.parts {
+            let pp = self.poses[a] * p.local;
+            for q in &y.parts {
+                let pq = self.poses[b] * q.local;
+                let gap = (pp.translation.vector - pq.translation.vector).norm();
+                if gap > p.radius + q.radius + self.margin {
+                    continue;
+                }
+                match parry3d_f64::query::distance(&to_parry(&pp), p.shape.as_ref(), &to_parry(&pq), q.shape.as_ref()) {
+                    Ok(d) if d.distance > self.margin => {}
+                    // An unsupported pair is treated as touching: never silently unchecked.
+                    _ => return true,
+                }
+            }
+        }
+        false
+    }
+
+    /// The first pair closer than the margin for joint values `q[r]` of each robot, if any.
+    pub fn check(&mut self, q: &[&[f64]]) -> Option<Contact> {
+        self.place(q);
+        for &(a, b) in &self.pairs {
+            if self.touching(a, b) {
+                let (x, y) = (&self.bodies[a], &self.bodies[b]);
+                let kind = match (x.robot, y.robot) {
+                    (Some(r), Some(s)) if r == s => ContactKind::SelfCollision,
+                    (Some(_), Some(_)) => ContactKind::RobotRobot,
+                    _ => ContactKind::Environment,
+                };
+                return Some(Contact {
+                    a: x.name.clone(),
+                    b: y.name.clone(),
+                    kind,
+                });
+            }
+        }
+        None
+    }
+
+    /// Pairs checked per call.
+    pub fn pair_count(&self) -> usize {
+        self.pairs.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const URDF: &str = include_str!("../../../assets/robots/ur3e_gripper.urdf");
+    const HOME: [f64; 6] = [0.0, -1.57, 1.4, -1.4, -1.57, 0.0];
+
+    fn world() -> CollisionChecker {
+        let mut c = CollisionChecker::new(0.005);
+        c.add_robot("a", URDF, "base_link", "tcp", Isometry3::identity())
+            .expect("robot a");
+        c.add_robot("b", URDF, "base_link", "tcp", Isometry3::translation(0.8, 0.0, 0.0))
+            .expect("robot b");
+        c.add_box(SceneBox {
+            name: "table",
+            center: [0.4, 0.0, -0.02],
+            size: [2.0, 1.5, 0.04],
+        })
+        .expect("table");
+        c
+    }
+
+    #[test]
+    fn home_is_free_and_the_table_is_solid() {
+        let mut c = world();
+        assert!(c.pair_count() > 20, "{}", c.pair_count());
+        assert_eq!(c.check(&[&HOME, &HOME]), None);
+        // Shoulder lift down past horizontal drives the arm into the table.
+        let down = [0.0, 0.6, 0.0, 0.0, 0.0, 0.0];
+        let hit = c.check(&[&down, &HOME]).expect("in the table");
+        assert_eq!(hit.kind, ContactKind::Environment);
+        assert!(hit.a.starts_with("a/") && hit.b == "table", "{hit:?}");
+    }
+
+    #[test]
+    fn two_arms_reaching_for_each_other_collide() {
+        let mut c = world();
+        // Both arms stretched horizontally toward each other along x (bases 0.8 m apart, each
+        // reaching about 0.5 m).
+        let toward_b = [0.0, -std::f64::consts::PI, 0.0, 0.0, 0.0, 0.0];
+        let toward_a = [std::f64::consts::PI, -std::f64::consts::PI, 0.0, 0.0, 0.0, 0.0];
+        let hit = c.check(&[&toward_b, &toward_a]).expect("arms meet");
+        assert_eq!(hit.kind, ContactKind::RobotRobot, "{hit:?}");
+    }
+
+    #[test]
+    fn folding_the_arm_onto_itself_is_a_self_collision() {
+        let mut c = CollisionChecker::new(0.005);
+        c.add_robot("a", URDF, "base_link", "tcp", Isometry3::identity())
+            .expect("robot");
+        // The elbow folded fully back brings the forearm and wrist onto the upper arm.
+        let folded = [0.0, -1.57, 3.1, 0.0, 0.0, 0.0];
+        let hit = c.check(&[&folded]).expect("folded");
+        assert_eq!(hit.kind, ContactKind::SelfCollision, "{hit:?}");
+        assert_eq!(c.check(&[&HOME]), None);
+    }
+}
