@@ -1,8 +1,10 @@
 #![doc = include_str!("../README.md")]
 
 mod controller;
+mod coupling;
 mod gestures;
 
+pub use coupling::Coupling;
 pub use controller::{Fuzzy, JointVelocityController, MappingError, Piecewise};
 pub use gestures::{
     ARM_JOINTS, GestureMap, Gripper, Intent, IntentMapper, LEFT_GRIPPER, LEFT_RING, TABLE1,

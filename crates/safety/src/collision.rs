@@ -131,6 +131,23 @@ pub struct RobotModel {
     bodies: Vec<usize>,
 }
 
+impl RobotModel {
+    /// Its kinematic chain.
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    /// Where its base stands in the world.
+    pub fn base(&self) -> &Isometry3<f64> {
+        &self.base
+    }
+
+    /// The tip's pose in the world for joint values `q`.
+    pub fn tcp_in_world(&self, q: &[f64]) -> Isometry3<f64> {
+        self.base * self.chain.forward(q)
+    }
+}
+
 /// An axis-aligned box of the scene (a table, a wall of a box), world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SceneBox {
@@ -387,8 +404,20 @@ impl CollisionChecker {
 
     /// The first pair closer than the margin for joint values `q[r]` of each robot, if any.
     pub fn check(&mut self, q: &[&[f64]]) -> Option<Contact> {
+        self.check_involving(q, None)
+    }
+
+    /// Like [`CollisionChecker::check`], but only the pairs with a link of robot `robot` (all
+    /// pairs for `None`): what changes when only that robot's configuration is new.
+    pub fn check_involving(&mut self, q: &[&[f64]], robot: Option<usize>) -> Option<Contact> {
         self.place(q);
         for &(a, b) in &self.pairs {
+            if let Some(r) = robot
+                && self.bodies[a].robot != Some(r)
+                && self.bodies[b].robot != Some(r)
+            {
+                continue;
+            }
             if self.touching(a, b) {
                 let (x, y) = (&self.bodies[a], &self.bodies[b]);
                 let kind = match (x.robot, y.robot) {

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod collision;
+pub mod guard;
 mod limiter;
 mod limits;
 mod watchdog;

@@ -3,9 +3,11 @@
 mod arm;
 mod glove;
 mod operator;
+mod tracker;
 mod workcell;
 
 pub use arm::{JointDrive, SimArm};
 pub use glove::{SimGlove, SimHand};
 pub use operator::{Action, OperatorConfig, SimOperator, SpeedCurve};
+pub use tracker::{FASTRAK, FLOCK_OF_BIRDS, SimTracker, TrackerModel, TrackerSample};
 pub use workcell::{Workcell, WorkcellState};

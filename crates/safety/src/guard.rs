@@ -1,0 +1,247 @@
+//! The configuration guard of pose teleoperation (seed 002): a commanded configuration is sent
+//! only if it is within the joint limits, keeps the TCP inside the workspace, is not at a
+//! singularity the motion approaches, follows the commanded pose closely enough, and is free
+//! of collisions — itself and the configuration the arm would stop at if it braked from there.
+//! Otherwise the last valid configuration is held (DESIGN.md invariants 2 and 4).
+
+use nalgebra::{SVector, Vector6};
+
+use crate::collision::{CollisionChecker, ContactKind};
+use gauntlet_kinematics::{condition_number, split};
+
+/// Thresholds of the guard.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuardConfig {
+    /// Condition number of the Jacobian above which joint speeds are scaled down (MoveIt
+    /// Servo: 17).
+    pub slow_condition: f64,
+    /// Condition number at which motion that approaches the singularity stops (MoveIt Servo:
+    /// 30). Motion that lowers the condition number is always allowed.
+    pub stop_condition: f64,
+    /// Distance kept from each joint's position limits, rad.
+    pub joint_margin_rad: f64,
+    /// Largest position error between the commanded pose and the one the limited IK step
+    /// reaches before the arm holds, m.
+    pub max_pose_error_m: f64,
+    /// Largest orientation error of that kind, rad.
+    pub max_pose_error_rad: f64,
+}
+
+impl Default for GuardConfig {
+    fn default() -> Self {
+        Self {
+            slow_condition: 17.0,
+            stop_condition: 30.0,
+            joint_margin_rad: 0.05,
+            max_pose_error_m: 0.03,
+            max_pose_error_rad: 0.2,
+        }
+    }
+}
+
+/// An axis-aligned box the TCP must stay in, world frame, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Workspace {
+    /// Lower corner.
+    pub min: [f64; 3],
+    /// Upper corner.
+    pub max: [f64; 3],
+}
+
+/// Why a configuration was refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum HoldReason {
+    /// Too close to another link, robot or the scene.
+    Collision(ContactKind),
+    /// The TCP would leave the workspace.
+    Workspace,
+    /// At a singularity and moving toward it.
+    Singularity,
+    /// Within the margin of a joint's position limit.
+    JointLimit,
+    /// The limited IK step cannot follow the commanded pose (near a singularity, or the
+    /// operator moved faster than the arm may).
+    TrackingError,
+}
+
+impl HoldReason {
+    /// A short name for summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            HoldReason::Collision(ContactKind::SelfCollision) => "self_collision",
+            HoldReason::Collision(ContactKind::RobotRobot) => "robot_robot_collision",
+            HoldReason::Collision(ContactKind::Environment) => "environment_collision",
+            HoldReason::Workspace => "workspace",
+            HoldReason::Singularity => "singularity",
+            HoldReason::JointLimit => "joint_limit",
+            HoldReason::TrackingError => "tracking_error",
+        }
+    }
+}
+
+/// The guard's answer.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    /// Send it.
+    Valid,
+    /// Hold the last valid configuration; why, and what was hit.
+    Invalid(HoldReason, String),
+}
+
+/// Validates commanded configurations of the robots of a [`CollisionChecker`].
+#[derive(Debug, Clone)]
+pub struct ConfigurationGuard<const N: usize> {
+    checker: CollisionChecker,
+    workspaces: Vec<Workspace>,
+    committed: Vec<SVector<f64, N>>,
+    config: GuardConfig,
+}
+
+impl<const N: usize> ConfigurationGuard<N> {
+    /// A guard over `checker`'s robots, each starting at `start[r]` and confined to
+    /// `workspaces[r]`.
+    pub fn new(
+        checker: CollisionChecker,
+        workspaces: Vec<Workspace>,
+        start: Vec<SVector<f64, N>>,
+        config: GuardConfig,
+    ) -> Self {
+        Self {
+            checker,
+            workspaces,
+            committed: start,
+            config,
+        }
+    }
+
+    /// The thresholds.
+    pub fn config(&self) -> &GuardConfig {
+        &self.config
+    }
+
+    /// The last accepted configuration of robot `r`.
+    pub fn committed(&self, r: usize) -> &SVector<f64, N> {
+        &self.committed[r]
+    }
+
+    /// The collision checker.
+    pub fn checker_mut(&mut self) -> &mut CollisionChecker {
+        &mut self.checker
+    }
+
+    /// The speed factor (0…1) for robot `r` at `q`: 1 below the slow threshold, falling
+    /// linearly to 0 at the stop threshold.
+    pub fn speed_scale(&self, r: usize, q: &SVector<f64, N>) -> f64 {
+        let c = self.condition(r, q);
+        let (lo, hi) = (self.config.slow_condition, self.config.stop_condition);
+        if c <= lo {
+            1.0
+        } else if c >= hi {
+            0.0
+        } else {
+            (hi - c) / (hi - lo)
+        }
+    }
+
+    /// Condition number of robot `r`'s Jacobian at `q`.
+    pub fn condition(&self, r: usize, q: &SVector<f64, N>) -> f64 {
+        let (_, j) = self.checker.robots()[r].chain().jacobian(q);
+        condition_number(&j)
+    }
+
+    /// Assess `q_new` for robot `r`, now at `q_now`, reached with pose error `pose_error`
+    /// from the commanded pose; `stop_offset` is how far each joint travels if the arm brakes
+    /// from the new command. The other robots are at their committed configurations.
+    pub fn assess(
+        &mut self,
+        r: usize,
+        q_now: &SVector<f64, N>,
+        q_new: &SVector<f64, N>,
+        pose_error: &Vector6<f64>,
+        stop_offset: &SVector<f64, N>,
+    ) -> Verdict {
+        if !q_new.iter().all(|v| v.is_finite()) {
+            return Verdict::Invalid(HoldReason::JointLimit, "non-finite joint value".into());
+        }
+        let robot = &self.checker.robots()[r];
+        let limits = robot.chain().limits();
+        let m = self.config.joint_margin_rad;
+        for k in 0..N.min(limits.len()) {
+            let (lo, hi) = (limits[k].lower + m, limits[k].upper - m);
+            let moving_in = (q_new[k] > hi && q_new[k] > q_now[k]) || (q_new[k] < lo && q_new[k] < q_now[k]);
+            if moving_in {
+                return Verdict::Invalid(
+                    HoldReason::JointLimit,
+                    format!("{} at {:.3} rad", robot.chain().joint_names()[k], q_new[k]),
+                );
+            }
+        }
+        let tcp = robot.tcp_in_world(q_new.as_slice());
+        let w = self.workspaces[r];
+        for i in 0..3 {
+            let v = tcp.translation.vector[i];
+            let was = robot.tcp_in_world(q_now.as_slice()).translation.vector[i];
+            let outward = (v > w.max[i] && v > was) || (v < w.min[i] && v < was);
+            if outward {
+                return Verdict::Invalid(
+                    HoldReason::Workspace,
+                    format!("TCP {} = {v:.3} m outside [{}, {}]", ["x", "y", "z"][i], w.min[i], w.max[i]),
+                );
+            }
+        }
+        let c_new = self.condition(r, q_new);
+        if c_new >= self.config.stop_condition && c_new >= self.condition(r, q_now) {
+            return Verdict::Invalid(HoldReason::Singularity, format!("condition number {c_new:.1}"));
+        }
+        let (ep, er) = split(pose_error);
+        if ep.norm() > self.config.max_pose_error_m || er.norm() > self.config.max_pose_error_rad {
+            return Verdict::Invalid(
+                HoldReason::TrackingError,
+                format!("{:.1} mm / {:.2} rad from the commanded pose", ep.norm() * 1e3, er.norm()),
+            );
+        }
+        let stop = q_new + stop_offset;
+        for candidate in [q_new, &stop] {
+            let (qs, n) = configurations(&self.committed, r, candidate);
+            if let Some(c) = self.checker.check_involving(&qs[..n], Some(r)) {
+                return Verdict::Invalid(HoldReason::Collision(c.kind), format!("{} – {}", c.a, c.b));
+            }
+        }
+        Verdict::Valid
+    }
+
+    /// Record `q` as robot `r`'s accepted configuration.
+    pub fn commit(&mut self, r: usize, q: SVector<f64, N>) {
+        self.committed[r] = q;
+    }
+
+    /// Whether robot `r` at `q` (the others at their committed configurations) is free of
+    /// collision and inside its workspace: the audit of what was actually sent.
+    pub fn is_free(&mut self, r: usize, q: &SVector<f64, N>) -> bool {
+        let tcp = self.checker.robots()[r].tcp_in_world(q.as_slice());
+        let w = self.workspaces[r];
+        let inside = (0..3).all(|i| {
+            let v = tcp.translation.vector[i];
+            v >= w.min[i] - 1e-3 && v <= w.max[i] + 1e-3
+        });
+        let (qs, n) = configurations(&self.committed, r, q);
+        inside && self.checker.check_involving(&qs[..n], Some(r)).is_none()
+    }
+}
+
+/// Most robots one guard watches (the slices are kept on the stack).
+pub const MAX_ROBOTS: usize = 8;
+
+/// The committed configurations with robot `r`'s replaced by `q`, without allocating.
+fn configurations<'a, const N: usize>(
+    committed: &'a [SVector<f64, N>],
+    r: usize,
+    q: &'a SVector<f64, N>,
+) -> ([&'a [f64]; MAX_ROBOTS], usize) {
+    let mut qs: [&[f64]; MAX_ROBOTS] = [&[]; MAX_ROBOTS];
+    let n = committed.len().min(MAX_ROBOTS);
+    for (k, c) in committed.iter().take(n).enumerate() {
+        qs[k] = if k == r { q.as_slice() } else { c.as_slice() };
+    }
+    (qs, n)
+}
