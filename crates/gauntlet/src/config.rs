@@ -170,14 +170,14 @@ pub struct Loaded {
     pub calibration: (String, String),
 }
 
-fn positive(key: &str, v: f64) -> Result<()> {
+pub(crate) fn positive(key: &str, v: f64) -> Result<()> {
     if !(v.is_finite() && v > 0.0) {
         bail!("`{key}` = {v}: must be a finite number above 0");
     }
     Ok(())
 }
 
-fn non_negative(key: &str, v: f64) -> Result<()> {
+pub(crate) fn non_negative(key: &str, v: f64) -> Result<()> {
     if !(v.is_finite() && v >= 0.0) {
         bail!("`{key}` = {v}: must be a finite number, 0 or more");
     }

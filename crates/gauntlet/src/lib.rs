@@ -5,6 +5,7 @@
 //! [`pipeline::Pipeline`] is seed 000's operator-side pipeline.
 
 pub mod config;
+pub mod dual;
 pub mod live;
 pub mod pipeline;
 pub mod replay;

@@ -23,7 +23,8 @@ enum Command {
     /// Run a scenario (default: the embedded `glove-fuzzy-ur3e`, seed 000's grasp experiment
     /// in simulation) and print a summary.
     Run {
-        /// Scenario name; only `glove-fuzzy-ur3e` exists so far.
+        /// Scenario: `glove-fuzzy-ur3e` (seed 000) or `dual-arm` (seed 002; recording, the live
+        /// view and the controller options apply to `glove-fuzzy-ur3e`).
         #[arg(default_value = "glove-fuzzy-ur3e")]
         scenario: String,
         /// Run a scenario from this TOML file instead of the embedded one.
@@ -430,6 +431,57 @@ fn inspection_text(i: &gauntlet::replay::Inspection) -> String {
     s
 }
 
+fn run_dual(config: Option<&std::path::Path>, seed: Option<u64>, json: bool) -> Result<()> {
+    let (text, origin) = match config {
+        Some(p) => (
+            std::fs::read_to_string(p).with_context(|| format!("reading scenario {}", p.display()))?,
+            p.display().to_string(),
+        ),
+        None => (gauntlet::dual::DUAL_SCENARIO.to_owned(), "embedded dual-arm".to_owned()),
+    };
+    let scenario = gauntlet::dual::DualScenario::parse(&text, &origin)?;
+    let mut bar = Bar(None);
+    let s = gauntlet::dual::run(&scenario, seed, &mut bar)?;
+    if let Some(b) = bar.0 {
+        b.finish_and_clear();
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&s)?);
+    } else {
+        println!("scenario            {} (seed {})", s.scenario, s.seed);
+        match &s.failure {
+            None => println!("task                success"),
+            Some(why) => println!("task                FAILED: {why}"),
+        }
+        println!("placement error     {:.1} mm from the box centre", s.placement_error_mm);
+        println!(
+            "task time           {:.1} s (simulated; {} control steps in {:.2} s wall)",
+            s.task_time_s, s.steps, s.wall_time_s
+        );
+        for (name, a) in [("arm a", &s.arm_a), ("arm b", &s.arm_b)] {
+            let holds: Vec<String> = a.holds.iter().map(|(k, v)| format!("{k} {v}")).collect();
+            println!(
+                "{name}               holds: {}; re-syncs: {} automatic, {} manual; {} steps holding; {} limiter clamps",
+                if holds.is_empty() { "none".to_owned() } else { holds.join(", ") },
+                a.automatic_resyncs,
+                a.manual_resyncs,
+                a.steps_holding,
+                a.limiter_clamps
+            );
+        }
+        println!("invalid sent        {} configurations", s.invalid_configurations_sent);
+        let p = s.control_step_us;
+        println!(
+            "control step        p50 {:.1} us   p99 {:.1} us   max {:.1} us (two arms, {} collision pairs)",
+            p.p50, p.p99, p.max, s.collision_pairs
+        );
+    }
+    if !s.task_success {
+        std::process::exit(2);
+    }
+    Ok(())
+}
+
 fn main() {
     if let Err(e) = run(Cli::parse()) {
         // `gauntlet … | head` closes the pipe early: that is not an error worth a message.
@@ -464,6 +516,13 @@ fn run(cli: Cli) -> Result<()> {
             no_record,
             live,
         } => {
+            if scenario == "dual-arm" {
+                if show_default_config {
+                    emit(gauntlet::dual::DUAL_SCENARIO)?;
+                    return Ok(());
+                }
+                return run_dual(config.as_deref(), seed, json);
+            }
             if show_default_config {
                 emit(DEFAULT_SCENARIO)?;
                 return Ok(());
@@ -472,7 +531,9 @@ fn run(cli: Cli) -> Result<()> {
                 Some(path) => Loaded::from_file(&path)?,
                 None if scenario == "glove-fuzzy-ur3e" => Loaded::embedded()?,
                 None => {
-                    anyhow::bail!("unknown scenario `{scenario}` (available: glove-fuzzy-ur3e)")
+                    anyhow::bail!(
+                        "unknown scenario `{scenario}` (available: glove-fuzzy-ur3e, dual-arm)"
+                    )
                 }
             };
             let mut bar = Bar(None);

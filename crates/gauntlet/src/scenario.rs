@@ -47,7 +47,8 @@ pub struct Percentiles {
 }
 
 impl Percentiles {
-    fn of(v: &mut [f64]) -> Self {
+    /// Percentiles of `v` (sorted in place); NaN for an empty slice.
+    pub fn of(v: &mut [f64]) -> Self {
         if v.is_empty() {
             return Self {
                 p50: f64::NAN,

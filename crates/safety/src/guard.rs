@@ -25,6 +25,14 @@ pub struct GuardConfig {
     pub max_pose_error_m: f64,
     /// Largest orientation error of that kind, rad.
     pub max_pose_error_rad: f64,
+    /// The Jacobian's linear rows are divided by this length (the arm's reach, m) before its
+    /// condition number is taken, so that the number does not depend on units and the arm's
+    /// size. Raw, a UR3e at ordinary configurations shows 15–19, which MoveIt's 17 would
+    /// already call near-singular.
+    pub characteristic_length_m: f64,
+    /// How far inside the workspace a held arm's commanded TCP must be before it resumes, m
+    /// (hysteresis: no hold–resume chatter at the edge).
+    pub resume_margin_m: f64,
 }
 
 impl Default for GuardConfig {
@@ -35,6 +43,8 @@ impl Default for GuardConfig {
             joint_margin_rad: 0.05,
             max_pose_error_m: 0.03,
             max_pose_error_rad: 0.2,
+            characteristic_length_m: 0.5,
+            resume_margin_m: 0.01,
         }
     }
 }
@@ -47,6 +57,9 @@ pub struct Workspace {
     /// Upper corner.
     pub max: [f64; 3],
 }
+
+/// How far past a workspace edge a command may go, m.
+pub const WORKSPACE_TOLERANCE_M: f64 = 0.002;
 
 /// Why a configuration was refused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -145,7 +158,13 @@ impl<const N: usize> ConfigurationGuard<N> {
 
     /// Condition number of robot `r`'s Jacobian at `q`.
     pub fn condition(&self, r: usize, q: &SVector<f64, N>) -> f64 {
-        let (_, j) = self.checker.robots()[r].chain().jacobian(q);
+        let (_, mut j) = self.checker.robots()[r].chain().jacobian(q);
+        let l = self.config.characteristic_length_m;
+        for k in 0..N {
+            for i in 0..3 {
+                j[(i, k)] /= l;
+            }
+        }
         condition_number(&j)
     }
 
@@ -176,17 +195,29 @@ impl<const N: usize> ConfigurationGuard<N> {
                 );
             }
         }
-        let tcp = robot.tcp_in_world(q_new.as_slice());
+        // The TCP of the command and of where braking from it stops must stay inside (or, if
+        // already outside, not move further out).
         let w = self.workspaces[r];
-        for i in 0..3 {
-            let v = tcp.translation.vector[i];
-            let was = robot.tcp_in_world(q_now.as_slice()).translation.vector[i];
-            let outward = (v > w.max[i] && v > was) || (v < w.min[i] && v < was);
-            if outward {
-                return Verdict::Invalid(
-                    HoldReason::Workspace,
-                    format!("TCP {} = {v:.3} m outside [{}, {}]", ["x", "y", "z"][i], w.min[i], w.max[i]),
-                );
+        let was = robot.tcp_in_world(q_now.as_slice()).translation.vector;
+        let stop = q_new + stop_offset;
+        for q in [q_new, &stop] {
+            let tcp = robot.tcp_in_world(q.as_slice()).translation.vector;
+            for i in 0..3 {
+                let v = tcp[i];
+                // Beyond the edge by more than the tolerance, or beyond it and moving out by
+                // more than 0.1 mm in one step: a joint-space step that arcs through the
+                // edge by a hair on its way back in is not a push outward.
+                let t = WORKSPACE_TOLERANCE_M;
+                let outward = v > w.max[i] + t
+                    || v < w.min[i] - t
+                    || (v > w.max[i] && v > was[i] + 1e-4)
+                    || (v < w.min[i] && v < was[i] - 1e-4);
+                if outward {
+                    return Verdict::Invalid(
+                        HoldReason::Workspace,
+                        format!("TCP {} = {v:.3} m outside [{}, {}]", ["x", "y", "z"][i], w.min[i], w.max[i]),
+                    );
+                }
             }
         }
         let c_new = self.condition(r, q_new);
@@ -200,7 +231,6 @@ impl<const N: usize> ConfigurationGuard<N> {
                 format!("{:.1} mm / {:.2} rad from the commanded pose", ep.norm() * 1e3, er.norm()),
             );
         }
-        let stop = q_new + stop_offset;
         for candidate in [q_new, &stop] {
             let (qs, n) = configurations(&self.committed, r, candidate);
             if let Some(c) = self.checker.check_involving(&qs[..n], Some(r)) {
@@ -208,6 +238,17 @@ impl<const N: usize> ConfigurationGuard<N> {
             }
         }
         Verdict::Valid
+    }
+
+    /// Whether a held robot `r` may resume toward `q`: `q` is valid (see
+    /// [`ConfigurationGuard::assess`], from `q_now`) and its TCP is at least the resume margin
+    /// inside the workspace.
+    pub fn may_resume(&mut self, r: usize, q_now: &SVector<f64, N>, q: &SVector<f64, N>) -> bool {
+        let tcp = self.checker.robots()[r].tcp_in_world(q.as_slice()).translation.vector;
+        let (w, m) = (self.workspaces[r], self.config.resume_margin_m);
+        let inside = (0..3).all(|i| tcp[i] >= w.min[i] + m && tcp[i] <= w.max[i] - m);
+        inside
+            && self.assess(r, q_now, q, &Vector6::zeros(), &SVector::zeros()) == Verdict::Valid
     }
 
     /// Record `q` as robot `r`'s accepted configuration.
@@ -220,9 +261,10 @@ impl<const N: usize> ConfigurationGuard<N> {
     pub fn is_free(&mut self, r: usize, q: &SVector<f64, N>) -> bool {
         let tcp = self.checker.robots()[r].tcp_in_world(q.as_slice());
         let w = self.workspaces[r];
+        let t = WORKSPACE_TOLERANCE_M + 1e-9;
         let inside = (0..3).all(|i| {
             let v = tcp.translation.vector[i];
-            v >= w.min[i] - 1e-3 && v <= w.max[i] + 1e-3
+            v >= w.min[i] - t && v <= w.max[i] + t
         });
         let (qs, n) = configurations(&self.committed, r, q);
         inside && self.checker.check_involving(&qs[..n], Some(r)).is_none()

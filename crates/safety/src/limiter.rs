@@ -118,6 +118,12 @@ impl<D: ArmDriver<N>, const N: usize> JointLimiter<D, N> {
         &self.last_velocity
     }
 
+    /// The configuration the commands sent so far lead to: the measured position at the
+    /// first command, integrated with every limited velocity since (`None` before the first).
+    pub fn reference(&self) -> Option<&SVector<f64, N>> {
+        self.reference.as_ref()
+    }
+
     /// Intervention counts.
     pub fn stats(&self) -> SupervisorStats {
         self.stats
