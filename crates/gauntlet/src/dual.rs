@@ -16,8 +16,10 @@ use gauntlet_mapping::Coupling;
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, HoldReason, Verdict, Workspace};
 use gauntlet_safety::{ArmLimits, Supervisor};
-use gauntlet_sim::{FASTRAK, FLOCK_OF_BIRDS, SimArm, SimTracker, TrackerModel, TrackerSample, Workcell};
 use gauntlet_signal::{Butterworth, LowPass};
+use gauntlet_sim::{
+    FASTRAK, FLOCK_OF_BIRDS, SimArm, SimTracker, TrackerModel, TrackerSample, Workcell,
+};
 use nalgebra::{
     Isometry3, Point3, Quaternion, SVector, Translation3, UnitQuaternion, Vector3, Vector4, Vector6,
 };
@@ -156,7 +158,8 @@ impl DualScenario {
     /// Parse and range-check; `origin` names the text in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
         let s: DualScenario = toml::from_str(text).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
-        s.check().with_context(|| format!("{origin}: invalid scenario"))?;
+        s.check()
+            .with_context(|| format!("{origin}: invalid scenario"))?;
         Ok(s)
     }
 
@@ -268,6 +271,8 @@ pub struct ArmCounts {
     pub invalid_configurations_sent: u64,
     /// Commands the joint limiter changed.
     pub limiter_clamps: u64,
+    /// Tracker readings refused (non-finite values).
+    pub rejected_samples: u64,
 }
 
 impl TeleopArm {
@@ -285,7 +290,13 @@ impl TeleopArm {
     /// renormalised).
     fn filter(&mut self, s: TrackerSample, first: bool) -> TrackerSample {
         let (p, mut q) = (s.pose.translation.vector, s.pose.rotation.coords);
-        if q.dot(&Vector4::new(self.filtered[3], self.filtered[4], self.filtered[5], self.filtered[6])) < 0.0 {
+        if q.dot(&Vector4::new(
+            self.filtered[3],
+            self.filtered[4],
+            self.filtered[5],
+            self.filtered[6],
+        )) < 0.0
+        {
             q = -q;
         }
         let x = [p.x, p.y, p.z, q.x, q.y, q.z, q.w];
@@ -312,7 +323,12 @@ impl TeleopArm {
         r: &SVector<f64, 6>,
         target: &Isometry3<f64>,
         scale: f64,
-    ) -> (SVector<f64, 6>, SVector<f64, 6>, Vector6<f64>, SVector<f64, 6>) {
+    ) -> (
+        SVector<f64, 6>,
+        SVector<f64, 6>,
+        Vector6<f64>,
+        SVector<f64, 6>,
+    ) {
         let start = self.goal.unwrap_or(*r);
         let sol = self.ik.solve(&self.chain, target, &start);
         self.goal = Some(sol.q);
@@ -327,7 +343,9 @@ impl TeleopArm {
             let ek = e[k].abs();
             if ek > 1e-12 {
                 let vmax = self.max_dq[k] / self.dt * scale;
-                rate = rate.min(vmax / ek).min((2.0 * self.acceleration[k] / ek).sqrt());
+                rate = rate
+                    .min(vmax / ek)
+                    .min((2.0 * self.acceleration[k] / ek).sqrt());
             }
         }
         let change = e * rate - previous;
@@ -340,16 +358,30 @@ impl TeleopArm {
         }
         let v = previous + change * f;
         let next = r + v * self.dt;
-        let stop = SVector::<f64, 6>::from_fn(|k, _| v[k] * v[k].abs() / (2.0 * self.acceleration[k]));
+        let stop =
+            SVector::<f64, 6>::from_fn(|k, _| v[k] * v[k].abs() / (2.0 * self.acceleration[k]));
         (v, next, err, stop)
     }
 
-    fn step(&mut self, t: f64, sample: Option<TrackerSample>, guard: &mut ConfigurationGuard<6>) -> Result<()> {
+    fn step(
+        &mut self,
+        t: f64,
+        sample: Option<TrackerSample>,
+        guard: &mut ConfigurationGuard<6>,
+    ) -> Result<()> {
         // The newest reading, held and low-passed at the loop rate (so the 120–144 Hz steps
         // of the tracker are smoothed too).
         let first = self.raw.is_none();
         if let Some(s) = sample {
-            self.raw = Some(s);
+            let p = s.pose.translation.vector;
+            let q = s.pose.rotation.coords;
+            if s.t.is_finite() && p.iter().chain(q.iter()).all(|v| v.is_finite()) {
+                self.raw = Some(s);
+            } else {
+                // Refused before it touches the filter; the watchdog stops the arm if no
+                // good reading follows.
+                self.counts.rejected_samples += 1;
+            }
         }
         let q_meas = self.arm.state().position;
         // Where the commands sent so far lead (the limiter's integrated reference): the
@@ -420,7 +452,13 @@ impl TeleopArm {
                         }
                         Verdict::Invalid(reason, what) => {
                             if std::env::var_os("GAUNTLET_TRACE").is_some() {
-                                eprintln!("t={t:.3} arm {} hold {}: {what} (condition {:.1}, scale {scale:.2}, v {:?})", self.index, reason.name(), guard.condition(self.index, &r), self.arm.inner().last_command().as_slice());
+                                eprintln!(
+                                    "t={t:.3} arm {} hold {}: {what} (condition {:.1}, scale {scale:.2}, v {:?})",
+                                    self.index,
+                                    reason.name(),
+                                    guard.condition(self.index, &r),
+                                    self.arm.inner().last_command().as_slice()
+                                );
                             }
                             *self.counts.holds.entry(reason.name()).or_default() += 1;
                             self.state = ArmState::Holding(reason);
@@ -432,7 +470,11 @@ impl TeleopArm {
         if self.state != ArmState::Following {
             self.counts.steps_holding += 1;
         }
-        self.arm.command(&JointVelocityCommand { t, input_t, velocity })?;
+        self.arm.command(&JointVelocityCommand {
+            t,
+            input_t,
+            velocity,
+        })?;
         if self.arm.decision().any() {
             self.counts.limiter_clamps += 1;
         }
@@ -443,8 +485,15 @@ impl TeleopArm {
             && validated != Some(sent)
             && !guard.is_free(self.index, &sent)
         {
-            if std::env::var_os("GAUNTLET_TRACE").is_some() && self.counts.invalid_configurations_sent < 3 {
-                eprintln!("t={t:.3} arm {} INVALID SENT {:?} state {:?}", self.index, sent.as_slice(), self.state);
+            if std::env::var_os("GAUNTLET_TRACE").is_some()
+                && self.counts.invalid_configurations_sent < 3
+            {
+                eprintln!(
+                    "t={t:.3} arm {} INVALID SENT {:?} state {:?}",
+                    self.index,
+                    sent.as_slice(),
+                    self.state
+                );
             }
             self.counts.invalid_configurations_sent += 1;
         }
@@ -527,7 +576,10 @@ impl HandOperator {
         };
         let coupling = arm.coupling;
         let aim = |p: Point3<f64>, c: &Coupling| {
-            let world = Isometry3::from_parts(Translation3::from(p.coords), arm.base.rotation * arm.tcp(&arm.q_ref).rotation);
+            let world = Isometry3::from_parts(
+                Translation3::from(p.coords),
+                arm.base.rotation * arm.tcp(&arm.q_ref).rotation,
+            );
             c.hand_for(&(arm.base.inverse() * world))
         };
         match step {
@@ -566,7 +618,12 @@ impl HandOperator {
         }
         let s = min_jerk((t - self.t0) / self.duration.max(1e-9));
         self.hand = Isometry3::from_parts(
-            Translation3::from(self.from.translation.vector.lerp(&self.to.translation.vector, s)),
+            Translation3::from(
+                self.from
+                    .translation
+                    .vector
+                    .lerp(&self.to.translation.vector, s),
+            ),
             self.from.rotation.slerp(&self.to.rotation, s),
         );
         if t - self.t0 >= self.duration {
@@ -624,24 +681,50 @@ fn scene_boxes(sc: &SceneConfig) -> Vec<SceneBox> {
     let [ix, iy] = sc.box_inner;
     let (h, w) = (sc.box_wall_height, sc.box_wall_thickness);
     vec![
-        SceneBox { name: "table", center: sc.table_center, size: sc.table_size },
-        SceneBox { name: "box wall -x", center: [cx - ix / 2.0 - w / 2.0, cy, cz + h / 2.0], size: [w, iy + 2.0 * w, h] },
-        SceneBox { name: "box wall +x", center: [cx + ix / 2.0 + w / 2.0, cy, cz + h / 2.0], size: [w, iy + 2.0 * w, h] },
-        SceneBox { name: "box wall -y", center: [cx, cy - iy / 2.0 - w / 2.0, cz + h / 2.0], size: [ix, w, h] },
-        SceneBox { name: "box wall +y", center: [cx, cy + iy / 2.0 + w / 2.0, cz + h / 2.0], size: [ix, w, h] },
+        SceneBox {
+            name: "table",
+            center: sc.table_center,
+            size: sc.table_size,
+        },
+        SceneBox {
+            name: "box wall -x",
+            center: [cx - ix / 2.0 - w / 2.0, cy, cz + h / 2.0],
+            size: [w, iy + 2.0 * w, h],
+        },
+        SceneBox {
+            name: "box wall +x",
+            center: [cx + ix / 2.0 + w / 2.0, cy, cz + h / 2.0],
+            size: [w, iy + 2.0 * w, h],
+        },
+        SceneBox {
+            name: "box wall -y",
+            center: [cx, cy - iy / 2.0 - w / 2.0, cz + h / 2.0],
+            size: [ix, w, h],
+        },
+        SceneBox {
+            name: "box wall +y",
+            center: [cx, cy + iy / 2.0 + w / 2.0, cz + h / 2.0],
+            size: [ix, w, h],
+        },
     ]
 }
 
 /// Run the dual-arm scenario.
-pub fn run(s: &DualScenario, seed: Option<u64>, progress: &mut impl Progress) -> Result<DualSummary> {
-    let seed = seed.unwrap_or(s.seed);
+/// The guard over both arms and the two teleoperated arms, at home.
+fn build(s: &DualScenario, seed: u64) -> Result<(ConfigurationGuard<6>, Vec<TeleopArm>, usize)> {
     let dt = 1.0 / s.control.rate_hz;
     let g = &s.guard;
     let mut checker = CollisionChecker::new(g.collision_margin_m);
     let arms_cfg = [&s.arm_a, &s.arm_b];
     for (k, a) in arms_cfg.iter().enumerate() {
         checker
-            .add_robot(["a", "b"][k], URDF, "base_link", "tcp", Isometry3::translation(a.base[0], a.base[1], a.base[2]))
+            .add_robot(
+                ["a", "b"][k],
+                URDF,
+                "base_link",
+                "tcp",
+                Isometry3::translation(a.base[0], a.base[1], a.base[2]),
+            )
             .context("robot model")?;
     }
     for b in scene_boxes(&s.scene) {
@@ -657,9 +740,12 @@ pub fn run(s: &DualScenario, seed: Option<u64>, progress: &mut impl Progress) ->
     }
     let workspaces: Vec<Workspace> = arms_cfg
         .iter()
-        .map(|a| Workspace { min: a.workspace_min, max: a.workspace_max })
+        .map(|a| Workspace {
+            min: a.workspace_min,
+            max: a.workspace_max,
+        })
         .collect();
-    let mut guard = ConfigurationGuard::new(
+    let guard = ConfigurationGuard::new(
         checker,
         workspaces,
         start.clone(),
@@ -674,7 +760,8 @@ pub fn run(s: &DualScenario, seed: Option<u64>, progress: &mut impl Progress) ->
     );
     let chain = Chain::from_urdf(URDF, "base_link", "tcp")?;
     let lim = chain.limits().to_vec();
-    let camera = UnitQuaternion::from_euler_angles(0.0, 0.0, s.coupling.camera_yaw_deg.to_radians());
+    let camera =
+        UnitQuaternion::from_euler_angles(0.0, 0.0, s.coupling.camera_yaw_deg.to_radians());
     let mut arms = Vec::new();
     for (k, a) in arms_cfg.iter().enumerate() {
         let limits = ArmLimits::new(
@@ -705,10 +792,14 @@ pub fn run(s: &DualScenario, seed: Option<u64>, progress: &mut impl Progress) ->
             goal: None,
             last: None,
             arm: Supervisor::new(SimArm::ur3e(home), limits, dt, s.control.watchdog_s)?,
-            tracker: SimTracker::new(tracker_model(&a.tracker)?, seed ^ (k as u64 + 1) * 0x9E37),
+            tracker: SimTracker::new(tracker_model(&a.tracker)?, seed ^ ((k as u64 + 1) * 0x9E37)),
             filter: LowPass::new(
-                &Butterworth::lowpass(s.tracker.filter_order, s.tracker.cutoff_hz, s.control.rate_hz)
-                    .context("`[tracker]`")?,
+                &Butterworth::lowpass(
+                    s.tracker.filter_order,
+                    s.tracker.cutoff_hz,
+                    s.control.rate_hz,
+                )
+                .context("`[tracker]`")?,
                 7,
             ),
             filtered: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
@@ -716,12 +807,29 @@ pub fn run(s: &DualScenario, seed: Option<u64>, progress: &mut impl Progress) ->
             dt,
         });
     }
+    Ok((guard, arms, pairs))
+}
+
+/// Run the dual-arm scenario.
+pub fn run(
+    s: &DualScenario,
+    seed: Option<u64>,
+    progress: &mut impl Progress,
+) -> Result<DualSummary> {
+    let seed = seed.unwrap_or(s.seed);
+    let dt = 1.0 / s.control.rate_hz;
+    let (mut guard, mut arms, pairs) = build(s, seed)?;
+    let chain = Chain::from_urdf(URDF, "base_link", "tcp")?;
     // Plans, in world TCP positions.
     let sc = &s.scene;
     let prism = Point3::from(sc.prism);
     let over = |p: Point3<f64>| Point3::new(p.x, p.y, 0.15);
     let box_floor = Point3::from(sc.box_center);
-    let place = Point3::new(box_floor.x, box_floor.y, box_floor.z + sc.box_wall_height * 0.75);
+    let place = Point3::new(
+        box_floor.x,
+        box_floor.y,
+        box_floor.z + sc.box_wall_height * 0.75,
+    );
     let o = &s.operator;
     let wa = &s.arm_a;
     let plan_a = vec![
@@ -731,13 +839,26 @@ pub fn run(s: &DualScenario, seed: Option<u64>, progress: &mut impl Progress) ->
         ("grasp", Step::Grip(true)),
         ("wait for the grip", Step::Pause(1.0)),
         ("lift", Step::Move(over(prism))),
-        ("push into the table", Step::Move(Point3::new(prism.x, prism.y + 0.05, -o.overshoot_m))),
+        (
+            "push into the table",
+            Step::Move(Point3::new(prism.x, prism.y + 0.05, -o.overshoot_m)),
+        ),
         ("notice the hold", Step::Pause(o.pause_s)),
         ("come back up", Step::Move(over(prism))),
-        ("reach past the workspace edge", Step::Move(Point3::new(wa.workspace_max[0] + o.overshoot_m, prism.y, 0.15))),
+        (
+            "reach past the workspace edge",
+            Step::Move(Point3::new(
+                wa.workspace_max[0] + o.overshoot_m,
+                prism.y,
+                0.15,
+            )),
+        ),
         ("notice the hold", Step::Pause(o.pause_s)),
         ("come back", Step::Move(over(prism))),
-        ("clutch: re-centre the hand", Step::Clutch(Vector3::new(-0.12, 0.0, -0.05))),
+        (
+            "clutch: re-centre the hand",
+            Step::Clutch(Vector3::new(-0.12, 0.0, -0.05)),
+        ),
         ("move above the box", Step::Move(over(box_floor))),
         ("lower into the box", Step::Move(place)),
         ("release", Step::Grip(false)),
@@ -748,7 +869,10 @@ pub fn run(s: &DualScenario, seed: Option<u64>, progress: &mut impl Progress) ->
     let b0 = Point3::from(b_home.translation.vector);
     let plan_b = vec![
         ("pause", Step::Pause(2.0)),
-        ("move toward the box", Step::Move(Point3::new(b0.x + 0.05, b0.y - 0.15, 0.2))),
+        (
+            "move toward the box",
+            Step::Move(Point3::new(b0.x + 0.05, b0.y - 0.15, 0.2)),
+        ),
         ("hold still", Step::Pause(5.0)),
         ("move back", Step::Move(Point3::new(b0.x, b0.y, b0.z))),
     ];
@@ -795,11 +919,21 @@ pub fn run(s: &DualScenario, seed: Option<u64>, progress: &mut impl Progress) ->
     let inside = (w.object_in_world.x - box_floor.x).abs() <= sc.box_inner[0] / 2.0
         && (w.object_in_world.y - box_floor.y).abs() <= sc.box_inner[1] / 2.0
         && w.object_in_world.z <= box_floor.z + sc.box_wall_height;
-    let placement_error_mm = ((w.object_in_world.x - box_floor.x).powi(2) + (w.object_in_world.y - box_floor.y).powi(2)).sqrt() * 1e3;
-    let invalid: u64 = arms.iter().map(|a| a.counts.invalid_configurations_sent).sum();
+    let placement_error_mm = ((w.object_in_world.x - box_floor.x).powi(2)
+        + (w.object_in_world.y - box_floor.y).powi(2))
+    .sqrt()
+        * 1e3;
+    let invalid: u64 = arms
+        .iter()
+        .map(|a| a.counts.invalid_configurations_sent)
+        .sum();
     let finished = ops.iter().all(|o| o.finished_at.is_some());
     let failure = if !finished {
-        Some(format!("time limit {} s reached at `{}`", s.time_limit_s, ops[0].step_name()))
+        Some(format!(
+            "time limit {} s reached at `{}`",
+            s.time_limit_s,
+            ops[0].step_name()
+        ))
     } else if invalid > 0 {
         Some(format!("{invalid} invalid configurations were sent"))
     } else if w.holding {
@@ -819,7 +953,11 @@ pub fn run(s: &DualScenario, seed: Option<u64>, progress: &mut impl Progress) ->
         task_success: failure.is_none(),
         failure,
         placement_error_mm,
-        task_time_s: ops.iter().filter_map(|o| o.finished_at).fold(0.0, f64::max).max(if finished { 0.0 } else { t }),
+        task_time_s: ops
+            .iter()
+            .filter_map(|o| o.finished_at)
+            .fold(0.0, f64::max)
+            .max(if finished { 0.0 } else { t }),
         arm_a: a.counts.clone(),
         arm_b: b.counts.clone(),
         invalid_configurations_sent: invalid,
@@ -828,4 +966,121 @@ pub fn run(s: &DualScenario, seed: Option<u64>, progress: &mut impl Progress) ->
         steps,
         wall_time_s: wall.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn scenario() -> DualScenario {
+        DualScenario::parse(DUAL_SCENARIO, "embedded").expect("parses")
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(8))]
+        /// DESIGN.md invariants 1, 2 and 4 for any operator: random hand jumps and sweeps
+        /// (through the table, the other arm, the workspace edges), clutch presses and garbage
+        /// readings; whatever the arms are commanded, no sent configuration collides or leaves
+        /// the workspace.
+        #[test]
+        fn no_operator_input_makes_a_sent_configuration_invalid(
+            moves in proptest::collection::vec(
+                (proptest::array::uniform3(-0.6f64..0.6), proptest::array::uniform3(-1.5f64..1.5), 0.05f64..0.7, any::<bool>(), 0u8..20),
+                1..7,
+            ),
+            seed in any::<u64>(),
+        ) {
+            let s = scenario();
+            let (mut guard, mut arms, _) = build(&s, seed).expect("builds");
+            let dt = 1.0 / s.control.rate_hz;
+            let start = [Isometry3::translation(0.3, 0.0, 1.0), Isometry3::translation(0.3, 0.6, 1.0)];
+            let mut hand = start;
+            let mut k = 0u64;
+            for (i, (dp, dr, duration, clutch, garbage)) in moves.iter().enumerate() {
+                let which = i % 2;
+                let from = hand[which];
+                let to = Isometry3::from_parts(
+                    Translation3::from(start[which].translation.vector + Vector3::from(*dp)),
+                    UnitQuaternion::from_euler_angles(dr[0] * 0.3, dr[1] * 0.3, dr[2]),
+                );
+                let n = (duration / dt) as u64;
+                for j in 0..n {
+                    let t = on_clock(k as f64 * dt);
+                    let u = min_jerk(j as f64 / n as f64);
+                    hand[which] = Isometry3::from_parts(
+                        Translation3::from(from.translation.vector.lerp(&to.translation.vector, u)),
+                        from.rotation.slerp(&to.rotation, u),
+                    );
+                    for (a, arm) in arms.iter_mut().enumerate() {
+                        let mut sample = arm.tracker.poll(t, &hand[a], *clutch && a == which && j < n / 2);
+                        if *garbage == 0 && j == n / 3 {
+                            sample = Some(TrackerSample { t, pose: Isometry3::translation(f64::NAN, 0.0, 0.0), clutch: false });
+                        }
+                        arm.step(t, sample, &mut guard).expect("steps");
+                        arm.arm.inner_mut().inner_mut().advance(dt);
+                    }
+                    k += 1;
+                }
+            }
+            for arm in &arms {
+                prop_assert_eq!(arm.counts.invalid_configurations_sent, 0);
+                let q = arm.arm.state().position;
+                prop_assert!(q.iter().all(|v| v.is_finite()));
+            }
+        }
+    }
+
+    #[test]
+    fn the_embedded_run_holds_resyncs_and_places_the_prism() {
+        let s = run(&scenario(), None, &mut ()).expect("runs");
+        assert!(s.task_success, "{:?}", s.failure);
+        assert_eq!(s.invalid_configurations_sent, 0);
+        assert_eq!(
+            s.arm_a.holds.get("environment_collision"),
+            Some(&1),
+            "{:?}",
+            s.arm_a.holds
+        );
+        assert_eq!(
+            s.arm_a.holds.get("workspace"),
+            Some(&1),
+            "{:?}",
+            s.arm_a.holds
+        );
+        assert!(s.arm_a.automatic_resyncs >= 2);
+        assert_eq!(s.arm_a.manual_resyncs, 1);
+        assert!(s.placement_error_mm < 20.0);
+    }
+
+    #[test]
+    fn bad_scenarios_are_refused_by_key() {
+        let e = format!(
+            "{:#}",
+            DualScenario::parse(
+                &DUAL_SCENARIO.replace("scale = 1.0", "scale = -1.0"),
+                "x.toml"
+            )
+            .unwrap_err()
+        );
+        assert!(e.contains("coupling.scale"), "{e}");
+        let e = format!(
+            "{:#}",
+            DualScenario::parse(
+                &DUAL_SCENARIO.replace("[guard]", "[guard]\ntypo = 1"),
+                "x.toml"
+            )
+            .unwrap_err()
+        );
+        assert!(e.contains("typo"), "{e}");
+        let e = format!(
+            "{:#}",
+            DualScenario::parse(
+                &DUAL_SCENARIO.replace("tracker = \"fastrak\"", "tracker = \"vive\""),
+                "x.toml"
+            )
+            .unwrap_err()
+        );
+        assert!(e.contains("vive") && e.contains("arm_a.tracker"), "{e}");
+    }
 }

@@ -434,10 +434,14 @@ fn inspection_text(i: &gauntlet::replay::Inspection) -> String {
 fn run_dual(config: Option<&std::path::Path>, seed: Option<u64>, json: bool) -> Result<()> {
     let (text, origin) = match config {
         Some(p) => (
-            std::fs::read_to_string(p).with_context(|| format!("reading scenario {}", p.display()))?,
+            std::fs::read_to_string(p)
+                .with_context(|| format!("reading scenario {}", p.display()))?,
             p.display().to_string(),
         ),
-        None => (gauntlet::dual::DUAL_SCENARIO.to_owned(), "embedded dual-arm".to_owned()),
+        None => (
+            gauntlet::dual::DUAL_SCENARIO.to_owned(),
+            "embedded dual-arm".to_owned(),
+        ),
     };
     let scenario = gauntlet::dual::DualScenario::parse(&text, &origin)?;
     let mut bar = Bar(None);
@@ -453,7 +457,10 @@ fn run_dual(config: Option<&std::path::Path>, seed: Option<u64>, json: bool) -> 
             None => println!("task                success"),
             Some(why) => println!("task                FAILED: {why}"),
         }
-        println!("placement error     {:.1} mm from the box centre", s.placement_error_mm);
+        println!(
+            "placement error     {:.1} mm from the box centre",
+            s.placement_error_mm
+        );
         println!(
             "task time           {:.1} s (simulated; {} control steps in {:.2} s wall)",
             s.task_time_s, s.steps, s.wall_time_s
@@ -462,14 +469,21 @@ fn run_dual(config: Option<&std::path::Path>, seed: Option<u64>, json: bool) -> 
             let holds: Vec<String> = a.holds.iter().map(|(k, v)| format!("{k} {v}")).collect();
             println!(
                 "{name}               holds: {}; re-syncs: {} automatic, {} manual; {} steps holding; {} limiter clamps",
-                if holds.is_empty() { "none".to_owned() } else { holds.join(", ") },
+                if holds.is_empty() {
+                    "none".to_owned()
+                } else {
+                    holds.join(", ")
+                },
                 a.automatic_resyncs,
                 a.manual_resyncs,
                 a.steps_holding,
                 a.limiter_clamps
             );
         }
-        println!("invalid sent        {} configurations", s.invalid_configurations_sent);
+        println!(
+            "invalid sent        {} configurations",
+            s.invalid_configurations_sent
+        );
         let p = s.control_step_us;
         println!(
             "control step        p50 {:.1} us   p99 {:.1} us   max {:.1} us (two arms, {} collision pairs)",

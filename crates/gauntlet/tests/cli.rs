@@ -182,3 +182,71 @@ fn fuzzy_convert_between_fll_and_fis() {
     assert_ne!(code, 0);
     assert!(err.contains("infinite"), "{err}");
 }
+
+#[test]
+fn kin_fk_and_ik_round_trip_through_the_binary() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/robots/ur3e_gripper.urdf"
+    );
+    let joints = "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint\n\
+                  0,-1.57,1.4,-1.4,-1.57,0\n0.5,-1.2,1.0,-1.0,-1.2,0.3\n";
+    let (code, poses, err) = gauntlet(&["kin", "fk", "--urdf", urdf], joints);
+    assert_eq!(code, 0, "{err}");
+    assert!(poses.starts_with("x,y,z,qx,qy,qz,qw\n"), "{poses}");
+    // Chain order without names gives the same poses.
+    let unnamed = joints.replacen(
+        "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint",
+        "a,b,c,d,e,f",
+        1,
+    );
+    assert_eq!(gauntlet(&["kin", "fk", "--urdf", urdf], &unnamed).1, poses);
+    let (code, solved, err) = gauntlet(&["kin", "ik", "--urdf", urdf], &poses);
+    assert_eq!(code, 0, "{err}");
+    let mut lines = solved.lines();
+    assert!(
+        lines
+            .next()
+            .expect("header")
+            .ends_with("converged,residual_m,residual_rad")
+    );
+    let back: String = lines
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            assert_eq!(cells[6], "1", "{l}");
+            assert!(cells[7].parse::<f64>().expect("residual") < 1e-5);
+            cells[..6].join(",")
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    // The solutions' poses are the inputs' (to the tolerance).
+    let (_, again, _) = gauntlet(
+        &["kin", "fk", "--urdf", urdf],
+        &format!("a,b,c,d,e,f\n{back}\n"),
+    );
+    for (a, b) in again.lines().skip(1).zip(poses.lines().skip(1)) {
+        let a: Vec<f64> = a.split(',').map(|v| v.parse().expect("number")).collect();
+        let b: Vec<f64> = b.split(',').map(|v| v.parse().expect("number")).collect();
+        for i in 0..3 {
+            assert!((a[i] - b[i]).abs() < 2e-5, "{a:?} vs {b:?}");
+        }
+    }
+    let (code, _, err) = gauntlet(&["kin", "ik", "--urdf", urdf], "x,y,z\n1,2,3\n");
+    assert_eq!(code, 1);
+    assert!(err.contains("`qx`"), "{err}");
+    let (code, _, err) = gauntlet(&["kin", "fk", "--urdf", urdf, "--tip", "nope"], "a\n1\n");
+    assert_eq!(code, 1);
+    assert!(err.contains("nope"), "{err}");
+}
+
+#[test]
+fn the_dual_arm_scenario_reports_holds_and_resyncs_as_json() {
+    let (code, out, err) = gauntlet(&["run", "dual-arm", "--json"], "");
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(j["invalid_configurations_sent"], 0);
+    assert_eq!(j["task_success"], true);
+    assert!(j["arm_a"]["holds"]["environment_collision"].as_u64() >= Some(1));
+    assert!(j["arm_a"]["manual_resyncs"].as_u64() == Some(1));
+    assert!(j["control_step_us"]["p99"].as_f64().is_some());
+}

@@ -310,9 +310,18 @@ mod tests {
         for p in [0.01, 0.05, 0.1, 0.25, 0.5, 0.75, 0.9] {
             eprintln!("p{p}: {:.3e}", v[(p * v.len() as f64) as usize]);
         }
-        for q in [[0.0, -1.57, 1.4, -1.4, -1.57, 0.0], [0.0, -1.2, 1.6, -1.9, -1.57, 0.0], [0.0, -0.8, 1.2, -1.9, -1.57, 0.0]] {
+        for q in [
+            [0.0, -1.57, 1.4, -1.4, -1.57, 0.0],
+            [0.0, -1.2, 1.6, -1.9, -1.57, 0.0],
+            [0.0, -0.8, 1.2, -1.9, -1.57, 0.0],
+        ] {
             let j = c.jacobian(&SVector::<f64, 6>::from(q)).1;
-            eprintln!("{q:?}: condition {:.1}, manipulability {:.2e}, tcp {:?}", condition_number(&j), manipulability(&j), c.forward(&q).translation.vector.as_slice());
+            eprintln!(
+                "{q:?}: condition {:.1}, manipulability {:.2e}, tcp {:?}",
+                condition_number(&j),
+                manipulability(&j),
+                c.forward(&q).translation.vector.as_slice()
+            );
         }
     }
 

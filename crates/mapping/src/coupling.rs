@@ -31,7 +31,9 @@ impl Coupling {
         let vhip_tcp = hip.rotation.inverse() * camera.inverse() * tcp.rotation;
         // T_W^vH = T_W^TCP · (T_vHIP^TCP)⁻¹ · (T_vH^vHIP)⁻¹, with vHIP at the scaled origin.
         let vhip = Isometry3::from_parts(Translation3::identity(), hip.rotation);
-        let w_vh = tcp * Isometry3::from_parts(Translation3::identity(), vhip_tcp).inverse() * vhip.inverse();
+        let w_vh = tcp
+            * Isometry3::from_parts(Translation3::identity(), vhip_tcp).inverse()
+            * vhip.inverse();
         Self {
             w_vh,
             vhip_tcp,

@@ -4,8 +4,8 @@ mod controller;
 mod coupling;
 mod gestures;
 
-pub use coupling::Coupling;
 pub use controller::{Fuzzy, JointVelocityController, MappingError, Piecewise};
+pub use coupling::Coupling;
 pub use gestures::{
     ARM_JOINTS, GestureMap, Gripper, Intent, IntentMapper, LEFT_GRIPPER, LEFT_RING, TABLE1,
 };

@@ -43,7 +43,11 @@ impl std::fmt::Debug for Part {
     }
 }
 
-fn part(local: Isometry3<f64>, g: &urdf_rs::Geometry, link: &str) -> Result<Option<Part>, CollisionError> {
+fn part(
+    local: Isometry3<f64>,
+    g: &urdf_rs::Geometry,
+    link: &str,
+) -> Result<Option<Part>, CollisionError> {
     let bad = |reason: String| CollisionError::BadShape {
         link: link.to_owned(),
         reason,
@@ -61,7 +65,8 @@ fn part(local: Isometry3<f64>, g: &urdf_rs::Geometry, link: &str) -> Result<Opti
                 radius: (x * x + y * y + z * z).sqrt() / 2.0,
             }
         }
-        urdf_rs::Geometry::Cylinder { radius, length } | urdf_rs::Geometry::Capsule { radius, length } => {
+        urdf_rs::Geometry::Cylinder { radius, length }
+        | urdf_rs::Geometry::Capsule { radius, length } => {
             if !(ok(*radius) && ok(*length)) {
                 return Err(bad(format!("cylinder radius {radius} length {length}")));
             }
@@ -106,7 +111,10 @@ fn iso(p: &urdf_rs::Pose) -> Isometry3<f64> {
 fn to_parry(p: &Isometry3<f64>) -> Pose {
     let t = p.translation.vector;
     let q = p.rotation.coords;
-    Pose::from_parts(Vec3::new(t.x, t.y, t.z), Rot3::from_xyzw(q.x, q.y, q.z, q.w))
+    Pose::from_parts(
+        Vec3::new(t.x, t.y, t.z),
+        Rot3::from_xyzw(q.x, q.y, q.z, q.w),
+    )
 }
 
 /// A body of the checker: a robot link or a scene object.
@@ -215,8 +223,10 @@ impl CollisionChecker {
         tip: &str,
         base_pose: Isometry3<f64>,
     ) -> Result<usize, CollisionError> {
-        let chain = Chain::from_urdf(urdf, base, tip).map_err(|e| CollisionError::Model(e.to_string()))?;
-        let robot = urdf_rs::read_from_string(urdf).map_err(|e| CollisionError::Model(e.to_string()))?;
+        let chain =
+            Chain::from_urdf(urdf, base, tip).map_err(|e| CollisionError::Model(e.to_string()))?;
+        let robot =
+            urdf_rs::read_from_string(urdf).map_err(|e| CollisionError::Model(e.to_string()))?;
         let r = self.robots.len();
         let mut bodies = Vec::new();
         let links: Vec<String> = std::iter::once(base.to_owned())
@@ -227,9 +237,15 @@ impl CollisionChecker {
                 continue;
             };
             let shapes: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if link.collision.is_empty() {
-                link.visual.iter().map(|v| (&v.origin, &v.geometry)).collect()
+                link.visual
+                    .iter()
+                    .map(|v| (&v.origin, &v.geometry))
+                    .collect()
             } else {
-                link.collision.iter().map(|c| (&c.origin, &c.geometry)).collect()
+                link.collision
+                    .iter()
+                    .map(|c| (&c.origin, &c.geometry))
+                    .collect()
             };
             let mut parts = Vec::new();
             for (o, g) in shapes {
@@ -314,7 +330,9 @@ impl CollisionChecker {
         let mut always: Vec<bool> = self
             .pairs
             .iter()
-            .map(|(a, b)| self.bodies[*a].robot.is_some() && self.bodies[*a].robot == self.bodies[*b].robot)
+            .map(|(a, b)| {
+                self.bodies[*a].robot.is_some() && self.bodies[*a].robot == self.bodies[*b].robot
+            })
             .collect();
         if always.iter().any(|x| *x) {
             for _ in 0..200 {
@@ -330,7 +348,10 @@ impl CollisionChecker {
                                 state ^= state >> 7;
                                 state ^= state << 17;
                                 let u = (state >> 11) as f64 / (1u64 << 53) as f64;
-                                let (lo, hi) = (l.lower.max(-std::f64::consts::PI), l.upper.min(std::f64::consts::PI));
+                                let (lo, hi) = (
+                                    l.lower.max(-std::f64::consts::PI),
+                                    l.upper.min(std::f64::consts::PI),
+                                );
                                 lo + u * (hi - lo)
                             })
                             .collect()
@@ -392,7 +413,12 @@ impl CollisionChecker {
                 if gap > p.radius + q.radius + self.margin {
                     continue;
                 }
-                match parry3d_f64::query::distance(&to_parry(&pp), p.shape.as_ref(), &to_parry(&pq), q.shape.as_ref()) {
+                match parry3d_f64::query::distance(
+                    &to_parry(&pp),
+                    p.shape.as_ref(),
+                    &to_parry(&pq),
+                    q.shape.as_ref(),
+                ) {
                     Ok(d) if d.distance > self.margin => {}
                     // An unsupported pair is treated as touching: never silently unchecked.
                     _ => return true,
@@ -452,8 +478,14 @@ mod tests {
         let mut c = CollisionChecker::new(0.005);
         c.add_robot("a", URDF, "base_link", "tcp", Isometry3::identity())
             .expect("robot a");
-        c.add_robot("b", URDF, "base_link", "tcp", Isometry3::translation(0.8, 0.0, 0.0))
-            .expect("robot b");
+        c.add_robot(
+            "b",
+            URDF,
+            "base_link",
+            "tcp",
+            Isometry3::translation(0.8, 0.0, 0.0),
+        )
+        .expect("robot b");
         c.add_box(SceneBox {
             name: "table",
             center: [0.4, 0.0, -0.02],
@@ -481,7 +513,14 @@ mod tests {
         // Both arms stretched horizontally toward each other along x (bases 0.8 m apart, each
         // reaching about 0.5 m).
         let toward_b = [0.0, -std::f64::consts::PI, 0.0, 0.0, 0.0, 0.0];
-        let toward_a = [std::f64::consts::PI, -std::f64::consts::PI, 0.0, 0.0, 0.0, 0.0];
+        let toward_a = [
+            std::f64::consts::PI,
+            -std::f64::consts::PI,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ];
         let hit = c.check(&[&toward_b, &toward_a]).expect("arms meet");
         assert_eq!(hit.kind, ContactKind::RobotRobot, "{hit:?}");
     }

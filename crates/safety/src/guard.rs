@@ -187,7 +187,8 @@ impl<const N: usize> ConfigurationGuard<N> {
         let m = self.config.joint_margin_rad;
         for k in 0..N.min(limits.len()) {
             let (lo, hi) = (limits[k].lower + m, limits[k].upper - m);
-            let moving_in = (q_new[k] > hi && q_new[k] > q_now[k]) || (q_new[k] < lo && q_new[k] < q_now[k]);
+            let moving_in =
+                (q_new[k] > hi && q_new[k] > q_now[k]) || (q_new[k] < lo && q_new[k] < q_now[k]);
             if moving_in {
                 return Verdict::Invalid(
                     HoldReason::JointLimit,
@@ -215,26 +216,41 @@ impl<const N: usize> ConfigurationGuard<N> {
                 if outward {
                     return Verdict::Invalid(
                         HoldReason::Workspace,
-                        format!("TCP {} = {v:.3} m outside [{}, {}]", ["x", "y", "z"][i], w.min[i], w.max[i]),
+                        format!(
+                            "TCP {} = {v:.3} m outside [{}, {}]",
+                            ["x", "y", "z"][i],
+                            w.min[i],
+                            w.max[i]
+                        ),
                     );
                 }
             }
         }
         let c_new = self.condition(r, q_new);
         if c_new >= self.config.stop_condition && c_new >= self.condition(r, q_now) {
-            return Verdict::Invalid(HoldReason::Singularity, format!("condition number {c_new:.1}"));
+            return Verdict::Invalid(
+                HoldReason::Singularity,
+                format!("condition number {c_new:.1}"),
+            );
         }
         let (ep, er) = split(pose_error);
         if ep.norm() > self.config.max_pose_error_m || er.norm() > self.config.max_pose_error_rad {
             return Verdict::Invalid(
                 HoldReason::TrackingError,
-                format!("{:.1} mm / {:.2} rad from the commanded pose", ep.norm() * 1e3, er.norm()),
+                format!(
+                    "{:.1} mm / {:.2} rad from the commanded pose",
+                    ep.norm() * 1e3,
+                    er.norm()
+                ),
             );
         }
         for candidate in [q_new, &stop] {
             let (qs, n) = configurations(&self.committed, r, candidate);
             if let Some(c) = self.checker.check_involving(&qs[..n], Some(r)) {
-                return Verdict::Invalid(HoldReason::Collision(c.kind), format!("{} – {}", c.a, c.b));
+                return Verdict::Invalid(
+                    HoldReason::Collision(c.kind),
+                    format!("{} – {}", c.a, c.b),
+                );
             }
         }
         Verdict::Valid
@@ -244,11 +260,13 @@ impl<const N: usize> ConfigurationGuard<N> {
     /// [`ConfigurationGuard::assess`], from `q_now`) and its TCP is at least the resume margin
     /// inside the workspace.
     pub fn may_resume(&mut self, r: usize, q_now: &SVector<f64, N>, q: &SVector<f64, N>) -> bool {
-        let tcp = self.checker.robots()[r].tcp_in_world(q.as_slice()).translation.vector;
+        let tcp = self.checker.robots()[r]
+            .tcp_in_world(q.as_slice())
+            .translation
+            .vector;
         let (w, m) = (self.workspaces[r], self.config.resume_margin_m);
         let inside = (0..3).all(|i| tcp[i] >= w.min[i] + m && tcp[i] <= w.max[i] - m);
-        inside
-            && self.assess(r, q_now, q, &Vector6::zeros(), &SVector::zeros()) == Verdict::Valid
+        inside && self.assess(r, q_now, q, &Vector6::zeros(), &SVector::zeros()) == Verdict::Valid
     }
 
     /// Record `q` as robot `r`'s accepted configuration.

@@ -71,7 +71,12 @@ impl SimTracker {
     }
 
     /// The reading due by `now`, if one is, of the wrist at `truth` with the clutch `clutch`.
-    pub fn poll(&mut self, now: f64, truth: &Isometry3<f64>, clutch: bool) -> Option<TrackerSample> {
+    pub fn poll(
+        &mut self,
+        now: f64,
+        truth: &Isometry3<f64>,
+        clutch: bool,
+    ) -> Option<TrackerSample> {
         let period = 1.0 / self.model.rate_hz;
         let due = ((now + 1e-9) / period).floor();
         if !(due >= self.next_index as f64) {
@@ -115,7 +120,11 @@ mod tests {
                 / samples.len() as f64
                 / 3.0)
                 .sqrt();
-            assert!((sd / model.position_sd_m - 1.0).abs() < 0.05, "{}: {sd}", model.name);
+            assert!(
+                (sd / model.position_sd_m - 1.0).abs() < 0.05,
+                "{}: {sd}",
+                model.name
+            );
             let rot = (samples
                 .iter()
                 .map(|s| s.pose.rotation.angle().powi(2))
@@ -123,7 +132,11 @@ mod tests {
                 / samples.len() as f64
                 / 3.0)
                 .sqrt();
-            assert!((rot / model.orientation_sd_rad - 1.0).abs() < 0.05, "{}: {rot}", model.name);
+            assert!(
+                (rot / model.orientation_sd_rad - 1.0).abs() < 0.05,
+                "{}: {rot}",
+                model.name
+            );
         }
     }
 }
