@@ -531,6 +531,17 @@ fn run(cli: Cli) -> Result<()> {
             live,
         } => {
             if scenario == "dual-arm" {
+                let unsupported = [
+                    ("--record", record.is_some()),
+                    ("--live", live.is_some()),
+                    ("--controller", controller.is_some()),
+                    ("--realtime", realtime),
+                ];
+                if let Some((flag, _)) = unsupported.iter().find(|(_, set)| *set) {
+                    anyhow::bail!(
+                        "{flag} applies to glove-fuzzy-ur3e; the dual-arm scenario is not recorded or paced yet"
+                    );
+                }
                 if show_default_config {
                     emit(gauntlet::dual::DUAL_SCENARIO)?;
                     return Ok(());
