@@ -8,7 +8,10 @@ use nalgebra::{Isometry3, SVector, Vector6};
 use proptest::prelude::*;
 
 const URDF: &str = include_str!("../../../assets/robots/ur3e_gripper.urdf");
-const HOME: [f64; 6] = [3.14159, -1.5708, 1.3963, -1.3963, -1.5708, 0.0];
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// The dual-arm scenario's home: [180, -90, 80, -80, -90, 0] degrees.
+const HOME: [f64; 6] = [PI, -FRAC_PI_2, 1.3963, -1.3963, -FRAC_PI_2, 0.0];
 
 fn world(boxes: &[([f64; 3], [f64; 3])]) -> CollisionChecker {
     let mut c = CollisionChecker::new(0.005);
