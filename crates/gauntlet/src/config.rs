@@ -328,11 +328,19 @@ mod tests {
         for entry in std::fs::read_dir(dir).expect("scenarios folder") {
             let path = entry.expect("entry").path();
             if path.extension().is_some_and(|e| e == "toml") {
-                Loaded::from_file(&path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+                let text = std::fs::read_to_string(&path).expect("readable");
+                // Each file is one scenario kind: seed 002's dual-arm files say so by name.
+                if text.contains("\nname = \"dual-arm\"") {
+                    crate::dual::DualScenario::parse(&text, &path.display().to_string())
+                        .unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+                } else {
+                    Loaded::from_file(&path)
+                        .unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+                }
                 n += 1;
             }
         }
-        assert!(n >= 1);
+        assert!(n >= 2);
         assert!(Loaded::embedded().is_ok());
     }
 

@@ -144,6 +144,26 @@ fn bounds<'a>(pts: impl IntoIterator<Item = &'a (f64, f64)>) -> ((f64, f64), (f6
     (pad(b.0), pad(b.1))
 }
 
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The report's chart style over the ranges `((x0, x1), (y0, y1))`.
+fn chart_on<'a, 'b>(
+    area: &'a Area<'b>,
+    title: &str,
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+) -> Result<Chart<'a, 'b>> {
+    Ok(ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 17))
+        .margin(10)
+        .x_label_area_size(34)
+        .y_label_area_size(54)
+        .build_cartesian_2d(x0..x1, y0..y1)?)
+}
+
 /// Line plot of labelled series on `area`.
 fn lines(
     area: &Area<'_>,
@@ -152,13 +172,7 @@ fn lines(
     y_desc: &str,
     series: &[(String, Vec<(f64, f64)>)],
 ) -> Result<()> {
-    let ((x0, x1), (y0, y1)) = bounds(series.iter().flat_map(|s| &s.1));
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 17))
-        .margin(10)
-        .x_label_area_size(34)
-        .y_label_area_size(54)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let mut chart = chart_on(area, title, bounds(series.iter().flat_map(|s| &s.1)))?;
     chart
         .configure_mesh()
         .x_desc(x_desc)
@@ -401,13 +415,7 @@ pub fn report(rec: &Recording) -> Result<String> {
             .zip([(0, 1, "top view: y over x"), (0, 2, "side view: z over x")])
         {
             let pts: Vec<(f64, f64)> = tcp.iter().map(|p| (p[i], p[j])).collect();
-            let ((x0, x1), (y0, y1)) = bounds(&pts);
-            let mut chart = ChartBuilder::on(panel)
-                .caption(name, ("sans-serif", 17))
-                .margin(10)
-                .x_label_area_size(34)
-                .y_label_area_size(54)
-                .build_cartesian_2d(x0..x1, y0..y1)?;
+            let mut chart = chart_on(panel, name, bounds(&pts))?;
             chart
                 .configure_mesh()
                 .x_desc("x (mm)")

@@ -291,6 +291,21 @@ impl Chain {
         (tip, j)
     }
 
+    /// For each link of [`Chain::link_names`], how many of the chain's variables move it
+    /// (the joints before it: variables `0..count`).
+    pub fn link_dof_counts(&self) -> Vec<usize> {
+        let mut count = 0;
+        self.links
+            .iter()
+            .map(|l| {
+                if let Some((k, _, _)) = l.var {
+                    count = count.max(k + 1);
+                }
+                count
+            })
+            .collect()
+    }
+
     /// Names of the links the chain passes through, base side first (the base link itself not
     /// included).
     pub fn link_names(&self) -> impl Iterator<Item = &str> {

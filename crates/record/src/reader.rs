@@ -245,12 +245,19 @@ pub struct JointStateMsg {
     pub effort: Vec<f64>,
 }
 
+/// Start decoding a message that begins with a `std_msgs/Header`: the reader after it and the
+/// stamp (the frame id is read and dropped).
+fn after_header(data: &[u8]) -> Result<(cdr::Reader<'_>, u64), cdr::DecodeError> {
+    let mut r = cdr::Reader::new(data)?;
+    let stamp = r.stamp()?;
+    r.string()?;
+    Ok((r, stamp))
+}
+
 impl JointStateMsg {
     /// Decode CDR.
     pub fn decode(data: &[u8]) -> Result<Self, cdr::DecodeError> {
-        let mut r = cdr::Reader::new(data)?;
-        let stamp = r.stamp()?;
-        r.string()?;
+        let (mut r, stamp) = after_header(data)?;
         Ok(Self {
             stamp,
             name: r.strings()?,
@@ -275,9 +282,7 @@ pub struct DecisionMsg {
 impl DecisionMsg {
     /// Decode CDR.
     pub fn decode(data: &[u8]) -> Result<Self, cdr::DecodeError> {
-        let mut r = cdr::Reader::new(data)?;
-        let stamp = r.stamp()?;
-        r.string()?;
+        let (mut r, stamp) = after_header(data)?;
         Ok(Self {
             stamp,
             name: r.strings()?,

@@ -125,6 +125,8 @@ struct Body {
     robot: Option<usize>,
     /// Position along the robot's chain (0 = base).
     index: usize,
+    /// How many of the robot's joint variables move this body (0 for the base and the scene).
+    dofs: usize,
     parts: Vec<Part>,
 }
 
@@ -137,6 +139,8 @@ pub struct RobotModel {
     base: Isometry3<f64>,
     /// Chain link index (+1; 0 is the base link) of each body of this robot.
     bodies: Vec<usize>,
+    /// For each chain link, how many joint variables move it.
+    dof_counts: Vec<usize>,
 }
 
 impl RobotModel {
@@ -232,6 +236,7 @@ impl CollisionChecker {
         let links: Vec<String> = std::iter::once(base.to_owned())
             .chain(chain.link_names().map(str::to_owned))
             .collect();
+        let dof_counts: Vec<usize> = std::iter::once(0).chain(chain.link_dof_counts()).collect();
         for (index, link_name) in links.iter().enumerate() {
             let Some(link) = robot.links.iter().find(|l| &l.name == link_name) else {
                 continue;
@@ -261,15 +266,18 @@ impl CollisionChecker {
                 name: format!("{name}/{link_name}"),
                 robot: Some(r),
                 index,
+                dofs: dof_counts[index],
                 parts,
             });
             self.poses.push(Isometry3::identity());
         }
+        let dof_counts = chain.link_dof_counts();
         self.robots.push(RobotModel {
             name: name.to_owned(),
             chain,
             base: base_pose,
             bodies,
+            dof_counts,
         });
         self.rebuild_pairs();
         Ok(r)
@@ -286,6 +294,7 @@ impl CollisionChecker {
             name: b.name.to_owned(),
             robot: None,
             index: 0,
+            dofs: 0,
             parts: vec![p],
         });
         self.poses.push(Isometry3::identity());
@@ -436,6 +445,111 @@ impl CollisionChecker {
     /// Like [`CollisionChecker::check`], but only the pairs with a link of robot `robot` (all
     /// pairs for `None`): what changes when only that robot's configuration is new.
     pub fn check_involving(&mut self, q: &[&[f64]], robot: Option<usize>) -> Option<Contact> {
+        self.first_contact(q, robot)
+    }
+
+    /// Like [`CollisionChecker::check_involving`] for robot `robot` at `q`, covering its
+    /// motion to `q[robot] + dq` along the straight joint-space line: each pair's margin grows by
+    /// how far the pair can come together on the way — Σ |dq_k| · lever_k over the joints that
+    /// move one body relative to the other (all joints moving the link, against the scene or
+    /// another robot; the joints between them, for two links of the robot), lever_k being the
+    /// largest distance from joint k's axis point to a shape it moves, taken at both ends of the
+    /// way. If nothing is found, every configuration on the way is free.
+    pub fn check_swept(&mut self, q: &[&[f64]], robot: usize, dq: &[f64]) -> Option<Contact> {
+        const MAX_DOF: usize = 16;
+        let mut lever = [0.0f64; MAX_DOF];
+        let qr = q.get(robot).copied().unwrap_or(&[]);
+        let end: Vec<f64> = qr
+            .iter()
+            .zip(dq.iter().chain(std::iter::repeat(&0.0)))
+            .map(|(a, d)| a + d)
+            .collect();
+        for ends in [qr, end.as_slice()] {
+            let mut with_end: [&[f64]; crate::guard::MAX_ROBOTS] = [&[]; crate::guard::MAX_ROBOTS];
+            for (k, c) in q.iter().take(crate::guard::MAX_ROBOTS).enumerate() {
+                with_end[k] = if k == robot { ends } else { c };
+            }
+            self.place(&with_end[..q.len().min(crate::guard::MAX_ROBOTS)]);
+            let model = &self.robots[robot];
+            // Joint k's axis point: the origin of the first link it moves.
+            let mut axis = [nalgebra::Vector3::zeros(); MAX_DOF];
+            let mut seen = 0usize;
+            let mut i = 0usize;
+            model.chain.walk(ends, |_, pose| {
+                let count = model.dof_counts.get(i).copied().unwrap_or(seen);
+                while seen < count && seen < MAX_DOF {
+                    axis[seen] = (model.base * pose).translation.vector;
+                    seen += 1;
+                }
+                i += 1;
+            });
+            for (b, body) in self.bodies.iter().enumerate() {
+                if body.robot != Some(robot) {
+                    continue;
+                }
+                for part in &body.parts {
+                    let c = (self.poses[b] * part.local).translation.vector;
+                    for k in 0..body.dofs.min(MAX_DOF) {
+                        lever[k] = lever[k].max((c - axis[k]).norm() + part.radius);
+                    }
+                }
+            }
+        }
+        self.place(q);
+        let moved = |from: usize, to: usize| -> f64 {
+            (from..to.min(MAX_DOF))
+                .map(|k| dq.get(k).map_or(0.0, |d| d.abs()) * lever[k])
+                .sum()
+        };
+        let base = self.margin;
+        for &(a, b) in &self.pairs {
+            let (x, y) = (&self.bodies[a], &self.bodies[b]);
+            let pad = match (x.robot == Some(robot), y.robot == Some(robot)) {
+                (false, false) => continue,
+                (true, true) => moved(x.dofs.min(y.dofs), x.dofs.max(y.dofs)),
+                (true, false) => moved(0, x.dofs),
+                (false, true) => moved(0, y.dofs),
+            };
+            self.margin = base + pad;
+            let hit = self.touching(a, b);
+            self.margin = base;
+            if hit {
+                return Some(self.contact(a, b));
+            }
+        }
+        None
+    }
+
+    /// Like [`CollisionChecker::check_involving`] with the clearance margin grown by `extra`
+    /// for every pair (hysteresis: a held arm resumes only with room to spare).
+    pub fn check_with_margin(
+        &mut self,
+        q: &[&[f64]],
+        robot: Option<usize>,
+        extra: f64,
+    ) -> Option<Contact> {
+        let base = self.margin;
+        self.margin = base + extra.max(0.0);
+        let found = self.first_contact(q, robot);
+        self.margin = base;
+        found
+    }
+
+    fn contact(&self, a: usize, b: usize) -> Contact {
+        let (x, y) = (&self.bodies[a], &self.bodies[b]);
+        let kind = match (x.robot, y.robot) {
+            (Some(r), Some(s)) if r == s => ContactKind::SelfCollision,
+            (Some(_), Some(_)) => ContactKind::RobotRobot,
+            _ => ContactKind::Environment,
+        };
+        Contact {
+            a: x.name.clone(),
+            b: y.name.clone(),
+            kind,
+        }
+    }
+
+    fn first_contact(&mut self, q: &[&[f64]], robot: Option<usize>) -> Option<Contact> {
         self.place(q);
         for &(a, b) in &self.pairs {
             if let Some(r) = robot
@@ -445,17 +559,7 @@ impl CollisionChecker {
                 continue;
             }
             if self.touching(a, b) {
-                let (x, y) = (&self.bodies[a], &self.bodies[b]);
-                let kind = match (x.robot, y.robot) {
-                    (Some(r), Some(s)) if r == s => ContactKind::SelfCollision,
-                    (Some(_), Some(_)) => ContactKind::RobotRobot,
-                    _ => ContactKind::Environment,
-                };
-                return Some(Contact {
-                    a: x.name.clone(),
-                    b: y.name.clone(),
-                    kind,
-                });
+                return Some(self.contact(a, b));
             }
         }
         None

@@ -58,6 +58,9 @@ pub struct Workspace {
     pub max: [f64; 3],
 }
 
+/// Points of the braking path whose TCP is checked against the workspace.
+const BRAKING_SAMPLES: usize = 16;
+
 /// How far past a workspace edge a command may go, m.
 pub const WORKSPACE_TOLERANCE_M: f64 = 0.002;
 
@@ -200,8 +203,10 @@ impl<const N: usize> ConfigurationGuard<N> {
         // already outside, not move further out).
         let w = self.workspaces[r];
         let was = robot.tcp_in_world(q_now.as_slice()).translation.vector;
-        let stop = q_new + stop_offset;
-        for q in [q_new, &stop] {
+        // The braking path is a straight line in joint space and an arc in Cartesian space:
+        // it is checked at 16 points (forward kinematics only, cheap).
+        for i in 0..=BRAKING_SAMPLES {
+            let q = q_new + stop_offset * (i as f64 / BRAKING_SAMPLES as f64);
             let tcp = robot.tcp_in_world(q.as_slice()).translation.vector;
             for i in 0..3 {
                 let v = tcp[i];
@@ -244,14 +249,17 @@ impl<const N: usize> ConfigurationGuard<N> {
                 ),
             );
         }
-        for candidate in [q_new, &stop] {
-            let (qs, n) = configurations(&self.committed, r, candidate);
-            if let Some(c) = self.checker.check_involving(&qs[..n], Some(r)) {
-                return Verdict::Invalid(
-                    HoldReason::Collision(c.kind),
-                    format!("{} – {}", c.a, c.b),
-                );
-            }
+        // Collisions of the whole braking path at once: the command checked with each pair's
+        // margin grown by how far the pair can close on the straight joint-space line to the
+        // stop point (see `CollisionChecker::check_swept`), which covers every configuration on
+        // the way — a thin wall between the command and the stop point cannot be missed, as
+        // sampling could.
+        let (qs, n) = configurations(&self.committed, r, q_new);
+        if let Some(c) = self
+            .checker
+            .check_swept(&qs[..n], r, stop_offset.as_slice())
+        {
+            return Verdict::Invalid(HoldReason::Collision(c.kind), format!("{} – {}", c.a, c.b));
         }
         Verdict::Valid
     }
