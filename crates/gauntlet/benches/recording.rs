@@ -11,7 +11,7 @@
 //! recorded simulation waits for the writer instead of losing data; that is a throughput
 //! limit of the simulation, not a cost of the loop.)
 
-use gauntlet::config::{DEFAULT_CALIBRATION, DEFAULT_FLL, DEFAULT_SCENARIO, DEFAULT_URDF, Loaded};
+use gauntlet::config::Loaded;
 use gauntlet::scenario::{Percentiles, RunOptions, run};
 
 fn main() {
@@ -19,15 +19,9 @@ fn main() {
         .skip(1)
         .find_map(|a| a.parse().ok())
         .unwrap_or(3);
-    let text = DEFAULT_SCENARIO.replace("time_limit_s = 300.0", "time_limit_s = 10.0");
-    let loaded = Loaded::from_texts(
-        &text,
-        DEFAULT_FLL,
-        DEFAULT_URDF,
-        DEFAULT_CALIBRATION,
-        "bench",
-    )
-    .expect("loads");
+    let loaded = Loaded::embedded()
+        .and_then(|l| l.with_time_limit(10.0))
+        .expect("loads");
     let path = std::env::temp_dir().join(format!("gauntlet-bench-rec-{}.mcap", std::process::id()));
     let mut off: Vec<Percentiles> = Vec::new();
     let mut on: Vec<Percentiles> = Vec::new();

@@ -299,6 +299,22 @@ impl Loaded {
         })
     }
 
+    /// The same scenario with another simulated-time limit (short runs for tests and
+    /// benchmarks); the scenario text is rewritten too, so a recording stores what ran.
+    pub fn with_time_limit(&self, seconds: f64) -> Result<Self> {
+        let mut table: toml::Table =
+            toml::from_str(&self.text.0).map_err(|e| anyhow::anyhow!("{}: {e}", self.text.1))?;
+        table.insert("time_limit_s".into(), toml::Value::Float(seconds));
+        let text = toml::to_string(&table).context("writing the scenario")?;
+        Self::from_texts(
+            &text,
+            &self.fll.0,
+            &self.urdf.0,
+            &self.calibration.0,
+            &format!("{} (time limit {seconds} s)", self.text.1),
+        )
+    }
+
     /// A scenario from its texts (as a recording stores them); `origin` names it in errors.
     pub fn from_texts(
         scenario: &str,

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use gauntlet::config::{DEFAULT_SCENARIO, Loaded};
+use gauntlet::config::Loaded;
 use gauntlet::replay::{Recording, inspect, replay};
 use gauntlet::scenario::{RunOptions, run};
 
@@ -16,17 +16,9 @@ fn temp(name: &str) -> PathBuf {
 
 /// The default scenario cut to `seconds` of simulated time.
 fn short(seconds: f64) -> Loaded {
-    let text =
-        DEFAULT_SCENARIO.replace("time_limit_s = 300.0", &format!("time_limit_s = {seconds}"));
-    assert_ne!(text, DEFAULT_SCENARIO, "the time limit line moved");
-    Loaded::from_texts(
-        &text,
-        gauntlet::config::DEFAULT_FLL,
-        gauntlet::config::DEFAULT_URDF,
-        gauntlet::config::DEFAULT_CALIBRATION,
-        "short test scenario",
-    )
-    .expect("loads")
+    Loaded::embedded()
+        .and_then(|l| l.with_time_limit(seconds))
+        .expect("loads")
 }
 
 fn record(loaded: &Loaded, path: &Path) -> gauntlet::scenario::Summary {

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use gauntlet::config::{DEFAULT_CALIBRATION, DEFAULT_FLL, DEFAULT_SCENARIO, DEFAULT_URDF, Loaded};
+use gauntlet::config::Loaded;
 use gauntlet::scenario::{RunOptions, run};
 
 fn chromium() -> Option<PathBuf> {
@@ -15,15 +15,9 @@ fn chromium() -> Option<PathBuf> {
 }
 
 fn recorded(dir: &Path) -> PathBuf {
-    let text = DEFAULT_SCENARIO.replace("time_limit_s = 300.0", "time_limit_s = 20.0");
-    let loaded = Loaded::from_texts(
-        &text,
-        DEFAULT_FLL,
-        DEFAULT_URDF,
-        DEFAULT_CALIBRATION,
-        "test",
-    )
-    .expect("loads");
+    let loaded = Loaded::embedded()
+        .and_then(|l| l.with_time_limit(20.0))
+        .expect("loads");
     let path = dir.join("run.mcap");
     let opts = RunOptions {
         record: Some(path.clone()),
