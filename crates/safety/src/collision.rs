@@ -459,12 +459,14 @@ impl CollisionChecker {
         const MAX_DOF: usize = 16;
         let mut lever = [0.0f64; MAX_DOF];
         let qr = q.get(robot).copied().unwrap_or(&[]);
-        let end: Vec<f64> = qr
-            .iter()
-            .zip(dq.iter().chain(std::iter::repeat(&0.0)))
-            .map(|(a, d)| a + d)
-            .collect();
-        for ends in [qr, end.as_slice()] {
+        // The far end of the way, on the stack.
+        let mut end_buf = [0.0f64; MAX_DOF];
+        let n_end = qr.len().min(MAX_DOF);
+        for (k, e) in end_buf.iter_mut().enumerate().take(n_end) {
+            *e = qr[k] + dq.get(k).copied().unwrap_or(0.0);
+        }
+        let end = &end_buf[..n_end];
+        for ends in [qr, end] {
             let mut with_end: [&[f64]; crate::guard::MAX_ROBOTS] = [&[]; crate::guard::MAX_ROBOTS];
             for (k, c) in q.iter().take(crate::guard::MAX_ROBOTS).enumerate() {
                 with_end[k] = if k == robot { ends } else { c };
