@@ -270,6 +270,8 @@ pub struct ArmCounts {
     pub automatic_resyncs: u64,
     /// Manual re-synchronisations (clutch released).
     pub manual_resyncs: u64,
+    /// Couplings re-established because the operator changed camera or scale.
+    pub view_recouplings: u64,
     /// Control steps spent holding.
     pub steps_holding: u64,
     /// Commands sent whose configuration (the limiter's reference: where the sent commands
@@ -287,6 +289,18 @@ pub struct ArmCounts {
 impl TeleopArm {
     fn tcp(&self, q: &SVector<f64, 6>) -> Isometry3<f64> {
         self.chain.forward(q.as_slice())
+    }
+
+    /// The operator switched camera or scale: the virtual operator workspace is aligned with the
+    /// new camera and the coupling re-established where the hand and the arm are now (seed 002,
+    /// Sec. 4.1).
+    fn set_view(&mut self, camera_yaw_deg: f64, scale: f64) {
+        self.camera = UnitQuaternion::from_euler_angles(0.0, 0.0, camera_yaw_deg.to_radians());
+        self.scale = scale;
+        if let Some(s) = self.last {
+            self.couple(&s.pose);
+        }
+        self.counts.view_recouplings += 1;
     }
 
     fn couple(&mut self, hip: &Isometry3<f64>) {
@@ -585,6 +599,8 @@ enum Step {
     /// Press the clutch, move the hand by this much (operator frame) to a more comfortable
     /// place, release.
     Clutch(Vector3<f64>),
+    /// Switch to the camera of this yaw (deg) and this displacement scale.
+    View(f64, f64),
 }
 
 /// The simulated operator of one arm: minimum-jerk hand moves toward the hand pose that the
@@ -602,6 +618,8 @@ struct HandOperator {
     version: u64,
     clutch: bool,
     grip: bool,
+    /// A camera / scale change the operator asks for (taken by the loop).
+    view: Option<(f64, f64)>,
     speed: f64,
     finished_at: Option<f64>,
 }
@@ -625,6 +643,7 @@ impl HandOperator {
             version: 0,
             clutch: false,
             grip: false,
+            view: None,
             speed,
             finished_at: None,
         }
@@ -669,6 +688,11 @@ impl HandOperator {
             }
             Step::Grip(close) => {
                 self.grip = close;
+                self.next();
+                return;
+            }
+            Step::View(yaw, scale) => {
+                self.view = Some((yaw, scale));
                 self.next();
                 return;
             }
@@ -928,7 +952,9 @@ pub fn run(
             "clutch: re-centre the hand",
             Step::Clutch(Vector3::new(-0.12, 0.0, -0.05)),
         ),
+        ("switch to the side camera", Step::View(90.0, 1.0)),
         ("move above the box", Step::Move(over(box_floor))),
+        ("fine scale for the placement", Step::View(90.0, 0.5)),
         ("lower into the box", Step::Move(place)),
         ("release", Step::Grip(false)),
         ("wait for the release", Step::Pause(1.0)),
@@ -961,8 +987,11 @@ pub fn run(
     let mut steps = 0;
     for k in 0..steps_max {
         t = on_clock(k as f64 * dt);
-        for (op, arm) in ops.iter_mut().zip(&arms) {
+        for (op, arm) in ops.iter_mut().zip(arms.iter_mut()) {
             op.advance(t, arm);
+            if let Some((yaw, scale)) = op.view.take() {
+                arm.set_view(yaw, scale);
+            }
         }
         let started = Instant::now();
         for (op, arm) in ops.iter().zip(arms.iter_mut()) {
@@ -1121,6 +1150,7 @@ mod tests {
         );
         assert!(s.arm_a.automatic_resyncs >= 2);
         assert_eq!(s.arm_a.manual_resyncs, 1);
+        assert_eq!(s.arm_a.view_recouplings, 2);
         assert!(s.placement_error_mm < 20.0);
     }
 

@@ -468,7 +468,7 @@ fn run_dual(config: Option<&std::path::Path>, seed: Option<u64>, json: bool) -> 
         for (name, a) in [("arm a", &s.arm_a), ("arm b", &s.arm_b)] {
             let holds: Vec<String> = a.holds.iter().map(|(k, v)| format!("{k} {v}")).collect();
             println!(
-                "{name}               holds: {}; re-syncs: {} automatic, {} manual; {} steps holding; {} limiter clamps",
+                "{name}               holds: {}; re-syncs: {} automatic, {} manual; {} re-couplings for a camera or scale change; {} steps holding; {} limiter clamps",
                 if holds.is_empty() {
                     "none".to_owned()
                 } else {
@@ -476,6 +476,7 @@ fn run_dual(config: Option<&std::path::Path>, seed: Option<u64>, json: bool) -> 
                 },
                 a.automatic_resyncs,
                 a.manual_resyncs,
+                a.view_recouplings,
                 a.steps_holding,
                 a.limiter_clamps
             );
