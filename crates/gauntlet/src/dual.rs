@@ -14,7 +14,10 @@ use gauntlet_core::{ArmDriver, JointVelocityCommand};
 use gauntlet_kinematics::{Chain, DlsIk};
 use gauntlet_mapping::Coupling;
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
-use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, HoldReason, Verdict, Workspace};
+use gauntlet_safety::guard::{
+    ConfigurationGuard, GuardConfig, HoldReason, Verdict, Workspace, braking_offset,
+    coordinated_brake,
+};
 use gauntlet_safety::{ArmLimits, Supervisor};
 use gauntlet_signal::{Butterworth, LowPass};
 use gauntlet_sim::{
@@ -410,31 +413,14 @@ impl TeleopArm {
         ) == Verdict::Valid
     }
 
-    /// Steps to stop from `v` with coordinated braking: every joint slowed by the same
-    /// fraction each step, as fast as the most constrained joint allows.
-    fn braking_steps(&self, v: &SVector<f64, 6>) -> f64 {
-        (0..6).fold(0.0f64, |n, k| {
-            n.max(v[k].abs() / (self.acceleration[k] * self.dt))
-        })
-    }
-
-    /// Where coordinated braking from `v` stops, relative to where it starts: along `v`, the
-    /// sum of the decreasing steps (an upper bound: n steps of linearly falling speed).
+    /// Where coordinated braking from `v` stops, relative to where it starts.
     fn braking_offset(&self, v: &SVector<f64, 6>) -> SVector<f64, 6> {
-        let n = self.braking_steps(v).ceil();
-        v * (self.dt * (n + 1.0) / 2.0)
+        braking_offset(v, &self.acceleration, self.dt)
     }
 
-    /// The next command while braking: the previous velocity scaled down as a whole, so the
-    /// arm stops on the straight line whose end the guard validated.
+    /// The next command while braking (see [`coordinated_brake`]).
     fn brake(&self) -> SVector<f64, 6> {
-        let previous = *self.arm.inner().last_command();
-        let n = self.braking_steps(&previous);
-        if n <= 1.0 {
-            SVector::zeros()
-        } else {
-            previous * (1.0 - 1.0 / n)
-        }
+        coordinated_brake(self.arm.inner().last_command(), &self.acceleration, self.dt)
     }
 
     fn step(

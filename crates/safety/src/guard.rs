@@ -58,6 +58,40 @@ pub struct Workspace {
     pub max: [f64; 3],
 }
 
+/// Steps to stop from `v` with coordinated braking: every joint slowed by the same fraction
+/// each step, as fast as the most constrained joint (acceleration limits `a`, period `dt`)
+/// allows.
+pub fn braking_steps<const N: usize>(v: &SVector<f64, N>, a: &SVector<f64, N>, dt: f64) -> f64 {
+    (0..N).fold(0.0f64, |n, k| n.max(v[k].abs() / (a[k] * dt)))
+}
+
+/// Where coordinated braking from `v` stops, relative to where it starts: along `v`, the sum of
+/// the decreasing steps (an upper bound: n steps of linearly falling speed).
+pub fn braking_offset<const N: usize>(
+    v: &SVector<f64, N>,
+    a: &SVector<f64, N>,
+    dt: f64,
+) -> SVector<f64, N> {
+    let n = braking_steps(v, a, dt).ceil();
+    v * (dt * (n + 1.0) / 2.0)
+}
+
+/// The next command of coordinated braking from the last one sent, `previous`: scaled down as
+/// a whole, so the arm stops on the straight joint-space line whose end the guard validated
+/// (and within the acceleration limits: no joint's speed drops by more than `a·dt`).
+pub fn coordinated_brake<const N: usize>(
+    previous: &SVector<f64, N>,
+    a: &SVector<f64, N>,
+    dt: f64,
+) -> SVector<f64, N> {
+    let n = braking_steps(previous, a, dt);
+    if n <= 1.0 {
+        SVector::zeros()
+    } else {
+        previous * (1.0 - 1.0 / n)
+    }
+}
+
 /// Points of the braking path whose TCP is checked against the workspace.
 const BRAKING_SAMPLES: usize = 16;
 

@@ -129,11 +129,44 @@ impl<D: ArmDriver<N>, const N: usize> JointLimiter<D, N> {
         self.stats
     }
 
+    /// The velocity [`JointLimiter::limit`] would send for `requested` now, without changing
+    /// anything (a guard in front of the limiter checks where it leads).
+    pub fn preview(&self, requested: &SVector<f64, N>) -> SVector<f64, N> {
+        let q = self
+            .reference
+            .unwrap_or_else(|| self.inner.state().position);
+        self.window(&q, requested).0
+    }
+
     /// The limited velocity for `requested`, updating the limiter's state.
     pub fn limit(&mut self, requested: &SVector<f64, N>) -> SVector<f64, N> {
         let q = *self
             .reference
             .get_or_insert_with(|| self.inner.state().position);
+        let finite = requested.iter().all(|v| v.is_finite());
+        let (out, flags) = self.window(&q, requested);
+        self.stats.commands += 1;
+        if flags.iter().any(|f| f & !Decision::<N>::NON_FINITE != 0) {
+            self.stats.clamped_commands += 1;
+        }
+        if flags.iter().any(|f| f & Decision::<N>::POSITION != 0) {
+            self.stats.position_clamps += 1;
+        }
+        if !finite {
+            self.stats.non_finite_commands += 1;
+        }
+        self.decision = Decision { flags };
+        self.last_velocity = out;
+        self.reference = Some(q + out * self.dt);
+        out
+    }
+
+    /// The clamp itself: the limited velocity and the decision flags, from the reference `q`.
+    fn window(
+        &self,
+        q: &SVector<f64, N>,
+        requested: &SVector<f64, N>,
+    ) -> (SVector<f64, N>, [u8; N]) {
         let finite = requested.iter().all(|v| v.is_finite());
         let l = &self.limits;
         let mut out = SVector::zeros();
@@ -176,20 +209,7 @@ impl<D: ArmDriver<N>, const N: usize> JointLimiter<D, N> {
             out[j] = v;
             flags[j] = f;
         }
-        self.stats.commands += 1;
-        if flags.iter().any(|f| f & !Decision::<N>::NON_FINITE != 0) {
-            self.stats.clamped_commands += 1;
-        }
-        if flags.iter().any(|f| f & Decision::<N>::POSITION != 0) {
-            self.stats.position_clamps += 1;
-        }
-        if !finite {
-            self.stats.non_finite_commands += 1;
-        }
-        self.decision = Decision { flags };
-        self.last_velocity = out;
-        self.reference = Some(q + out * self.dt);
-        out
+        (out, flags)
     }
 
     pub(crate) fn mark_stale(&mut self) {
