@@ -301,6 +301,10 @@ fn print_summary(s: &Summary) {
         "supervisor          {} commands: {} clamped ({} near position limits), {} non-finite, {} stale",
         v.commands, v.clamped, v.position_clamps, v.non_finite, v.stale
     );
+    println!(
+        "collision guard     {} commands braked; {} invalid configurations sent",
+        s.guard.braked, s.guard.invalid_configurations_sent
+    );
     println!("rejected samples    {}", s.rejected_samples);
 }
 

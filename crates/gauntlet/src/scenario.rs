@@ -4,12 +4,18 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSource, Hand, Stage, Tap};
+use gauntlet_core::{
+    ArmDriver, GLOVE_CHANNELS, GloveSource, Hand, JointVelocityCommand, Stage, Tap,
+};
 use gauntlet_kinematics::Chain;
 use gauntlet_mapping::{
     ARM_JOINTS, Fuzzy, Gripper, IntentMapper, JointVelocityController, Piecewise,
 };
 use gauntlet_record::{Overflow, Recorder, RecordingInfo, RecordingStats};
+use gauntlet_safety::collision::{CollisionChecker, SceneBox};
+use gauntlet_safety::guard::{
+    ConfigurationGuard, GuardConfig, Verdict, Workspace, braking_offset, coordinated_brake,
+};
 use gauntlet_safety::{ArmLimits, Supervisor, SupervisorStats};
 use gauntlet_signal::{Butterworth, Calibration, ChannelRange};
 use gauntlet_sim::{Action, OperatorConfig, SimArm, SimGlove, SimOperator, SpeedCurve, Workcell};
@@ -96,6 +102,8 @@ pub struct Summary {
     pub filter_group_delay_ms: f64,
     /// Supervisor interventions.
     pub supervisor: SupervisorCounts,
+    /// What the configuration guard (collisions with itself and the table) did.
+    pub guard: GuardCounts,
     /// Glove samples refused (non-finite, out of order).
     pub rejected_samples: u64,
     /// Control steps simulated.
@@ -200,6 +208,22 @@ pub struct Assembly<C> {
     pub dt: f64,
     /// Filter design.
     pub filter: Butterworth,
+    /// The configuration guard: the arm against itself and the table, every command.
+    pub guard: ConfigurationGuard<6>,
+    /// What the guard did.
+    pub guard_counts: GuardCounts,
+    acceleration: SVector<f64, 6>,
+}
+
+/// What the configuration guard did in a joint-velocity scenario.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct GuardCounts {
+    /// Commands replaced by coordinated braking because where they led (or the braking path from
+    /// there) collides.
+    pub braked: u64,
+    /// Commands sent whose configuration (the limiter's reference) collides: the audit. Must
+    /// be 0.
+    pub invalid_configurations_sent: u64,
 }
 
 /// Build the scenario with controller `C`.
@@ -310,6 +334,51 @@ pub fn assemble<C: JointVelocityController>(
             .translation
             .vector,
     );
+    // The arm against itself and the surfaces the object stands on and is placed on: a
+    // 20 × 20 cm pad under each, its top 5 cm below the grasp point (seed 000 gives no table
+    // geometry; the object's grasp point is 16 cm above the arm's base, so a table under the
+    // whole cell would cut through the shoulder). Seed 000 commands joints directly, so no
+    // singularity or workspace rule applies here (those guard Cartesian teleoperation,
+    // `dual-arm`).
+    let mut checker = CollisionChecker::new(0.005);
+    checker
+        .add_robot(
+            "arm",
+            &loaded.urdf.0,
+            "base_link",
+            "tcp",
+            nalgebra::Isometry3::identity(),
+        )
+        .with_context(|| format!("collision model of {}", loaded.urdf.1))?;
+    for (name, p) in [
+        ("pad under the object", object),
+        ("pad under the target", target),
+    ] {
+        checker.add_box(SceneBox {
+            name,
+            center: [p.x, p.y, p.z - 0.05 - 0.02],
+            size: [0.2, 0.2, 0.04],
+        })?;
+    }
+    if let Some(c) = checker.check(&[home.as_slice()]) {
+        bail!("the home pose collides: {} – {}", c.a, c.b);
+    }
+    let guard = ConfigurationGuard::new(
+        checker,
+        vec![Workspace {
+            min: [-10.0; 3],
+            max: [10.0; 3],
+        }],
+        vec![home],
+        GuardConfig {
+            slow_condition: f64::INFINITY,
+            stop_condition: f64::INFINITY,
+            joint_margin_rad: 0.0,
+            max_pose_error_m: f64::INFINITY,
+            max_pose_error_rad: f64::INFINITY,
+            ..GuardConfig::default()
+        },
+    );
     let workcell = Workcell::new(chain, object, s.robot.capture_radius_m);
     let t = &s.task;
     let plan = vec![
@@ -358,6 +427,9 @@ pub fn assemble<C: JointVelocityController>(
         plan_names: plan.iter().map(|p| p.0).collect(),
         dt,
         filter,
+        guard,
+        guard_counts: GuardCounts::default(),
+        acceleration: deg(s.robot.acceleration_limit_deg_s2),
     })
 }
 
@@ -393,7 +465,7 @@ impl<C: JointVelocityController> Assembly<C> {
             }
         }
         let command = self.pipeline.command(t, tap);
-        self.arm.command(&command)?;
+        self.send(command)?;
         tap.record(
             Stage::Command,
             t,
@@ -402,6 +474,48 @@ impl<C: JointVelocityController> Assembly<C> {
         let flags = self.arm.decision().flags.map(f64::from);
         tap.record(Stage::SupervisorDecision, t, &flags);
         Ok(rejected)
+    }
+
+    /// Send `command` through the configuration guard and the supervisor: where the limiter
+    /// would take the arm with it, and the braking path from there, must be free of collisions
+    /// (itself, the pads); otherwise the arm brakes along the path validated with the previous
+    /// command. Every sent configuration is audited.
+    pub fn send(
+        &mut self,
+        command: JointVelocityCommand<6>,
+    ) -> Result<(), gauntlet_core::DriverError> {
+        // The guard: where the limiter would take the arm with this request, and the braking
+        // path from there, must be free; otherwise the arm brakes along the path validated
+        // with the previous command.
+        let limiter = self.arm.inner();
+        let r = limiter
+            .reference()
+            .copied()
+            .unwrap_or_else(|| self.arm.state().position);
+        let v = limiter.preview(&command.velocity);
+        let next = r + v * self.dt;
+        let stop = braking_offset(&v, &self.acceleration, self.dt);
+        let verdict = self
+            .guard
+            .assess(0, &r, &next, &nalgebra::Vector6::zeros(), &stop);
+        let command = if verdict == Verdict::Valid {
+            self.guard.commit(0, next);
+            command
+        } else {
+            self.guard_counts.braked += 1;
+            JointVelocityCommand {
+                velocity: coordinated_brake(limiter.last_command(), &self.acceleration, self.dt),
+                ..command
+            }
+        };
+        self.arm.command(&command)?;
+        if let Some(sent) = self.arm.inner().reference().copied()
+            && sent != next
+            && !self.guard.is_free(0, &sent)
+        {
+            self.guard_counts.invalid_configurations_sent += 1;
+        }
+        Ok(())
     }
 
     /// Physics after the control step: the arm's joint loops and the gripper.
@@ -722,6 +836,7 @@ fn run_with<C: JointVelocityController>(
         sample_to_command_latency_ms: Percentiles::of(&mut latency_ms),
         filter_group_delay_ms: a.filter.dc_group_delay_s() * 1e3,
         supervisor: a.arm.stats().into(),
+        guard: a.guard_counts,
         rejected_samples: rejected,
         steps,
         wall_time_s: wall.elapsed().as_secs_f64(),

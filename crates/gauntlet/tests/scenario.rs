@@ -129,3 +129,39 @@ fn nan_samples_never_reach_the_robot() {
             .is_err()
     );
 }
+
+#[test]
+fn the_collision_guard_brakes_an_arm_driven_into_the_pad() {
+    use gauntlet_core::JointVelocityCommand;
+    use nalgebra::SVector;
+    let loaded = Loaded::embedded().expect("embedded");
+    let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("rule base");
+    let mut a = gauntlet::scenario::assemble(&loaded, controller, 1).expect("assembles");
+    // Swing over the object, then lower the TCP as the plan's grasp does (elbow up, wrist 1
+    // down) and keep going, into the pad under it.
+    for k in 0..6000u64 {
+        let t = k as f64 * a.dt;
+        let q = a.arm.state().position;
+        let mut v = SVector::<f64, 6>::zeros();
+        if q[0] < 45f64.to_radians() {
+            v[0] = 0.5;
+        } else {
+            v[2] = 0.3;
+            v[3] = -0.3;
+        }
+        a.send(JointVelocityCommand {
+            t,
+            input_t: t,
+            velocity: v,
+        })
+        .expect("sends");
+        a.arm.inner_mut().inner_mut().advance(a.dt);
+    }
+    assert!(a.guard_counts.braked > 0, "the guard never had to act");
+    assert_eq!(a.guard_counts.invalid_configurations_sent, 0);
+    let q = a.arm.state().position;
+    assert!(
+        a.guard.is_free(0, &q),
+        "the arm ended in collision at {q:?}"
+    );
+}
