@@ -262,6 +262,8 @@ struct TeleopArm {
     filtered: [f64; 7],
     counts: ArmCounts,
     dt: f64,
+    /// `GAUNTLET_TRACE` was set: print each hold (read once, not in the loop).
+    trace: bool,
 }
 
 /// What one arm's supervision did.
@@ -478,7 +480,9 @@ impl TeleopArm {
                     let target = coupling.target(&s.pose);
                     let sol = self.ik.solve(&self.chain, &target, &r);
                     let resume = sol.converged && guard.may_resume(self.index, &r, &sol.q) && {
-                        // ...and so is the first step toward it, braking point included.
+                        // ...and so is the first step toward it, braking point included (from
+                        // that solution: the servo's IK starts where this one ended).
+                        self.goal = Some(sol.q);
                         let scale = guard.speed_scale(self.index, &r).max(0.05);
                         let (_, next, err, stop) = self.propose(&r, &target, scale);
                         guard.assess(self.index, &r, &next, &err, &stop) == Verdict::Valid
@@ -493,7 +497,6 @@ impl TeleopArm {
                         if matches!(reason, HoldReason::Singularity | HoldReason::TrackingError) {
                             self.couple(&s.pose);
                         }
-                        self.goal = Some(sol.q);
                         self.counts.automatic_resyncs += 1;
                         self.state = ArmState::Following;
                     }
@@ -520,7 +523,7 @@ impl TeleopArm {
                             self.counts.slowdown_steps += 1;
                         }
                         Verdict::Invalid(reason, what) => {
-                            if std::env::var_os("GAUNTLET_TRACE").is_some() {
+                            if self.trace {
                                 eprintln!(
                                     "t={t:.3} arm {} hold {}: {what} (condition {:.1}, scale {scale:.2}, v {:?})",
                                     self.index,
@@ -554,9 +557,7 @@ impl TeleopArm {
             && validated != Some(sent)
             && !guard.is_free(self.index, &sent)
         {
-            if std::env::var_os("GAUNTLET_TRACE").is_some()
-                && self.counts.invalid_configurations_sent < 3
-            {
+            if self.trace && self.counts.invalid_configurations_sent < 3 {
                 eprintln!(
                     "t={t:.3} arm {} INVALID SENT {:?} state {:?}",
                     self.index,
@@ -884,6 +885,7 @@ fn build(s: &DualScenario, seed: u64) -> Result<(ConfigurationGuard<6>, Vec<Tele
             filtered: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
             counts: ArmCounts::default(),
             dt,
+            trace: std::env::var_os("GAUNTLET_TRACE").is_some(),
         });
     }
     Ok((guard, arms, pairs))

@@ -49,9 +49,8 @@ fn the_report_draws_every_figure_in_headless_chromium() {
     );
     let page = std::fs::read_to_string(&html).expect("written");
     assert_eq!(page.matches("<figure").count(), 7);
-    assert!(
-        !page.contains("http://") && !page.contains("https://") || !page.contains("src=\"http")
-    );
+    // No network: nothing is loaded from elsewhere (SVG's namespace URLs are only names).
+    assert!(!page.contains("src=\"http") && !page.contains("href=\"http"));
     for id in [
         "fig4", "fig8-10", "fig13-14", "fig15-18", "fig17", "fig19", "latency",
     ] {

@@ -466,7 +466,9 @@ impl CollisionChecker {
             *e = qr[k] + dq.get(k).copied().unwrap_or(0.0);
         }
         let end = &end_buf[..n_end];
-        for ends in [qr, end] {
+        // The far end first, then `q` itself, which leaves the bodies placed at `q` for the
+        // pair checks below.
+        for ends in [end, qr] {
             let mut with_end: [&[f64]; crate::guard::MAX_ROBOTS] = [&[]; crate::guard::MAX_ROBOTS];
             for (k, c) in q.iter().take(crate::guard::MAX_ROBOTS).enumerate() {
                 with_end[k] = if k == robot { ends } else { c };
@@ -497,7 +499,6 @@ impl CollisionChecker {
                 }
             }
         }
-        self.place(q);
         let moved = |from: usize, to: usize| -> f64 {
             (from..to.min(MAX_DOF))
                 .map(|k| dq.get(k).map_or(0.0, |d| d.abs()) * lever[k])
