@@ -18,18 +18,32 @@ pub enum Stage {
     Normalised(Hand),
     /// Controller output per joint, before the supervisor, rad/s.
     ControllerOutput,
-    /// Supervisor decision flags per joint (see `gauntlet-safety`'s `Decision`).
-    SupervisorDecision,
-    /// Command sent to the robot, rad/s.
-    Command,
-    /// Measured joint positions, rad.
-    RobotPosition,
-    /// Measured joint velocities, rad/s.
-    RobotVelocity,
+    /// Supervisor decision flags per joint of robot `k` (see `gauntlet-safety`'s `Decision`).
+    SupervisorDecision(u8),
+    /// Command sent to robot `k`, rad/s.
+    Command(u8),
+    /// Measured joint state of robot `k`: its positions (rad), then its velocities (rad/s).
+    JointStates(u8),
     /// Gripper: opening command (0 open … 1 closed) and whether an object is held.
     Gripper,
     /// Position of the manipulated object in the robot's base frame, m (x, y, z).
     ObjectPosition,
+    /// A wrist tracker reading of robot `k`'s operator, as read: position (m) and unit
+    /// quaternion, `x y z qx qy qz qw`.
+    TrackerRaw(u8),
+    /// The same, low-pass filtered.
+    TrackerFiltered(u8),
+    /// The tracker's buttons with each reading (1 pressed, 0 released; the first is the clutch).
+    TrackerButtons(u8),
+    /// The TCP pose the coupling asks of robot `k`, in its base frame (`x y z qx qy qz qw`).
+    PoseTarget(u8),
+    /// The IK solution for that target (rad), then its remaining error (m, rad).
+    IkSolution(u8),
+    /// The configuration guard's verdict on robot `k`'s step: reason code (0 valid), the two
+    /// bodies of a contact (indices, −1 none), their distance (m, NaN none), condition number.
+    GuardVerdict(u8),
+    /// A servo event of robot `k`: event code, reason code, camera yaw (deg), scale.
+    ServoEvent(u8),
 }
 
 /// Receives each stage's output as it is produced.

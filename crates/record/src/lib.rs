@@ -3,13 +3,20 @@
 pub mod cdr;
 pub mod reader;
 pub mod schema;
+pub mod stream;
 pub mod topic;
 mod writer;
 
 use std::path::PathBuf;
 
-pub use reader::{Contents, Damage, DecisionMsg, JointStateMsg, Message, NotMcap, walk};
-pub use writer::{FLUSH_EVERY, Mirror, Overflow, Recorder, RecordingInfo, RecordingStats};
+pub use reader::{
+    ButtonsMsg, Contents, Damage, DecisionMsg, EventMsg, JointStateMsg, Message, NotMcap, PoseMsg,
+    VerdictMsg, walk,
+};
+pub use stream::{JointField, Links, StreamKind, StreamSpec};
+pub use writer::{
+    FLUSH_EVERY, Mirror, Overflow, Recorder, RecordingInfo, RecordingStats, WIDTH,
+};
 
 /// Version of the recording layout (topics, schemas, metadata keys). A reader refuses to
 /// replay a recording of another format version.

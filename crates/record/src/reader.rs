@@ -290,3 +290,119 @@ impl DecisionMsg {
         })
     }
 }
+
+/// A decoded `geometry_msgs/msg/PoseStamped`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PoseMsg {
+    /// Stamp, ns.
+    pub stamp: u64,
+    /// Frame.
+    pub frame_id: String,
+    /// `x y z qx qy qz qw`.
+    pub pose: [f64; 7],
+}
+
+impl PoseMsg {
+    /// Decode CDR.
+    pub fn decode(data: &[u8]) -> Result<Self, cdr::DecodeError> {
+        let mut r = cdr::Reader::new(data)?;
+        let stamp = r.stamp()?;
+        let frame_id = r.string()?;
+        let mut pose = [0.0; 7];
+        for p in &mut pose {
+            *p = r.f64()?;
+        }
+        Ok(Self {
+            stamp,
+            frame_id,
+            pose,
+        })
+    }
+}
+
+/// A decoded `sensor_msgs/msg/Joy` (buttons only: Gauntlet writes no axes).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct ButtonsMsg {
+    /// Stamp, ns.
+    pub stamp: u64,
+    /// Buttons.
+    pub buttons: Vec<i32>,
+}
+
+impl ButtonsMsg {
+    /// Decode CDR.
+    pub fn decode(data: &[u8]) -> Result<Self, cdr::DecodeError> {
+        let (mut r, stamp) = after_header(data)?;
+        let axes = r.u32()?;
+        for _ in 0..axes {
+            r.u32()?;
+        }
+        let n = r.u32()?;
+        let mut buttons = Vec::new();
+        for _ in 0..n {
+            buttons.push(r.u32()? as i32);
+        }
+        Ok(Self { stamp, buttons })
+    }
+}
+
+/// A decoded `gauntlet_msgs/msg/ServoEvent`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EventMsg {
+    /// Stamp, ns.
+    pub stamp: u64,
+    /// Which event.
+    pub event: String,
+    /// Why, if a reason applies.
+    pub reason: String,
+    /// Camera yaw after a view event, deg.
+    pub camera_yaw_deg: f64,
+    /// Scale after a view event.
+    pub scale: f64,
+}
+
+impl EventMsg {
+    /// Decode CDR.
+    pub fn decode(data: &[u8]) -> Result<Self, cdr::DecodeError> {
+        let (mut r, stamp) = after_header(data)?;
+        Ok(Self {
+            stamp,
+            event: r.string()?,
+            reason: r.string()?,
+            camera_yaw_deg: r.f64()?,
+            scale: r.f64()?,
+        })
+    }
+}
+
+/// A decoded `gauntlet_msgs/msg/GuardVerdict`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct VerdictMsg {
+    /// Stamp, ns.
+    pub stamp: u64,
+    /// `valid`, or the reason of the refusal.
+    pub verdict: String,
+    /// One body of a contact.
+    pub body_a: String,
+    /// The other.
+    pub body_b: String,
+    /// Their distance, m.
+    pub distance: f64,
+    /// Condition number at the step.
+    pub condition_number: f64,
+}
+
+impl VerdictMsg {
+    /// Decode CDR.
+    pub fn decode(data: &[u8]) -> Result<Self, cdr::DecodeError> {
+        let (mut r, stamp) = after_header(data)?;
+        Ok(Self {
+            stamp,
+            verdict: r.string()?,
+            body_a: r.string()?,
+            body_b: r.string()?,
+            distance: r.f64()?,
+            condition_number: r.f64()?,
+        })
+    }
+}

@@ -9,14 +9,14 @@ use std::sync::mpsc;
 use std::thread::JoinHandle;
 
 use gauntlet_core::clock::nanos;
-use gauntlet_core::{GLOVE_CHANNELS, Stage, Tap, channel_name};
-use gauntlet_kinematics::Chain;
+use gauntlet_core::{Stage, Tap};
 use mcap::records::{MessageHeader, Metadata};
 
+use crate::stream::{JointField, Links, StreamKind, StreamSpec};
 use crate::{FORMAT_VERSION, RecordError, cdr, schema, topic};
 
-/// Values per record: the widest stage (a glove sample).
-const WIDTH: usize = GLOVE_CHANNELS;
+/// Values per record, at most: a glove sample is 20, a robot's joint state twice its joints.
+pub const WIDTH: usize = 32;
 /// Ring capacity in `f64` words (512 KiB): a record takes two words (stage and count, time)
 /// plus its values, so this is about 1.5 s of every stream of a 500 Hz loop.
 const RING: usize = 1 << 16;
@@ -29,23 +29,6 @@ pub const FLUSH_EVERY: u64 = 4096;
 /// Largest uncompressed chunk.
 const CHUNK_BYTES: u64 = 1 << 20;
 
-/// The stages a recording carries, by their code in the ring.
-const CODES: [Stage; 13] = [
-    Stage::GloveRaw(gauntlet_core::Hand::Left),
-    Stage::GloveFiltered(gauntlet_core::Hand::Left),
-    Stage::Normalised(gauntlet_core::Hand::Left),
-    Stage::GloveRaw(gauntlet_core::Hand::Right),
-    Stage::GloveFiltered(gauntlet_core::Hand::Right),
-    Stage::Normalised(gauntlet_core::Hand::Right),
-    Stage::ControllerOutput,
-    Stage::SupervisorDecision,
-    Stage::Command,
-    Stage::Gripper,
-    Stage::RobotPosition,
-    Stage::RobotVelocity,
-    Stage::ObjectPosition,
-];
-
 /// A second destination for every encoded message, fed on the recorder thread (the live
 /// view). Same topics, schemas and CDR bytes as the file.
 pub trait Mirror: Send {
@@ -53,11 +36,6 @@ pub trait Mirror: Send {
     fn channel(&mut self, topic: &str, schema: &str, definition: &str);
     /// A message on `topic`, stamped `ns`.
     fn message(&mut self, topic: &str, ns: u64, data: &[u8]);
-}
-
-#[inline]
-fn code_of(stage: Stage) -> Option<u64> {
-    CODES.iter().position(|s| *s == stage).map(|c| c as u64)
 }
 
 /// What the control thread does when the ring is full (the writer has fallen behind).
@@ -76,12 +54,11 @@ pub struct RecordingInfo {
     /// Key–value metadata stored in the file's `gauntlet` metadata record (scenario text,
     /// rule base, calibration, seed, controller, …). `version` and `format` are added.
     pub metadata: BTreeMap<String, String>,
-    /// Joint names of the arm, in chain order.
-    pub joint_names: Vec<String>,
-    /// The arm's chain, for the link poses on `/tf` (none: no `/tf`).
-    pub chain: Option<Chain>,
-    /// The arm's URDF, recorded once on `/robot_description`.
-    pub urdf: Option<String>,
+    /// The streams: every tapped stage not listed here is not recorded.
+    pub streams: Vec<StreamSpec>,
+    /// Texts written once at the start as `std_msgs/msg/String`, transient-local like a latched
+    /// topic (`/robot_description`): topic and text.
+    pub latched: Vec<(String, String)>,
 }
 
 /// What a finished recording holds.
@@ -107,6 +84,8 @@ pub struct RecordingStats {
 #[derive(Debug)]
 pub struct Recorder {
     producer: rtrb::Producer<f64>,
+    /// The recorded stages, by their code in the ring.
+    codes: Vec<Stage>,
     staged: Vec<f64>,
     overflow: Overflow,
     dropped: u64,
@@ -120,9 +99,10 @@ impl Tap for Recorder {
     /// it to the writer thread.
     #[inline]
     fn record(&mut self, stage: Stage, t: f64, values: &[f64]) {
-        let Some(code) = code_of(stage) else {
+        let Some(code) = self.codes.iter().position(|s| *s == stage) else {
             return;
         };
+        let code = code as u64;
         let n = values.len().min(WIDTH);
         if self.staged.len() + n + 2 > self.staged.capacity() {
             self.publish();
@@ -135,7 +115,7 @@ impl Tap for Recorder {
 
 /// Take one record off the ring: its stage, time and values (`None`: empty, or only part of
 /// a record visible, which the producer's single commit per record rules out).
-fn pop(c: &mut rtrb::Consumer<f64>, values: &mut [f64; WIDTH]) -> Option<(Stage, f64, usize)> {
+fn pop(c: &mut rtrb::Consumer<f64>, values: &mut [f64; WIDTH]) -> Option<(usize, f64, usize)> {
     let head = c.peek().ok()?.to_bits();
     let (code, n) = ((head >> 8) as usize, (head & 0xff) as usize);
     let chunk = c.read_chunk(n + 2).ok()?;
@@ -146,7 +126,7 @@ fn pop(c: &mut rtrb::Consumer<f64>, values: &mut [f64; WIDTH]) -> Option<(Stage,
         *v = *w;
     }
     chunk.commit_all();
-    Some((CODES[code.min(CODES.len() - 1)], t, n.min(WIDTH)))
+    Some((code, t, n.min(WIDTH)))
 }
 
 impl Recorder {
@@ -177,6 +157,7 @@ impl Recorder {
         };
         let path = path.map(Path::to_owned).unwrap_or_default();
         let path = path.as_path();
+        let codes = info.streams.iter().map(|s| s.stage).collect();
         let mut out = Output::start(file, info, mirror).map_err(|e| RecordError::Mcap {
             path: path.to_owned(),
             source: e,
@@ -194,11 +175,11 @@ impl Recorder {
                 let mut v = [0.0; WIDTH];
                 loop {
                     match pop(&mut consumer, &mut v) {
-                        Some((stage, t, n)) => out.write(stage, t, &v[..n]).map_err(wrap)?,
+                        Some((code, t, n)) => out.write(code, t, &v[..n]).map_err(wrap)?,
                         None if consumer.is_abandoned() => {
                             // The producer is gone: drain what it left, then close.
-                            while let Some((stage, t, n)) = pop(&mut consumer, &mut v) {
-                                out.write(stage, t, &v[..n]).map_err(wrap)?;
+                            while let Some((code, t, n)) = pop(&mut consumer, &mut v) {
+                                out.write(code, t, &v[..n]).map_err(wrap)?;
                             }
                             break;
                         }
@@ -226,6 +207,7 @@ impl Recorder {
             })?;
         Ok(Self {
             producer,
+            codes,
             staged: Vec::with_capacity(STAGED),
             overflow,
             dropped: 0,
@@ -308,14 +290,23 @@ impl Recorder {
     }
 }
 
+
 /// One channel of the output.
-struct Stream {
-    topic: &'static str,
-    channel: u16,
+struct Channel {
+    topic: String,
+    id: u16,
     sequence: u32,
-    names: Vec<String>,
-    velocity: bool,
-    decision: bool,
+}
+
+/// One declared stream on the writer thread: its channel (an index into the channels), its
+/// encoding, and what it needs between messages.
+struct Stream {
+    channel: usize,
+    kind: StreamKind,
+    /// The `/tf` channel, for joint streams with links and points.
+    tf: Option<usize>,
+    /// A point's last written value and when.
+    last_point: Option<([f64; 3], u64)>,
 }
 
 type McapOut = mcap::Writer<BufWriter<File>>;
@@ -324,16 +315,24 @@ type McapOut = mcap::Writer<BufWriter<File>>;
 struct Output {
     writer: Option<McapOut>,
     mirror: Option<Box<dyn Mirror>>,
-    streams: Vec<(Stage, Stream)>,
-    joint_states: Stream,
-    tf: Stream,
-    chain: Option<Chain>,
-    pending_position: Option<(f64, [f64; WIDTH], usize)>,
-    last_object: Option<([f64; 3], u64)>,
+    channels: Vec<Channel>,
+    streams: Vec<Stream>,
     cdr: cdr::Writer,
     messages: u64,
     since_flush: u64,
     flushed_at: std::time::Instant,
+}
+
+/// rosbag2's `offered_qos_profiles` for a publisher: reliable, keep-last, and volatile or
+/// (latched topics) transient-local, so `ros2 bag play` republishes each topic as it was
+/// offered.
+fn qos_profile(transient_local: bool) -> String {
+    const INFINITE: &str = "\n    sec: 2147483647\n    nsec: 4294967295";
+    format!(
+        "- history: 1\n  depth: {}\n  reliability: 1\n  durability: {}\n  deadline:{INFINITE}\n  lifespan:{INFINITE}\n  liveliness: 1\n  liveliness_lease_duration:{INFINITE}\n  avoid_ros_namespace_conventions: false",
+        if transient_local { 1 } else { 10 },
+        if transient_local { 1 } else { 2 },
+    )
 }
 
 /// Sink-independent channel registration: the file's schema and channel records, the
@@ -342,17 +341,22 @@ struct Channels<'a> {
     writer: &'a mut Option<McapOut>,
     mirror: &'a mut Option<Box<dyn Mirror>>,
     schemas: BTreeMap<&'static str, u16>,
+    list: Vec<Channel>,
 }
 
 impl Channels<'_> {
-    fn add(
+    /// The channel of `topic`, made on first use.
+    fn get(
         &mut self,
-        topic: &'static str,
+        topic: &str,
         ty: &'static str,
-        names: Vec<String>,
-    ) -> Result<Stream, mcap::McapError> {
+        transient_local: bool,
+    ) -> Result<usize, mcap::McapError> {
+        if let Some(i) = self.list.iter().position(|c| c.topic == topic) {
+            return Ok(i);
+        }
         let text = schema::definition(ty).unwrap_or_default();
-        let channel = match self.writer {
+        let id = match self.writer {
             Some(w) => {
                 let id = match self.schemas.get(ty) {
                     Some(id) => *id,
@@ -362,21 +366,23 @@ impl Channels<'_> {
                         id
                     }
                 };
-                w.add_channel(id, topic, "cdr", &BTreeMap::new())?
+                let meta = BTreeMap::from([(
+                    "offered_qos_profiles".to_owned(),
+                    qos_profile(transient_local),
+                )]);
+                w.add_channel(id, topic, "cdr", &meta)?
             }
             None => 0,
         };
         if let Some(m) = self.mirror {
             m.channel(topic, ty, &text);
         }
-        Ok(Stream {
-            topic,
-            channel,
+        self.list.push(Channel {
+            topic: topic.to_owned(),
+            id,
             sequence: 0,
-            names,
-            velocity: false,
-            decision: false,
-        })
+        });
+        Ok(self.list.len() - 1)
     }
 }
 
@@ -411,55 +417,42 @@ impl Output {
             writer: &mut writer,
             mirror: &mut mirror,
             schemas: BTreeMap::new(),
+            list: Vec::new(),
         };
-        let glove_names: Vec<String> = (0..GLOVE_CHANNELS).map(channel_name).collect();
         let mut streams = Vec::new();
-        for stage in topic::STAGES {
-            let Some((name, velocity)) = topic::of(stage) else {
-                continue;
-            };
-            let decision = stage == Stage::SupervisorDecision;
-            let ty = if decision {
-                schema::DECISION
-            } else {
-                schema::JOINT_STATE
-            };
-            let names = match stage {
-                Stage::GloveRaw(_) | Stage::GloveFiltered(_) | Stage::Normalised(_) => {
-                    glove_names.clone()
+        for spec in info.streams {
+            let channel = ch.get(&spec.topic, spec.kind.schema(), false)?;
+            let tf = match &spec.kind {
+                StreamKind::Joints { links: Some(_), .. } | StreamKind::Point { .. } => {
+                    Some(ch.get(topic::TF, schema::TF_MESSAGE, false)?)
                 }
-                Stage::Gripper => vec!["closure".into(), "holding".into()],
-                _ => info.joint_names.clone(),
+                _ => None,
             };
-            let mut s = ch.add(name, ty, names)?;
-            s.velocity = velocity;
-            s.decision = decision;
-            streams.push((stage, s));
+            streams.push(Stream {
+                channel,
+                kind: spec.kind,
+                tf,
+                last_point: None,
+            });
         }
-        let joint_states = ch.add(topic::JOINT_STATES, schema::JOINT_STATE, info.joint_names)?;
-        let tf = ch.add(topic::TF, schema::TF_MESSAGE, Vec::new())?;
-        let description = match &info.urdf {
-            Some(_) => Some(ch.add(topic::ROBOT_DESCRIPTION, schema::STRING, Vec::new())?),
-            None => None,
-        };
+        let mut latched = Vec::new();
+        for (t, text) in info.latched {
+            latched.push((ch.get(&t, schema::STRING, true)?, text));
+        }
+        let channels = ch.list;
         let mut out = Self {
             writer,
             mirror,
+            channels,
             streams,
-            joint_states,
-            tf,
-            chain: info.chain,
-            pending_position: None,
-            last_object: None,
             cdr: cdr::Writer::default(),
             messages: 0,
             since_flush: 0,
             flushed_at: std::time::Instant::now(),
         };
-        if let (Some(urdf), Some(mut s)) = (info.urdf, description) {
-            out.cdr.start().string(&urdf);
-            Self::emit(&mut out.writer, &mut out.mirror, &mut s, 0, out.cdr.bytes())?;
-            out.messages += 1;
+        for (c, text) in latched {
+            out.cdr.start().string(&text);
+            out.emit(c, 0)?;
         }
         Ok(out)
     }
@@ -478,139 +471,177 @@ impl Output {
         }
     }
 
-    fn emit(
-        w: &mut Option<McapOut>,
-        mirror: &mut Option<Box<dyn Mirror>>,
-        s: &mut Stream,
-        ns: u64,
-        data: &[u8],
-    ) -> Result<(), mcap::McapError> {
-        if let Some(w) = w {
+    /// Write the message in the CDR buffer on channel `c`.
+    fn emit(&mut self, c: usize, ns: u64) -> Result<(), mcap::McapError> {
+        let ch = &mut self.channels[c];
+        let data = self.cdr.bytes();
+        if let Some(w) = &mut self.writer {
             w.write_to_known_channel(
                 &MessageHeader {
-                    channel_id: s.channel,
-                    sequence: s.sequence,
+                    channel_id: ch.id,
+                    sequence: ch.sequence,
                     log_time: ns,
                     publish_time: ns,
                 },
                 data,
             )?;
         }
-        if let Some(m) = mirror {
-            m.message(s.topic, ns, data);
+        if let Some(m) = &mut self.mirror {
+            m.message(&ch.topic, ns, data);
         }
-        s.sequence = s.sequence.wrapping_add(1);
-        Ok(())
+        ch.sequence = ch.sequence.wrapping_add(1);
+        self.count()
     }
 
-    fn joint_message(c: &mut cdr::Writer, s: &Stream, ns: u64, position: &[f64], velocity: &[f64]) {
+    fn joint_message(
+        c: &mut cdr::Writer,
+        names: &[String],
+        ns: u64,
+        position: &[f64],
+        velocity: &[f64],
+    ) {
         c.start()
             .stamp(ns)
             .string("")
-            .strings(&s.names[..position.len().max(velocity.len()).min(s.names.len())])
+            .strings(&names[..position.len().max(velocity.len()).min(names.len())])
             .f64s(position)
             .f64s(velocity)
             .f64s(&[]);
     }
 
-    fn transform(c: &mut cdr::Writer, ns: u64, child: &str, p: [f64; 3], q: [f64; 4]) {
-        c.stamp(ns).string("base_link").string(child);
+    fn transform(c: &mut cdr::Writer, ns: u64, parent: &str, child: &str, p: [f64; 3], q: [f64; 4]) {
+        c.stamp(ns).string(parent).string(child);
         c.f64(p[0]).f64(p[1]).f64(p[2]);
         c.f64(q[0]).f64(q[1]).f64(q[2]).f64(q[3]);
     }
 
-    fn write(&mut self, stage: Stage, t: f64, v: &[f64]) -> Result<(), mcap::McapError> {
-        let ns = nanos(t);
-        match stage {
-            Stage::RobotPosition => {
-                let mut p = [0.0; WIDTH];
-                p[..v.len()].copy_from_slice(v);
-                self.pending_position = Some((t, p, v.len()));
-                return Ok(());
-            }
-            Stage::RobotVelocity => {
-                let (position, n) = match self.pending_position.take() {
-                    Some((tp, p, n)) if tp == t => (p, n),
-                    _ => ([0.0; WIDTH], 0),
-                };
-                Self::joint_message(&mut self.cdr, &self.joint_states, ns, &position[..n], v);
-                Self::emit(
-                    &mut self.writer,
-                    &mut self.mirror,
-                    &mut self.joint_states,
-                    ns,
-                    self.cdr.bytes(),
-                )?;
-                self.count()?;
-                if let Some(chain) = &self.chain
-                    && n > 0
-                {
-                    let c = &mut self.cdr;
-                    let mut links = 0u32;
-                    chain.walk(&position[..n], |_, _| links += 1);
-                    c.start().u32(links);
-                    chain.walk(&position[..n], |name, pose| {
-                        let (p, q) = (pose.translation.vector, pose.rotation.coords);
-                        Self::transform(c, ns, name, [p.x, p.y, p.z], [q.x, q.y, q.z, q.w]);
-                    });
-                    Self::emit(
-                        &mut self.writer,
-                        &mut self.mirror,
-                        &mut self.tf,
-                        ns,
-                        c.bytes(),
-                    )?;
-                    self.count()?;
-                }
-                return Ok(());
-            }
-            Stage::ObjectPosition if v.len() == 3 => {
-                // Only when it moves (and once a second): the object rests most of a run.
-                let p = [v[0], v[1], v[2]];
-                if self
-                    .last_object
-                    .is_some_and(|(q, at)| q == p && ns < at + 1_000_000_000)
-                {
-                    return Ok(());
-                }
-                self.last_object = Some((p, ns));
-                self.cdr.start().u32(1);
-                Self::transform(
-                    &mut self.cdr,
-                    ns,
-                    "object",
-                    [v[0], v[1], v[2]],
-                    [0.0, 0.0, 0.0, 1.0],
-                );
-                Self::emit(
-                    &mut self.writer,
-                    &mut self.mirror,
-                    &mut self.tf,
-                    ns,
-                    self.cdr.bytes(),
-                )?;
-                return self.count();
-            }
-            _ => {}
+    /// Link poses of a robot at `q`, and its base in the world if it has a world frame.
+    fn links_message(c: &mut cdr::Writer, links: &Links, ns: u64, q: &[f64]) {
+        let mut n = u32::from(links.base_in_world.is_some());
+        links.chain.walk(q, |_, _| n += 1);
+        c.start().u32(n);
+        let base = format!("{}base_link", links.prefix);
+        if let Some(b) = &links.base_in_world {
+            let (p, r) = (b.translation.vector, b.rotation.coords);
+            Self::transform(c, ns, "world", &base, [p.x, p.y, p.z], [r.x, r.y, r.z, r.w]);
         }
-        let Some((_, s)) = self.streams.iter_mut().find(|(st, _)| *st == stage) else {
+        let mut name = String::new();
+        links.chain.walk(q, |link, pose| {
+            let (p, r) = (pose.translation.vector, pose.rotation.coords);
+            name.clear();
+            name.push_str(&links.prefix);
+            name.push_str(link);
+            Self::transform(c, ns, &base, &name, [p.x, p.y, p.z], [r.x, r.y, r.z, r.w]);
+        });
+    }
+
+    fn write(&mut self, code: usize, t: f64, v: &[f64]) -> Result<(), mcap::McapError> {
+        let ns = nanos(t);
+        let Some(s) = self.streams.get_mut(code) else {
             return Ok(());
         };
-        if s.decision {
-            let flags: Vec<u8> = v.iter().map(|f| *f as u8).collect();
-            self.cdr
-                .start()
-                .stamp(ns)
-                .string("")
-                .strings(&s.names[..v.len().min(s.names.len())])
-                .u8s(&flags);
-        } else if s.velocity {
-            Self::joint_message(&mut self.cdr, s, ns, &[], v);
-        } else {
-            Self::joint_message(&mut self.cdr, s, ns, v, &[]);
+        let (channel, tf) = (s.channel, s.tf);
+        let c = &mut self.cdr;
+        let name = |names: &[String], code: f64| -> String {
+            names
+                .get(code.max(0.0) as usize)
+                .filter(|_| code.is_finite())
+                .cloned()
+                .unwrap_or_default()
+        };
+        let at = |i: usize| v.get(i).copied().unwrap_or(f64::NAN);
+        // Which channel gets the encoded message; joint streams with links add `/tf` after.
+        let mut links_at = None;
+        let target = match &s.kind {
+            StreamKind::Joints {
+                names,
+                field,
+                links,
+            } => {
+                let (position, velocity) = match field {
+                    JointField::Position => (v, &[][..]),
+                    JointField::Velocity => (&[][..], v),
+                    JointField::PositionVelocity => v.split_at(v.len() / 2),
+                };
+                Self::joint_message(c, names, ns, position, velocity);
+                if links.is_some() && !position.is_empty() {
+                    links_at = Some(position.len());
+                }
+                Some(channel)
+            }
+            StreamKind::Decision { names } => {
+                let flags: Vec<u8> = v.iter().map(|f| *f as u8).collect();
+                c.start()
+                    .stamp(ns)
+                    .string("")
+                    .strings(&names[..v.len().min(names.len())])
+                    .u8s(&flags);
+                Some(channel)
+            }
+            StreamKind::Pose { frame_id } => {
+                c.start().stamp(ns).string(frame_id);
+                for i in 0..7 {
+                    c.f64(at(i));
+                }
+                Some(channel)
+            }
+            StreamKind::Buttons => {
+                c.start().stamp(ns).string("").u32(0).u32(v.len() as u32);
+                for b in v {
+                    c.u32(*b as i32 as u32);
+                }
+                Some(channel)
+            }
+            StreamKind::Point { parent, child } => {
+                // Only when it moves (and once a second): the object rests most of a run.
+                let p = [at(0), at(1), at(2)];
+                if v.len() != 3
+                    || s
+                        .last_point
+                        .is_some_and(|(q, at)| q == p && ns < at + 1_000_000_000)
+                {
+                    None
+                } else {
+                    c.start().u32(1);
+                    Self::transform(c, ns, parent, child, p, [0.0, 0.0, 0.0, 1.0]);
+                    s.last_point = Some((p, ns));
+                    tf
+                }
+            }
+            StreamKind::Verdict { reasons, bodies } => {
+                c.start()
+                    .stamp(ns)
+                    .string("")
+                    .string(&name(reasons, at(0)))
+                    .string(&name(bodies, at(1)))
+                    .string(&name(bodies, at(2)))
+                    .f64(at(3))
+                    .f64(at(4));
+                Some(channel)
+            }
+            StreamKind::Event { events, reasons } => {
+                c.start()
+                    .stamp(ns)
+                    .string("")
+                    .string(&name(events, at(0)))
+                    .string(&name(reasons, at(1)))
+                    .f64(at(2))
+                    .f64(at(3));
+                Some(channel)
+            }
+        };
+        if let Some(target) = target {
+            self.emit(target, ns)?;
         }
-        Self::emit(&mut self.writer, &mut self.mirror, s, ns, self.cdr.bytes())?;
-        self.count()
+        if let (Some(n), Some(tf)) = (links_at, tf)
+            && let StreamKind::Joints {
+                links: Some(links), ..
+            } = &self.streams[code].kind
+        {
+            Self::links_message(&mut self.cdr, links, ns, &v[..n]);
+            self.emit(tf, ns)?;
+        }
+        Ok(())
     }
 
     fn count(&mut self) -> Result<(), mcap::McapError> {

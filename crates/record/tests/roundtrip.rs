@@ -4,13 +4,36 @@
 use std::collections::BTreeMap;
 
 use gauntlet_core::{Hand, Stage, Tap};
-use gauntlet_record::{FLUSH_EVERY, JointStateMsg, Overflow, Recorder, RecordingInfo, topic, walk};
+use gauntlet_record::{
+    ButtonsMsg, EventMsg, FLUSH_EVERY, JointField, JointStateMsg, Overflow, PoseMsg, Recorder,
+    RecordingInfo, StreamKind, StreamSpec, VerdictMsg, topic, walk,
+};
+
+fn joints(field: JointField) -> StreamKind {
+    StreamKind::Joints {
+        names: (1..=6).map(|j| format!("joint{j}")).collect(),
+        field,
+        links: None,
+    }
+}
 
 fn record(path: &std::path::Path, steps: u64) -> Vec<[f64; 6]> {
     let info = RecordingInfo {
         metadata: BTreeMap::from([("scenario".to_owned(), "test".to_owned())]),
-        joint_names: (1..=6).map(|j| format!("joint{j}")).collect(),
-        ..RecordingInfo::default()
+        streams: vec![
+            StreamSpec::new(
+                Stage::GloveRaw(Hand::Left),
+                "/glove/left/raw",
+                joints(JointField::Position),
+            ),
+            StreamSpec::new(Stage::Command(0), "/arm/command", joints(JointField::Velocity)),
+            StreamSpec::new(
+                Stage::JointStates(0),
+                topic::JOINT_STATES,
+                joints(JointField::PositionVelocity),
+            ),
+        ],
+        latched: Vec::new(),
     };
     let mut rec = Recorder::create(path, info, Overflow::Wait).expect("create");
     let mut sent = Vec::new();
@@ -18,9 +41,13 @@ fn record(path: &std::path::Path, steps: u64) -> Vec<[f64; 6]> {
         let t = k as f64 * 0.002;
         let v: [f64; 6] = std::array::from_fn(|j| (k as f64 * 0.37 + j as f64).sin() / 3.0);
         rec.record(Stage::GloveRaw(Hand::Left), t, &[k as f64; 20]);
-        rec.record(Stage::Command, t, &v);
-        rec.record(Stage::RobotPosition, t, &v);
-        rec.record(Stage::RobotVelocity, t, &v);
+        rec.record(Stage::Command(0), t, &v);
+        let mut state = [0.0; 12];
+        state[..6].copy_from_slice(&v);
+        state[6..].copy_from_slice(&v);
+        rec.record(Stage::JointStates(0), t, &state);
+        // Not declared: not recorded.
+        rec.record(Stage::Gripper, t, &[0.0, 1.0]);
         sent.push(v);
     }
     let stats = rec.finish(Some("{\"ok\":true}".into())).expect("finish");
@@ -103,5 +130,83 @@ fn a_cut_or_corrupted_file_keeps_what_came_before_the_damage() {
 
     let e = walk(b"PK\x03\x04 this is a zip file", |_| {}).expect_err("foreign");
     assert!(e.to_string().contains("not an MCAP file"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn every_stream_kind_decodes_to_what_was_tapped() {
+    let dir = std::env::temp_dir().join(format!("gauntlet-kinds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("a.mcap");
+    let names = |v: &[&str]| v.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>();
+    let info = RecordingInfo {
+        streams: vec![
+            StreamSpec::new(
+                Stage::TrackerRaw(0),
+                "/a/tracker/raw",
+                StreamKind::Pose {
+                    frame_id: "tracker".into(),
+                },
+            ),
+            StreamSpec::new(Stage::TrackerButtons(0), "/a/tracker/buttons", StreamKind::Buttons),
+            StreamSpec::new(
+                Stage::GuardVerdict(0),
+                "/a/guard",
+                StreamKind::Verdict {
+                    reasons: names(&["valid", "workspace"]),
+                    bodies: names(&["a/wrist", "table"]),
+                },
+            ),
+            StreamSpec::new(
+                Stage::ServoEvent(0),
+                "/a/events",
+                StreamKind::Event {
+                    events: names(&["hold", "view"]),
+                    reasons: names(&["", "workspace"]),
+                },
+            ),
+        ],
+        latched: vec![("/robot_description".into(), "<robot/>".into())],
+        ..RecordingInfo::default()
+    };
+    let mut rec = Recorder::create(&path, info, Overflow::Wait).expect("create");
+    let pose = [0.1, -0.2, 0.3, 0.0, 0.0, 0.6, 0.8];
+    rec.record(Stage::TrackerRaw(0), 1.5, &pose);
+    rec.record(Stage::TrackerButtons(0), 1.5, &[1.0]);
+    rec.record(Stage::GuardVerdict(0), 1.5, &[1.0, 0.0, 1.0, 0.004, 12.5]);
+    rec.record(Stage::ServoEvent(0), 1.5, &[1.0, 0.0, 90.0, 0.5]);
+    rec.finish(None).expect("finish");
+    let file = std::fs::read(&path).expect("read");
+    let mut seen = 0;
+    let c = walk(&file, |m| {
+        seen += 1;
+        match m.channel.topic.as_str() {
+            "/a/tracker/raw" => {
+                let p = PoseMsg::decode(m.data).expect("pose");
+                assert_eq!((p.stamp, p.frame_id.as_str(), p.pose), (1_500_000_000, "tracker", pose));
+            }
+            "/a/tracker/buttons" => {
+                assert_eq!(ButtonsMsg::decode(m.data).expect("joy").buttons, [1]);
+            }
+            "/a/guard" => {
+                let v = VerdictMsg::decode(m.data).expect("verdict");
+                assert_eq!(
+                    (v.verdict.as_str(), v.body_a.as_str(), v.body_b.as_str()),
+                    ("workspace", "a/wrist", "table")
+                );
+                assert_eq!((v.distance, v.condition_number), (0.004, 12.5));
+            }
+            "/a/events" => {
+                let e = EventMsg::decode(m.data).expect("event");
+                assert_eq!((e.event.as_str(), e.reason.as_str()), ("view", ""));
+                assert_eq!((e.camera_yaw_deg, e.scale), (90.0, 0.5));
+            }
+            "/robot_description" => assert_eq!(m.log_time, 0),
+            other => panic!("unexpected topic {other}"),
+        }
+    })
+    .expect("reads");
+    assert_eq!(seen, 5);
+    assert!(c.complete);
     std::fs::remove_dir_all(&dir).ok();
 }
