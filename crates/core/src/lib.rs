@@ -4,6 +4,7 @@ pub mod clock;
 mod glove;
 mod robot;
 mod tap;
+mod tracker;
 
 pub use glove::{
     ALL_FINGERS, ALL_JOINTS, Finger, FingerJoint, GLOVE_CHANNELS, GloveSample, GloveSource, Hand,
@@ -11,3 +12,4 @@ pub use glove::{
 };
 pub use robot::{ArmDriver, DriverError, JointState, JointVelocityCommand};
 pub use tap::{NullTap, Stage, Tap};
+pub use tracker::{TrackerSample, TrackerSource};

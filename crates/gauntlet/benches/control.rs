@@ -5,7 +5,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gauntlet::config::Loaded;
-use gauntlet::scenario::assemble;
+use gauntlet::scenarios::glove_fuzzy_ur3e::assemble;
 use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSample, Hand, NullTap, Stage, Tap};
 use gauntlet_fuzzy::Engine;
 use gauntlet_mapping::Fuzzy;
@@ -111,16 +111,22 @@ fn control_step(c: &mut Criterion) {
             a.pipeline.on_sample(&left, &mut NullTap).expect("finite");
             a.pipeline.on_sample(&right, &mut NullTap).expect("finite");
             let cmd = a.pipeline.command(t, &mut NullTap);
-            a.arm.command(black_box(&cmd)).expect("sim arm accepts");
+            a.joints
+                .arm_mut()
+                .command(black_box(&cmd))
+                .expect("sim arm accepts");
         })
     });
     // The same with every stage going to the MCAP recorder (the loop's side copies into the
     // ring; the writer thread encodes and writes). Records the writer cannot keep up with at
     // this rate, far above 500 Hz, are dropped rather than waited for, as in a real-time run.
     let path = std::env::temp_dir().join(format!("gauntlet-bench-{}.mcap", std::process::id()));
-    let info =
-        gauntlet::scenario::recording_info(&loaded, gauntlet::config::ControllerKind::Fuzzy, 1)
-            .expect("info");
+    let info = gauntlet::scenarios::glove_fuzzy_ur3e::recording_info(
+        &loaded,
+        gauntlet::config::ControllerKind::Fuzzy,
+        1,
+    )
+    .expect("info");
     let mut tap = Recorder::create(&path, info, Overflow::Drop).expect("recorder");
     g.bench_function("both_gloves_new_sample_recorded", |b| {
         b.iter(|| {
@@ -128,8 +134,15 @@ fn control_step(c: &mut Criterion) {
             a.pipeline.on_sample(&left, &mut tap).expect("finite");
             a.pipeline.on_sample(&right, &mut tap).expect("finite");
             let cmd = a.pipeline.command(t, &mut tap);
-            a.arm.command(black_box(&cmd)).expect("sim arm accepts");
-            tap.record(Stage::Command, t, a.arm.inner().last_command().as_slice());
+            a.joints
+                .arm_mut()
+                .command(black_box(&cmd))
+                .expect("sim arm accepts");
+            tap.record(
+                Stage::Command(0),
+                t,
+                a.joints.arm().inner().last_command().as_slice(),
+            );
             tap.publish();
         })
     });
@@ -144,7 +157,10 @@ fn control_step(c: &mut Criterion) {
     g.bench_function("no_new_sample", |b| {
         b.iter(|| {
             let cmd = a.pipeline.command(t, &mut NullTap);
-            a.arm.command(black_box(&cmd)).expect("sim arm accepts");
+            a.joints
+                .arm_mut()
+                .command(black_box(&cmd))
+                .expect("sim arm accepts");
         })
     });
     g.finish();

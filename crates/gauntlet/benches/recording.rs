@@ -12,7 +12,9 @@
 //! limit of the simulation, not a cost of the loop.)
 
 use gauntlet::config::Loaded;
-use gauntlet::scenario::{Percentiles, RunOptions, run};
+use gauntlet::scenarios::RunOptions;
+use gauntlet::scenarios::glove_fuzzy_ur3e::run;
+use gauntlet_runtime::Percentiles;
 
 fn main() {
     let rounds: usize = std::env::args()

@@ -25,6 +25,16 @@ pub enum ControllerKind {
     Piecewise,
 }
 
+impl ControllerKind {
+    /// Its name in recordings and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::Fuzzy => "fuzzy",
+            ControllerKind::Piecewise => "piecewise",
+        }
+    }
+}
+
 /// A scenario file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -347,8 +357,11 @@ mod tests {
                 let text = std::fs::read_to_string(&path).expect("readable");
                 // Each file is one scenario kind: seed 002's dual-arm files say so by name.
                 if text.contains("\nname = \"dual-arm\"") {
-                    crate::dual::DualScenario::parse(&text, &path.display().to_string())
-                        .unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+                    crate::scenarios::dual_arm::DualScenario::parse(
+                        &text,
+                        &path.display().to_string(),
+                    )
+                    .unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
                 } else {
                     Loaded::from_file(&path)
                         .unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));

@@ -1,15 +1,16 @@
 //! Gauntlet: teleoperation of robot arms and hands from data gloves.
 //!
 //! This crate is the command-line program and the scenarios it runs; the parts live in the
-//! `gauntlet-*` crates (see the workspace README). [`scenario::run`] runs a scenario,
+//! `gauntlet-*` crates (see the workspace README). [`scenarios`] holds the scenarios, one per file,
 //! [`pipeline::Pipeline`] is seed 000's operator-side pipeline.
 
 pub mod config;
-pub mod dual;
+pub mod inspect;
 pub mod live;
 pub mod pipeline;
 pub mod replay;
 pub mod report;
-pub mod scenario;
+pub mod scenarios;
 pub mod surface;
+pub mod text;
 pub mod tools;

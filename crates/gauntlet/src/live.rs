@@ -75,6 +75,15 @@ impl LiveView {
         self.server.port()
     }
 
+    /// What to tell the user: where to connect and which frame to show.
+    pub fn banner(&self) -> String {
+        format!(
+            "live view on ws://127.0.0.1:{} (Foxglove: open connection, Foxglove WebSocket; \
+             3-D panel display frame `view`)",
+            self.port()
+        )
+    }
+
     /// Stop the server.
     pub fn stop(self) {
         self.server.stop().wait_blocking();
@@ -102,15 +111,149 @@ fn color(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
     Some(Color { r, g, b, a })
 }
 
-/// The robot's links as scene entities, from the URDF's visual shapes (collision shapes where a
-/// link has no visual), each locked to its link's frame; the table, the object and the target.
-pub fn scene(urdf: &str, object: Point3<f64>, target: Point3<f64>) -> Result<SceneUpdate> {
+/// A box of the scene drawn in the live view.
+#[derive(Debug, Clone)]
+pub struct ViewBox {
+    /// Its entity id.
+    pub id: String,
+    /// The frame it is drawn in.
+    pub frame: String,
+    /// Whether it moves with that frame (an object on `/tf`).
+    pub locked: bool,
+    /// Centre in that frame, m.
+    pub center: [f64; 3],
+    /// Full size, m.
+    pub size: [f64; 3],
+    /// Colour, RGBA 0…1.
+    pub rgba: [f64; 4],
+}
+
+/// How the live view's `view` frame is placed: the camera the operator is using.
+#[derive(Debug, Clone)]
+pub enum CameraRule {
+    /// Seed 001's switching by active input: over the workcell (`world_at` in `base`) while the
+    /// arm is driven, on `tool` while the gripper moves (from `/gripper`) and for
+    /// [`HAND_EYE_HOLD_S`] after.
+    ActiveInput {
+        /// The robot's base frame.
+        base: String,
+        /// Where the world view looks, in `base`.
+        world_at: [f64; 3],
+        /// The tool frame.
+        tool: String,
+    },
+    /// Seed 002's camera switching: the view turns with the camera yaw of the servo's `view`
+    /// events on `events` (`gauntlet_msgs/msg/ServoEvent`), at `at` in `parent`.
+    ServoView {
+        /// The events topic of the arm the operator watches.
+        events: String,
+        /// The frame the camera stands in.
+        parent: String,
+        /// Where it looks, in `parent`.
+        at: [f64; 3],
+        /// The yaw before any event, deg.
+        yaw_deg: f64,
+    },
+}
+
+/// What the live view draws besides the recorded messages: the robots from their URDFs (each
+/// link locked to its frame on `/tf`, named with the robot's prefix), boxes and markers, and
+/// the camera.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// Each robot's URDF and the prefix of its frames.
+    pub robots: Vec<(String, String)>,
+    /// Boxes.
+    pub boxes: Vec<ViewBox>,
+    /// Where the camera is.
+    pub camera: CameraRule,
+}
+
+impl Scene {
+    /// Seed 000's workcell: one robot, a table under the object, the object (on frame
+    /// `object`) and a marker at the target.
+    pub fn single(urdf: &str, object: Point3<f64>, target: Point3<f64>) -> Self {
+        const OBJECT: f64 = 0.04;
+        let table_top = object.z - OBJECT / 2.0;
+        let b = |id: &str, frame: &str, locked, center, size, rgba| ViewBox {
+            id: id.into(),
+            frame: frame.into(),
+            locked,
+            center,
+            size,
+            rgba,
+        };
+        Self {
+            robots: vec![(urdf.to_owned(), String::new())],
+            boxes: vec![
+                b(
+                    "table",
+                    "base_link",
+                    false,
+                    [0.2, 0.0, table_top - 0.02],
+                    [1.2, 1.0, 0.04],
+                    [0.6, 0.45, 0.3, 1.0],
+                ),
+                b(
+                    "object",
+                    "object",
+                    true,
+                    [0.0; 3],
+                    [OBJECT; 3],
+                    [0.85, 0.2, 0.2, 1.0],
+                ),
+                b(
+                    "target",
+                    "base_link",
+                    false,
+                    [target.x, target.y, target.z],
+                    [0.02; 3],
+                    [0.2, 0.8, 0.3, 0.6],
+                ),
+            ],
+            camera: CameraRule::ActiveInput {
+                base: "base_link".into(),
+                world_at: [0.25, 0.0, 0.1],
+                tool: "tcp".into(),
+            },
+        }
+    }
+
+    /// The scene as a Foxglove scene update.
+    pub fn update(&self) -> Result<SceneUpdate> {
+        let mut entities = Vec::new();
+        for (urdf, prefix) in &self.robots {
+            entities.extend(robot_entities(urdf, prefix)?);
+        }
+        for b in &self.boxes {
+            entities.push(SceneEntity {
+                frame_id: b.frame.clone(),
+                id: b.id.clone(),
+                frame_locked: b.locked,
+                cubes: vec![CubePrimitive {
+                    pose: pose(b.center, [0.0; 3]),
+                    size: v3(b.size[0], b.size[1], b.size[2]),
+                    color: color(b.rgba[0], b.rgba[1], b.rgba[2], b.rgba[3]),
+                }],
+                ..SceneEntity::default()
+            });
+        }
+        Ok(SceneUpdate {
+            deletions: Vec::new(),
+            entities,
+        })
+    }
+}
+
+/// A robot's links as scene entities, from the URDF's visual shapes (collision shapes where a
+/// link has no visual), each locked to its link's frame (`prefix` + link name).
+fn robot_entities(urdf: &str, prefix: &str) -> Result<Vec<SceneEntity>> {
     let robot = urdf_rs::read_from_string(urdf).context("robot description for the live view")?;
     let mut entities = Vec::new();
     for link in &robot.links {
         let mut e = SceneEntity {
-            frame_id: link.name.clone(),
-            id: format!("link/{}", link.name),
+            frame_id: format!("{prefix}{}", link.name),
+            id: format!("{prefix}link/{}", link.name),
             frame_locked: true,
             ..SceneEntity::default()
         };
@@ -155,43 +298,7 @@ pub fn scene(urdf: &str, object: Point3<f64>, target: Point3<f64>) -> Result<Sce
         }
         entities.push(e);
     }
-    const OBJECT: f64 = 0.04;
-    let table_top = object.z - OBJECT / 2.0;
-    entities.push(SceneEntity {
-        frame_id: "base_link".into(),
-        id: "table".into(),
-        cubes: vec![CubePrimitive {
-            pose: pose([0.2, 0.0, table_top - 0.02], [0.0; 3]),
-            size: v3(1.2, 1.0, 0.04),
-            color: color(0.6, 0.45, 0.3, 1.0),
-        }],
-        ..SceneEntity::default()
-    });
-    entities.push(SceneEntity {
-        frame_id: "object".into(),
-        id: "object".into(),
-        frame_locked: true,
-        cubes: vec![CubePrimitive {
-            pose: pose([0.0; 3], [0.0; 3]),
-            size: v3(OBJECT, OBJECT, OBJECT),
-            color: color(0.85, 0.2, 0.2, 1.0),
-        }],
-        ..SceneEntity::default()
-    });
-    entities.push(SceneEntity {
-        frame_id: "base_link".into(),
-        id: "target".into(),
-        spheres: vec![SpherePrimitive {
-            pose: pose([target.x, target.y, target.z], [0.0; 3]),
-            size: v3(0.02, 0.02, 0.02),
-            color: color(0.2, 0.8, 0.3, 0.6),
-        }],
-        ..SceneEntity::default()
-    });
-    Ok(SceneUpdate {
-        deletions: Vec::new(),
-        entities,
-    })
+    Ok(entities)
 }
 
 /// Feeds the server from the recorder thread.
@@ -202,48 +309,106 @@ struct FoxgloveMirror {
     scene_msg: SceneUpdate,
     view_tf: Channel<FrameTransforms>,
     view: Arc<RawChannel>,
+    rule: CameraRule,
     active: ActiveInput,
     camera: Option<Camera>,
+    /// The servo's camera yaw, deg (`CameraRule::ServoView`).
+    yaw_deg: Option<f64>,
     description: Option<Vec<u8>>,
     last_refresh_ns: Option<u64>,
 }
 
 impl FoxgloveMirror {
-    fn publish_view(&mut self, camera: Camera, ns: u64) {
-        let parent = match camera {
-            Camera::World => "base_link",
-            Camera::HandEye => "tcp",
-        };
-        // The world view looks at the middle of the workcell; the hand-eye view rides on the
-        // tool frame.
-        let at = match camera {
-            Camera::World => v3(0.25, 0.0, 0.1),
-            Camera::HandEye => v3(0.0, 0.0, 0.0),
-        };
+    /// Place the `view` frame: in `parent` at `at`, turned by `yaw` (rad); say which camera on
+    /// `/view`.
+    fn place_view(
+        &mut self,
+        parent: &str,
+        at: [f64; 3],
+        yaw: f64,
+        camera: &str,
+        input: &str,
+        ns: u64,
+    ) {
+        let q = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
         self.view_tf.log(&FrameTransforms {
             transforms: vec![FrameTransform {
                 timestamp: None,
                 parent_frame_id: parent.into(),
                 child_frame_id: "view".into(),
-                translation: at,
+                translation: v3(at[0], at[1], at[2]),
                 rotation: Some(Quaternion {
-                    x: 0.0,
-                    y: 0.0,
-                    z: 0.0,
-                    w: 1.0,
+                    x: q.i,
+                    y: q.j,
+                    z: q.k,
+                    w: q.w,
                 }),
             }],
         });
         let json = format!(
-            "{{\"t\":{},\"camera\":\"{}\",\"active_input\":\"{}\"}}",
+            "{{\"t\":{},\"camera\":\"{camera}\",\"active_input\":\"{input}\"}}",
             gauntlet_core::clock::seconds(ns),
-            camera.name(),
-            match camera {
-                Camera::World => "arm",
-                Camera::HandEye => "gripper",
-            }
         );
         self.view.log(json.as_bytes());
+    }
+
+    /// Publish the current camera (if one is known yet).
+    fn publish_view(&mut self, ns: u64) {
+        match self.rule.clone() {
+            CameraRule::ActiveInput {
+                base,
+                world_at,
+                tool,
+            } => {
+                let Some(camera) = self.camera else { return };
+                // The world view looks at the middle of the workcell; the hand-eye view rides
+                // on the tool frame.
+                let (parent, at, input) = match camera {
+                    Camera::World => (base, world_at, "arm"),
+                    Camera::HandEye => (tool, [0.0; 3], "gripper"),
+                };
+                self.place_view(&parent, at, 0.0, camera.name(), input, ns);
+            }
+            CameraRule::ServoView {
+                parent,
+                at,
+                yaw_deg,
+                ..
+            } => {
+                let yaw = self.yaw_deg.unwrap_or(yaw_deg);
+                let name = format!("yaw {yaw:.0} deg");
+                self.place_view(&parent, at, yaw.to_radians(), &name, "arm", ns);
+            }
+        }
+    }
+
+    /// Follow the operator's camera from the recorded messages.
+    fn follow(&mut self, topic: &str, ns: u64, data: &[u8]) {
+        match &self.rule {
+            CameraRule::ActiveInput { .. } => {
+                if topic == "/gripper"
+                    && let Ok(g) = JointStateMsg::decode(data)
+                    && let Some(closure) = g.position.first()
+                {
+                    let camera = self
+                        .active
+                        .update(gauntlet_core::clock::seconds(ns), *closure);
+                    if self.camera != Some(camera) {
+                        self.camera = Some(camera);
+                        self.publish_view(ns);
+                    }
+                }
+            }
+            CameraRule::ServoView { events, .. } => {
+                if topic == events
+                    && let Ok(e) = gauntlet_record::EventMsg::decode(data)
+                    && e.event == "view"
+                {
+                    self.yaw_deg = Some(e.camera_yaw_deg);
+                    self.publish_view(ns);
+                }
+            }
+        }
     }
 }
 
@@ -271,18 +436,7 @@ impl Mirror for FoxgloveMirror {
         if topic == gauntlet_record::topic::ROBOT_DESCRIPTION {
             self.description = Some(data.to_vec());
         }
-        if topic == "/gripper"
-            && let Ok(g) = JointStateMsg::decode(data)
-            && let Some(closure) = g.position.first()
-        {
-            let camera = self
-                .active
-                .update(gauntlet_core::clock::seconds(ns), *closure);
-            if self.camera != Some(camera) {
-                self.camera = Some(camera);
-                self.publish_view(camera, ns);
-            }
-        }
+        self.follow(topic, ns, data);
         // Once a second of run time: the scene, the description and the view again, for
         // viewers that connected late.
         if self.last_refresh_ns.is_none_or(|l| ns >= l + 1_000_000_000) {
@@ -294,22 +448,13 @@ impl Mirror for FoxgloveMirror {
             ) {
                 c.log(d);
             }
-            if let Some(camera) = self.camera {
-                self.publish_view(camera, ns);
-            }
+            self.publish_view(ns);
         }
     }
 }
 
-/// Start a live view server on `host:port` (port 0: any free port) for a robot described by
-/// `urdf`, with the object starting at `object` and the target at `target` (base frame, m).
-pub fn start(
-    host: &str,
-    port: u16,
-    urdf: &str,
-    object: Point3<f64>,
-    target: Point3<f64>,
-) -> Result<(LiveView, Box<dyn Mirror>)> {
+/// Start a live view server on `host:port` (port 0: any free port) drawing `scene`.
+pub fn start(host: &str, port: u16, scene: Scene) -> Result<(LiveView, Box<dyn Mirror>)> {
     let ctx = Context::new();
     let server = ctx
         .websocket_server()
@@ -325,7 +470,7 @@ pub fn start(
         .schema(Schema::new(
             "gauntlet.View",
             "jsonschema",
-            br#"{"type":"object","properties":{"t":{"type":"number"},"camera":{"type":"string","enum":["world","hand-eye"]},"active_input":{"type":"string","enum":["arm","gripper"]}}}"#.to_vec(),
+            br#"{"type":"object","properties":{"t":{"type":"number"},"camera":{"type":"string"},"active_input":{"type":"string","enum":["arm","gripper"]}}}"#.to_vec(),
         ))
         .build_raw()
         .context("live view channel /view")?;
@@ -333,11 +478,13 @@ pub fn start(
         ctx,
         channels: HashMap::new(),
         scene: scene_channel,
-        scene_msg: scene(urdf, object, target)?,
+        scene_msg: scene.update()?,
         view_tf,
         view,
+        rule: scene.camera,
         active: ActiveInput::default(),
         camera: None,
+        yaw_deg: None,
         description: None,
         last_refresh_ns: None,
     };
@@ -361,11 +508,12 @@ mod tests {
 
     #[test]
     fn the_scene_has_every_link_and_the_workcell() {
-        let s = scene(
+        let s = Scene::single(
             crate::config::DEFAULT_URDF,
             Point3::new(0.3, 0.0, 0.05),
             Point3::new(0.3, 0.2, 0.05),
         )
+        .update()
         .expect("scene");
         let ids: Vec<&str> = s.entities.iter().map(|e| e.id.as_str()).collect();
         for id in [

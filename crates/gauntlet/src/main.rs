@@ -6,7 +6,11 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use gauntlet::config::{ControllerKind, DEFAULT_SCENARIO, Loaded};
-use gauntlet::scenario::{self, Progress, RunOptions, Summary};
+use gauntlet::scenarios::{
+    self, DUAL_ARM, GLOVE_FUZZY_UR3E, RunOptions, dual_arm, glove_fuzzy_ur3e,
+};
+use gauntlet::text;
+use gauntlet_runtime::{Progress, RecordingSummary};
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// Teleoperate robot arms and hands from data gloves — filtered, mapped, fuzzy- or
@@ -21,19 +25,23 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scenario (default: the embedded `glove-fuzzy-ur3e`, seed 000's grasp experiment
-    /// in simulation) and print a summary.
+    /// in simulation), record it, and print a summary.
     Run {
-        /// Scenario: `glove-fuzzy-ur3e` (seed 000) or `dual-arm` (seed 002; recording, the live
-        /// view and the controller options apply to `glove-fuzzy-ur3e`).
-        #[arg(default_value = "glove-fuzzy-ur3e")]
+        /// Scenario: `glove-fuzzy-ur3e` (seed 000) or `dual-arm` (seed 002); `--list` names
+        /// them all.
+        #[arg(default_value = GLOVE_FUZZY_UR3E)]
         scenario: String,
+        /// List the scenarios, one line each, and exit.
+        #[arg(long)]
+        list: bool,
         /// Run a scenario from this TOML file instead of the embedded one.
         #[arg(long, value_name = "FILE")]
         config: Option<PathBuf>,
         /// Print the embedded scenario file and exit.
         #[arg(long)]
         show_default_config: bool,
-        /// Joint-velocity controller: Table 2 (fuzzy) or Eq. (4) (piecewise).
+        /// Joint-velocity controller: Table 2 (fuzzy) or Eq. (4) (piecewise); `glove-fuzzy-ur3e`
+        /// only.
         #[arg(long, value_enum)]
         controller: Option<ControllerKind>,
         /// Simulation seed (same seed, same run).
@@ -252,6 +260,21 @@ impl Progress for Bar {
     }
 }
 
+/// Say where the run was recorded (on stderr: stdout is the summary).
+fn recorded(r: &RecordingSummary) {
+    eprintln!(
+        "recorded to {} ({} messages, {:.1} MB{})",
+        r.path.display(),
+        r.messages,
+        r.bytes as f64 / 1e6,
+        if r.dropped > 0 {
+            format!(", {} records DROPPED: the writer fell behind", r.dropped)
+        } else {
+            String::new()
+        }
+    );
+}
+
 /// Write to stdout; a closed pipe (`| head`) ends the program quietly instead of panicking.
 fn emit(text: &str) -> Result<()> {
     use std::io::Write;
@@ -259,246 +282,6 @@ fn emit(text: &str) -> Result<()> {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
         other => Ok(other?),
     }
-}
-
-fn print_summary(s: &Summary) {
-    let row = |v: &[f64; 6], digits: usize| {
-        v.iter()
-            .map(|x| format!("{x:.digits$}"))
-            .collect::<Vec<_>>()
-            .join("  ")
-    };
-    println!(
-        "scenario            {} (controller {}, seed {})",
-        s.scenario, s.controller, s.seed
-    );
-    match &s.failure {
-        None => println!("task                success"),
-        Some(why) => println!("task                FAILED: {why}"),
-    }
-    println!("placement error     {:.1} mm", s.placement_error_mm);
-    println!(
-        "task time           {:.1} s (simulated; {} control steps in {:.2} s wall)",
-        s.task_time_s, s.steps, s.wall_time_s
-    );
-    println!(
-        "peak joint speed    {} deg/s (joints 1-6)",
-        row(&s.peak_joint_velocity_deg_s, 1)
-    );
-    println!("RMS jerk            {} deg/s^3", row(&s.rms_jerk_deg_s3, 0));
-    let p = s.control_step_us;
-    println!(
-        "control step        p50 {:.1} us   p99 {:.1} us   max {:.1} us",
-        p.p50, p.p99, p.max
-    );
-    let l = s.sample_to_command_latency_ms;
-    println!(
-        "sample->command     p50 {:.2} ms   p99 {:.2} ms   (+ filter group delay {:.1} ms)",
-        l.p50, l.p99, s.filter_group_delay_ms
-    );
-    let v = &s.supervisor;
-    println!(
-        "supervisor          {} commands: {} clamped ({} near position limits), {} non-finite, {} stale",
-        v.commands, v.clamped, v.position_clamps, v.non_finite, v.stale
-    );
-    println!(
-        "collision guard     {} commands braked; {} invalid configurations sent",
-        s.guard.braked, s.guard.invalid_configurations_sent
-    );
-    println!("rejected samples    {}", s.rejected_samples);
-}
-
-/// `runs/<scenario>-<YYYYmmdd-HHMMSS>.mcap`, UTC.
-fn default_recording(scenario: &str) -> PathBuf {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs());
-    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
-    let days = (secs / 86_400) as i64 + 719_468;
-    let era = days.div_euclid(146_097);
-    let doe = days.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    let s = secs % 86_400;
-    PathBuf::from("runs").join(format!(
-        "{scenario}-{y:04}{m:02}{d:02}-{:02}{:02}{:02}.mcap",
-        s / 3600,
-        s / 60 % 60,
-        s % 60
-    ))
-}
-
-fn print_replay(file: &std::path::Path, r: &gauntlet::replay::ReplayReport) {
-    println!(
-        "replay              {} (recorded by Gauntlet {})",
-        file.display(),
-        r.recorded_by
-    );
-    println!("glove samples       {}", r.samples);
-    println!(
-        "commands            {} of {} identical to the last bit",
-        r.identical, r.commands
-    );
-    if let Some(m) = &r.first_mismatch {
-        println!(
-            "first difference    t = {} s: recorded {:?}, replayed {:?}",
-            m.t, m.recorded, m.replayed
-        );
-    }
-    if let Some(d) = &r.damage {
-        println!("damage              {d} (replayed up to there)");
-    }
-    println!(
-        "result              {}",
-        if r.reproduced() {
-            "reproduced bit for bit"
-        } else {
-            "NOT reproduced"
-        }
-    );
-}
-
-fn inspection_text(i: &gauntlet::replay::Inspection) -> String {
-    use std::fmt::Write;
-    let mut s = String::new();
-    let _ = writeln!(s, "file      {} ({} bytes)", i.file, i.bytes);
-    let _ = writeln!(
-        s,
-        "state     {}",
-        match (&i.damage, i.complete) {
-            (None, true) => "complete".to_owned(),
-            (Some(d), _) => format!("DAMAGED {d}; everything before is readable"),
-            (None, false) => "incomplete".to_owned(),
-        }
-    );
-    for k in [
-        "version",
-        "format",
-        "scenario",
-        "controller",
-        "seed",
-        "scenario_origin",
-    ] {
-        if let Some(v) = i.metadata.get(k) {
-            let _ = writeln!(s, "{k:<9} {v}");
-        }
-    }
-    let _ = writeln!(
-        s,
-        "\n{:<26} {:<38} {:>8} {:>10} {:>9} {:>16}",
-        "topic", "schema", "messages", "rate (Hz)", "span (s)", "largest gap (s)"
-    );
-    for c in &i.channels {
-        let _ = writeln!(
-            s,
-            "{:<26} {:<38} {:>8} {:>10.1} {:>9.2} {:>8.4} at {:.2}",
-            c.topic,
-            c.schema,
-            c.messages,
-            c.rate_hz,
-            c.span_s.1 - c.span_s.0,
-            c.largest_gap_s.0,
-            c.largest_gap_s.1
-        );
-    }
-    let peak: Vec<String> = i
-        .peak_joint_speed_deg_s
-        .iter()
-        .map(|v| format!("{v:.1}"))
-        .collect();
-    let _ = writeln!(s, "\npeak joint speed    {} deg/s", peak.join("  "));
-    let _ = writeln!(
-        s,
-        "supervisor          {} commands altered",
-        i.supervised_commands_altered
-    );
-    match &i.summary {
-        Some(j) => {
-            let f = |k: &str| j.get(k).map(|v| v.to_string()).unwrap_or_default();
-            let _ = writeln!(
-                s,
-                "run summary         task_success {}, placement_error_mm {}, task_time_s {}, steps {}",
-                f("task_success"),
-                f("placement_error_mm"),
-                f("task_time_s"),
-                f("steps")
-            );
-        }
-        None => {
-            let _ = writeln!(s, "run summary         none (the run did not finish)");
-        }
-    }
-    s
-}
-
-fn run_dual(config: Option<&std::path::Path>, seed: Option<u64>, json: bool) -> Result<()> {
-    let (text, origin) = match config {
-        Some(p) => (
-            std::fs::read_to_string(p)
-                .with_context(|| format!("reading scenario {}", p.display()))?,
-            p.display().to_string(),
-        ),
-        None => (
-            gauntlet::dual::DUAL_SCENARIO.to_owned(),
-            "embedded dual-arm".to_owned(),
-        ),
-    };
-    let scenario = gauntlet::dual::DualScenario::parse(&text, &origin)?;
-    let mut bar = Bar(None);
-    let s = gauntlet::dual::run(&scenario, seed, &mut bar)?;
-    if let Some(b) = bar.0 {
-        b.finish_and_clear();
-    }
-    if json {
-        println!("{}", serde_json::to_string_pretty(&s)?);
-    } else {
-        println!("scenario            {} (seed {})", s.scenario, s.seed);
-        match &s.failure {
-            None => println!("task                success"),
-            Some(why) => println!("task                FAILED: {why}"),
-        }
-        println!(
-            "placement error     {:.1} mm from the box centre",
-            s.placement_error_mm
-        );
-        println!(
-            "task time           {:.1} s (simulated; {} control steps in {:.2} s wall)",
-            s.task_time_s, s.steps, s.wall_time_s
-        );
-        for (name, a) in [("arm a", &s.arm_a), ("arm b", &s.arm_b)] {
-            let holds: Vec<String> = a.holds.iter().map(|(k, v)| format!("{k} {v}")).collect();
-            println!(
-                "{name}               holds: {}; re-syncs: {} automatic, {} manual; {} re-couplings for a camera or scale change; {} steps holding; {} limiter clamps",
-                if holds.is_empty() {
-                    "none".to_owned()
-                } else {
-                    holds.join(", ")
-                },
-                a.automatic_resyncs,
-                a.manual_resyncs,
-                a.view_recouplings,
-                a.steps_holding,
-                a.limiter_clamps
-            );
-        }
-        println!(
-            "invalid sent        {} configurations",
-            s.invalid_configurations_sent
-        );
-        let p = s.control_step_us;
-        println!(
-            "control step        p50 {:.1} us   p99 {:.1} us   max {:.1} us (two arms, {} collision pairs)",
-            p.p50, p.p99, p.max, s.collision_pairs
-        );
-    }
-    if !s.task_success {
-        std::process::exit(2);
-    }
-    Ok(())
 }
 
 fn main() {
@@ -525,6 +308,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Run {
             scenario,
+            list,
             config,
             show_default_config,
             controller,
@@ -535,75 +319,83 @@ fn run(cli: Cli) -> Result<()> {
             no_record,
             live,
         } => {
-            if scenario == "dual-arm" {
-                let unsupported = [
-                    ("--record", record.is_some()),
-                    ("--live", live.is_some()),
-                    ("--controller", controller.is_some()),
-                    ("--realtime", realtime),
-                ];
-                if let Some((flag, _)) = unsupported.iter().find(|(_, set)| *set) {
-                    anyhow::bail!(
-                        "{flag} applies to glove-fuzzy-ur3e; the dual-arm scenario is not recorded or paced yet"
-                    );
+            if list {
+                let mut s = String::new();
+                for (name, what) in scenarios::LIST {
+                    s.push_str(&format!("{name:<18} {what}\n"));
                 }
-                if show_default_config {
-                    emit(gauntlet::dual::DUAL_SCENARIO)?;
-                    return Ok(());
-                }
-                return run_dual(config.as_deref(), seed, json);
+                return emit(&s);
+            }
+            if !scenarios::LIST.iter().any(|(n, _)| *n == scenario) {
+                anyhow::bail!(
+                    "unknown scenario `{scenario}` (available: {}; `gauntlet run --list` says what each is)",
+                    scenarios::LIST.map(|(n, _)| n).join(", ")
+                );
             }
             if show_default_config {
-                emit(DEFAULT_SCENARIO)?;
-                return Ok(());
+                return emit(if scenario == DUAL_ARM {
+                    dual_arm::DUAL_SCENARIO
+                } else {
+                    DEFAULT_SCENARIO
+                });
             }
-            let loaded = match config {
-                Some(path) => Loaded::from_file(&path)?,
-                None if scenario == "glove-fuzzy-ur3e" => Loaded::embedded()?,
-                None => {
-                    anyhow::bail!(
-                        "unknown scenario `{scenario}` (available: glove-fuzzy-ur3e, dual-arm)"
-                    )
-                }
+            let opts = |name: &str| RunOptions {
+                record: match &record {
+                    Some(p) => Some(p.clone()),
+                    None if no_record => None,
+                    None => Some(text::default_recording(name)),
+                },
+                live,
+                controller,
+                seed,
+                realtime,
             };
             let mut bar = Bar(None);
-            let summary = scenario::run(
-                &loaded,
-                RunOptions {
-                    record: match record {
-                        Some(p) => Some(p),
-                        None if no_record => None,
-                        None => Some(default_recording(&loaded.scenario.name)),
-                    },
-                    live,
-                    controller,
-                    seed,
-                    realtime,
-                },
-                &mut bar,
-            )?;
+            let (printed, recording, success) = if scenario == DUAL_ARM {
+                if controller.is_some() {
+                    anyhow::bail!(
+                        "--controller chooses seed 000's joint-velocity controller; `dual-arm` servos poses through IK and has none"
+                    );
+                }
+                let (text_, origin) = match &config {
+                    Some(p) => (
+                        std::fs::read_to_string(p)
+                            .with_context(|| format!("reading scenario {}", p.display()))?,
+                        p.display().to_string(),
+                    ),
+                    None => (
+                        dual_arm::DUAL_SCENARIO.to_owned(),
+                        "embedded dual-arm".to_owned(),
+                    ),
+                };
+                let s = dual_arm::run(&text_, &origin, opts(DUAL_ARM), &mut bar)?;
+                let printed = if json {
+                    serde_json::to_string_pretty(&s)? + "\n"
+                } else {
+                    text::dual_summary(&s)
+                };
+                (printed, s.recording, s.task_success)
+            } else {
+                let loaded = match &config {
+                    Some(path) => Loaded::from_file(path)?,
+                    None => Loaded::embedded()?,
+                };
+                let s = glove_fuzzy_ur3e::run(&loaded, opts(&loaded.scenario.name), &mut bar)?;
+                let printed = if json {
+                    serde_json::to_string_pretty(&s)? + "\n"
+                } else {
+                    text::glove_summary(&s)
+                };
+                (printed, s.recording, s.task_success)
+            };
             if let Some(b) = bar.0 {
                 b.finish_and_clear();
             }
-            if json {
-                println!("{}", serde_json::to_string_pretty(&summary)?);
-            } else {
-                print_summary(&summary);
+            emit(&printed)?;
+            if let Some(r) = &recording {
+                recorded(r);
             }
-            if let Some(r) = &summary.recording {
-                eprintln!(
-                    "recorded to {} ({} messages, {:.1} MB{})",
-                    r.path.display(),
-                    r.messages,
-                    r.bytes as f64 / 1e6,
-                    if r.dropped > 0 {
-                        format!(", {} records DROPPED: the writer fell behind", r.dropped)
-                    } else {
-                        String::new()
-                    }
-                );
-            }
-            if !summary.task_success {
+            if !success {
                 std::process::exit(2);
             }
         }
@@ -613,7 +405,7 @@ fn run(cli: Cli) -> Result<()> {
             if json {
                 emit(&format!("{}\n", serde_json::to_string_pretty(&r)?))?;
             } else {
-                print_replay(&file, &r);
+                emit(&text::replay(&file, &r))?;
             }
             if !r.reproduced() {
                 std::process::exit(2);
@@ -621,11 +413,11 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Inspect { file, json } => {
             let rec = gauntlet::replay::Recording::open(&file)?;
-            let i = gauntlet::replay::inspect(&rec)?;
+            let i = gauntlet::inspect::inspect(&rec)?;
             if json {
                 emit(&format!("{}\n", serde_json::to_string_pretty(&i)?))?;
             } else {
-                emit(&inspection_text(&i))?;
+                emit(&text::inspection(&i))?;
             }
         }
         Command::Report { file, out } => {

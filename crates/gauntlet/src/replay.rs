@@ -1,17 +1,19 @@
-//! Replay and inspection of recordings.
+//! Replay of recordings: the recorded scenario rebuilt from the recording's own texts, fed the
+//! recorded operator inputs, every command compared with the recorded one bit for bit.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use gauntlet_core::clock::seconds;
-use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSample, NullTap};
+use gauntlet_core::{GLOVE_CHANNELS, GloveSample, NullTap};
 use gauntlet_mapping::{Fuzzy, JointVelocityController, Piecewise};
 use gauntlet_record::{Contents, Damage, FORMAT_VERSION, JointStateMsg, topic};
 use serde::Serialize;
 
 use crate::config::{ControllerKind, Loaded};
-use crate::scenario::assemble;
+use crate::scenarios::glove_fuzzy_ur3e::assemble;
+use crate::scenarios::{DUAL_ARM, GLOVE_FUZZY_UR3E};
 
 /// A recording read into memory with its metadata checked.
 pub struct Recording {
@@ -52,15 +54,27 @@ impl Recording {
         Ok(m)
     }
 
-    /// Rebuild the recorded scenario, refusing a recording of another format version.
-    pub fn scenario(&self) -> Result<(Loaded, ControllerKind, u64)> {
+    /// A key of the `gauntlet` metadata, or an error naming it.
+    pub fn get(&self, key: &str) -> Result<&str> {
+        self.gauntlet_metadata()?
+            .get(key)
+            .map(String::as_str)
+            .with_context(|| format!("{}: the `gauntlet` metadata has no `{key}`", self.origin))
+    }
+
+    /// Which scenario made the recording (recordings from before there was more than one say
+    /// nothing: seed 000's).
+    pub fn kind(&self) -> Result<&str> {
         let m = self.gauntlet_metadata()?;
-        let get = |k: &str| {
-            m.get(k)
-                .map(String::as_str)
-                .with_context(|| format!("{}: the `gauntlet` metadata has no `{k}`", self.origin))
-        };
-        let format: u32 = get("format")?
+        Ok(m.get("scenario_kind")
+            .map_or(GLOVE_FUZZY_UR3E, String::as_str))
+    }
+
+    /// Refuse a recording of another format version, naming both.
+    pub fn check_format(&self) -> Result<()> {
+        let m = self.gauntlet_metadata()?;
+        let format: u32 = self
+            .get("format")?
             .parse()
             .with_context(|| format!("{}: `format` is not a number", self.origin))?;
         if format != FORMAT_VERSION {
@@ -71,6 +85,20 @@ impl Recording {
                 env!("CARGO_PKG_VERSION")
             );
         }
+        Ok(())
+    }
+
+    /// The recorded seed.
+    pub fn seed(&self) -> Result<u64> {
+        self.get("seed")?
+            .parse()
+            .with_context(|| format!("{}: `seed` is not a number", self.origin))
+    }
+
+    /// Rebuild seed 000's recorded scenario, refusing a recording of another format version.
+    pub fn scenario(&self) -> Result<(Loaded, ControllerKind, u64)> {
+        self.check_format()?;
+        let get = |k: &str| self.get(k);
         let loaded = Loaded::from_texts(
             get("scenario_toml")?,
             get("fll")?,
@@ -83,16 +111,15 @@ impl Recording {
             "piecewise" => ControllerKind::Piecewise,
             other => bail!("{}: unknown controller `{other}`", self.origin),
         };
-        let seed = get("seed")?
-            .parse()
-            .with_context(|| format!("{}: `seed` is not a number", self.origin))?;
-        Ok((loaded, kind, seed))
+        Ok((loaded, kind, self.seed()?))
     }
 }
 
 /// The first command that did not reproduce.
 #[derive(Debug, Clone, Serialize)]
 pub struct Mismatch {
+    /// The command's topic.
+    pub topic: String,
     /// Time of the command, s.
     pub t: f64,
     /// Recorded velocities, rad/s.
@@ -106,7 +133,9 @@ pub struct Mismatch {
 pub struct ReplayReport {
     /// Gauntlet version that recorded the file.
     pub recorded_by: String,
-    /// Glove samples fed to the pipeline.
+    /// The recorded scenario.
+    pub scenario: String,
+    /// Operator samples fed to the pipeline (glove samples, tracker readings).
     pub samples: u64,
     /// Commands compared.
     pub commands: u64,
@@ -119,6 +148,39 @@ pub struct ReplayReport {
 }
 
 impl ReplayReport {
+    /// An empty report for `rec`.
+    pub fn new(rec: &Recording) -> Result<Self> {
+        Ok(Self {
+            recorded_by: rec.get("version").unwrap_or("?").to_owned(),
+            scenario: rec.kind()?.to_owned(),
+            samples: 0,
+            commands: 0,
+            identical: 0,
+            first_mismatch: None,
+            damage: rec.contents.damage.as_ref().map(Damage::to_string),
+        })
+    }
+
+    /// Compare a replayed command with the recorded one, to the bit.
+    pub fn compare(&mut self, topic: &str, t: f64, recorded: &[f64], replayed: &[f64]) {
+        self.commands += 1;
+        let same = recorded.len() == replayed.len()
+            && recorded
+                .iter()
+                .zip(replayed)
+                .all(|(x, y)| x.to_bits() == y.to_bits());
+        if same {
+            self.identical += 1;
+        } else if self.first_mismatch.is_none() {
+            self.first_mismatch = Some(Mismatch {
+                topic: topic.to_owned(),
+                t,
+                recorded: recorded.to_vec(),
+                replayed: replayed.to_vec(),
+            });
+        }
+    }
+
     /// Every command reproduced, and there was at least one.
     pub fn reproduced(&self) -> bool {
         self.commands > 0 && self.identical == self.commands
@@ -130,9 +192,21 @@ enum Event {
     Command(u64, Vec<f64>),
 }
 
-/// Re-drive the recorded pipeline from the recorded glove samples and compare its commands
+/// Re-drive the recorded scenario from its recorded operator inputs and compare its commands
 /// with the recorded ones, bit for bit.
 pub fn replay(rec: &Recording) -> Result<ReplayReport> {
+    match rec.kind()? {
+        GLOVE_FUZZY_UR3E => replay_gloves(rec),
+        DUAL_ARM => crate::scenarios::dual_arm::replay(rec),
+        other => bail!(
+            "{}: recorded by scenario `{other}`, which this Gauntlet cannot replay",
+            rec.origin
+        ),
+    }
+}
+
+/// Seed 000: the recorded glove samples through the rebuilt pipeline, guard and supervisor.
+fn replay_gloves(rec: &Recording) -> Result<ReplayReport> {
     let (loaded, kind, seed) = rec.scenario()?;
     let mut events = Vec::new();
     let mut bad = None;
@@ -165,16 +239,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     if let Some(e) = bad {
         bail!("{}: {e}", rec.origin);
     }
-    let m = rec.gauntlet_metadata()?;
-    let recorded_by = m.get("version").cloned().unwrap_or_default();
-    let mut report = ReplayReport {
-        recorded_by,
-        samples: 0,
-        commands: 0,
-        identical: 0,
-        first_mismatch: None,
-        damage: rec.contents.damage.as_ref().map(Damage::to_string),
-    };
+    let mut report = ReplayReport::new(rec)?;
     match kind {
         ControllerKind::Fuzzy => {
             let c = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1)?;
@@ -203,163 +268,12 @@ fn drive<C: JointVelocityController>(
             Event::Command(ns, recorded) => {
                 let t = seconds(*ns);
                 let command = a.pipeline.command(t, &mut NullTap);
-                a.arm
-                    .command(&command)
+                a.send(command, &mut NullTap)
                     .with_context(|| format!("replayed command at t = {t} s"))?;
-                let replayed = a.arm.inner().last_command().as_slice().to_vec();
-                report.commands += 1;
-                let same = recorded.len() == replayed.len()
-                    && recorded
-                        .iter()
-                        .zip(&replayed)
-                        .all(|(x, y)| x.to_bits() == y.to_bits());
-                if same {
-                    report.identical += 1;
-                } else if report.first_mismatch.is_none() {
-                    report.first_mismatch = Some(Mismatch {
-                        t,
-                        recorded: recorded.clone(),
-                        replayed,
-                    });
-                }
+                let replayed = a.joints.arm().inner().last_command();
+                report.compare("/arm/command", t, recorded, replayed.as_slice());
             }
         }
     }
     Ok(())
-}
-
-/// One channel's figures.
-#[derive(Debug, Clone, Serialize)]
-pub struct ChannelStats {
-    /// Topic.
-    pub topic: String,
-    /// Schema name.
-    pub schema: String,
-    /// Messages.
-    pub messages: u64,
-    /// First and last log time, s.
-    pub span_s: (f64, f64),
-    /// Mean rate, Hz.
-    pub rate_hz: f64,
-    /// Longest interval between two messages, s, and when it began.
-    pub largest_gap_s: (f64, f64),
-}
-
-/// What `gauntlet inspect` prints.
-#[derive(Debug, Clone, Serialize)]
-pub struct Inspection {
-    /// The file.
-    pub file: String,
-    /// Size, bytes.
-    pub bytes: u64,
-    /// Whether the file ended properly.
-    pub complete: bool,
-    /// Where reading stopped, if early.
-    pub damage: Option<String>,
-    /// The recording's metadata (long texts shortened to their first line and size).
-    pub metadata: BTreeMap<String, String>,
-    /// Per channel.
-    pub channels: Vec<ChannelStats>,
-    /// Largest measured joint speed, deg/s, from `/joint_states`.
-    pub peak_joint_speed_deg_s: Vec<f64>,
-    /// Commands the supervisor altered, from `/arm/supervisor`.
-    pub supervised_commands_altered: u64,
-    /// The run's own summary, if it finished.
-    pub summary: Option<serde_json::Value>,
-}
-
-/// Summarise a recording: channels, rates, gaps and the run's figures.
-pub fn inspect(rec: &Recording) -> Result<Inspection> {
-    #[derive(Default)]
-    struct Acc {
-        n: u64,
-        first: u64,
-        last: u64,
-        gap: (u64, u64),
-    }
-    let mut acc: BTreeMap<String, Acc> = BTreeMap::new();
-    let mut peak: Vec<f64> = Vec::new();
-    let mut altered = 0;
-    gauntlet_record::walk(&rec.bytes, |m| {
-        let a = acc.entry(m.channel.topic.clone()).or_default();
-        if a.n == 0 {
-            a.first = m.log_time;
-        } else if m.log_time.saturating_sub(a.last) > a.gap.0 {
-            a.gap = (m.log_time - a.last, a.last);
-        }
-        a.last = m.log_time;
-        a.n += 1;
-        if m.channel.topic == topic::JOINT_STATES
-            && let Ok(j) = JointStateMsg::decode(m.data)
-        {
-            peak.resize(peak.len().max(j.velocity.len()), 0.0);
-            for (p, v) in peak.iter_mut().zip(&j.velocity) {
-                *p = p.max(v.abs().to_degrees());
-            }
-        }
-        if m.channel.topic == "/arm/supervisor"
-            && let Ok(d) = gauntlet_record::DecisionMsg::decode(m.data)
-            && d.flags.iter().any(|f| *f != 0)
-        {
-            altered += 1;
-        }
-    })?;
-    let c = &rec.contents;
-    let channels = c
-        .channels
-        .values()
-        .map(|ch| {
-            let a = acc.remove(&ch.topic).unwrap_or_default();
-            let span = seconds(a.last) - seconds(a.first);
-            ChannelStats {
-                topic: ch.topic.clone(),
-                schema: ch.schema.clone(),
-                messages: a.n,
-                span_s: (seconds(a.first), seconds(a.last)),
-                rate_hz: if a.n > 1 && span > 0.0 {
-                    (a.n - 1) as f64 / span
-                } else {
-                    0.0
-                },
-                largest_gap_s: (seconds(a.gap.0), seconds(a.gap.1)),
-            }
-        })
-        .collect();
-    let metadata = c
-        .metadata
-        .get("gauntlet")
-        .map(|m| {
-            m.iter()
-                .map(|(k, v)| {
-                    let shown = if v.contains('\n') {
-                        format!(
-                            "{} … ({} lines, {} bytes)",
-                            v.lines().next().unwrap_or(""),
-                            v.lines().count(),
-                            v.len()
-                        )
-                    } else {
-                        v.clone()
-                    };
-                    (k.clone(), shown)
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    let summary = c
-        .metadata
-        .get("summary")
-        .and_then(|m| m.get("json"))
-        .and_then(|j| serde_json::from_str(j).ok());
-    Ok(Inspection {
-        file: rec.origin.clone(),
-        bytes: c.bytes,
-        complete: c.complete,
-        damage: c.damage.as_ref().map(Damage::to_string),
-        metadata,
-        channels,
-        peak_joint_speed_deg_s: peak,
-        supervised_commands_altered: altered,
-        summary,
-    })
 }

@@ -241,7 +241,7 @@ fn kin_fk_and_ik_round_trip_through_the_binary() {
 
 #[test]
 fn the_dual_arm_scenario_reports_holds_and_resyncs_as_json() {
-    let (code, out, err) = gauntlet(&["run", "dual-arm", "--json"], "");
+    let (code, out, err) = gauntlet(&["run", "dual-arm", "--json", "--no-record"], "");
     assert_eq!(code, 0, "{err}");
     let j: serde_json::Value = serde_json::from_str(&out).expect("JSON");
     assert_eq!(j["invalid_configurations_sent"], 0);

@@ -5,9 +5,10 @@ use std::net::TcpStream;
 use std::time::{Duration, Instant};
 
 use gauntlet::config::{ControllerKind, DEFAULT_URDF, Loaded};
-use gauntlet::scenario::recording_info;
+use gauntlet::live::Scene;
+use gauntlet::scenarios::{dual_arm, glove_fuzzy_ur3e};
 use gauntlet_core::{Stage, Tap};
-use gauntlet_record::{JointStateMsg, Overflow, Recorder};
+use gauntlet_record::{JointStateMsg, Overflow, Recorder, RecordingInfo};
 use nalgebra::Point3;
 use tungstenite::client::IntoClientRequest;
 use tungstenite::stream::MaybeTlsStream;
@@ -28,16 +29,18 @@ fn read(ws: &mut WebSocket<MaybeTlsStream<TcpStream>>) -> Option<Message> {
     }
 }
 
-#[test]
-fn a_foxglove_client_sees_the_channels_and_receives_the_run() {
-    let (view, mirror) = gauntlet::live::start(
-        "127.0.0.1",
-        0,
-        DEFAULT_URDF,
-        Point3::new(0.3, 0.0, 0.05),
-        Point3::new(0.3, 0.2, 0.05),
-    )
-    .expect("server starts");
+/// Serve `scene`, feed it a recording of `info` whose ticks `tick` taps, and return the first
+/// `JointState` received on `joints` and the first `/view` message that `view_ok` accepts, after
+/// checking that every topic of `wanted` was advertised.
+fn serve(
+    scene: Scene,
+    info: RecordingInfo,
+    wanted: &[&str],
+    joints: &str,
+    view_ok: impl Fn(&str) -> bool,
+    tick: impl Fn(&mut Recorder, f64),
+) -> JointStateMsg {
+    let (view, mirror) = gauntlet::live::start("127.0.0.1", 0, scene).expect("server starts");
     let mut request = format!("ws://127.0.0.1:{}", view.port())
         .into_client_request()
         .expect("request");
@@ -54,21 +57,10 @@ fn a_foxglove_client_sees_the_channels_and_receives_the_run() {
         s.set_read_timeout(Some(Duration::from_millis(50)))
             .expect("timeout");
     }
-
-    let loaded = Loaded::embedded().expect("embedded");
-    let info = recording_info(&loaded, ControllerKind::Fuzzy, 1).expect("info");
     let mut rec = Recorder::start(None, info, Overflow::Wait, Some(mirror)).expect("recorder");
 
     // Channels: id → (topic, schema name, encoding).
     let mut channels = std::collections::BTreeMap::new();
-    let wanted = [
-        "/joint_states",
-        "/tf",
-        "/scene",
-        "/view",
-        "/glove/left/normalised",
-        "/arm/supervisor",
-    ];
     let deadline = Instant::now() + Duration::from_secs(20);
     while !wanted.iter().all(|w| {
         channels
@@ -99,23 +91,19 @@ fn a_foxglove_client_sees_the_channels_and_receives_the_run() {
             .map(|(id, _)| *id)
             .expect("advertised")
     };
-    assert_eq!(
-        channels[&id_of("/joint_states")].1,
-        "sensor_msgs/msg/JointState"
-    );
-    assert_eq!(channels[&id_of("/joint_states")].2, "cdr");
+    assert_eq!(channels[&id_of(joints)].1, "sensor_msgs/msg/JointState");
+    assert_eq!(channels[&id_of(joints)].2, "cdr");
     assert_eq!(channels[&id_of("/scene")].1, "foxglove.SceneUpdate");
     let subscribe = serde_json::json!({
         "op": "subscribe",
         "subscriptions": [
-            {"id": 1, "channelId": id_of("/joint_states")},
+            {"id": 1, "channelId": id_of(joints)},
             {"id": 2, "channelId": id_of("/view")},
         ]
     });
     ws.send(Message::Text(subscribe.to_string().into()))
         .expect("subscribe");
 
-    let q = [0.1, -1.2, 1.0, -0.5, 0.2, 0.3];
     let (mut state, mut camera) = (None, None);
     let mut k = 0u64;
     while state.is_none() || camera.is_none() {
@@ -123,10 +111,7 @@ fn a_foxglove_client_sees_the_channels_and_receives_the_run() {
             Instant::now() < deadline,
             "state {state:?} camera {camera:?}"
         );
-        let t = k as f64 * 0.002;
-        rec.record(Stage::RobotPosition, t, &q);
-        rec.record(Stage::RobotVelocity, t, &[0.0; 6]);
-        rec.record(Stage::Gripper, t, &[0.0, 0.0]);
+        tick(&mut rec, k as f64 * 0.002);
         rec.publish();
         k += 1;
         match read(&mut ws) {
@@ -136,16 +121,83 @@ fn a_foxglove_client_sees_the_channels_and_receives_the_run() {
                 if sub == 1 {
                     state = Some(JointStateMsg::decode(payload).expect("CDR JointState"));
                 } else if sub == 2 {
-                    camera = Some(String::from_utf8_lossy(payload).into_owned());
+                    let text = String::from_utf8_lossy(payload).into_owned();
+                    if view_ok(&text) {
+                        camera = Some(text);
+                    }
                 }
             }
             _ => std::thread::sleep(Duration::from_millis(2)),
         }
     }
-    let state = state.expect("received");
-    assert_eq!(state.position, q);
-    assert_eq!(state.name[0], "shoulder_pan_joint");
-    assert!(camera.expect("view").contains("\"camera\":\"world\""));
     rec.finish(None).expect("finishes");
     view.stop();
+    state.expect("received")
+}
+
+const Q: [f64; 6] = [0.1, -1.2, 1.0, -0.5, 0.2, 0.3];
+
+fn state() -> [f64; 12] {
+    let mut s = [0.0; 12];
+    s[..6].copy_from_slice(&Q);
+    s
+}
+
+#[test]
+fn a_foxglove_client_sees_the_channels_and_receives_the_run() {
+    let loaded = Loaded::embedded().expect("embedded");
+    let info = glove_fuzzy_ur3e::recording_info(&loaded, ControllerKind::Fuzzy, 1).expect("info");
+    let scene = Scene::single(
+        DEFAULT_URDF,
+        Point3::new(0.3, 0.0, 0.05),
+        Point3::new(0.3, 0.2, 0.05),
+    );
+    let got = serve(
+        scene,
+        info,
+        &[
+            "/joint_states",
+            "/tf",
+            "/scene",
+            "/view",
+            "/glove/left/normalised",
+            "/arm/supervisor",
+        ],
+        "/joint_states",
+        |v| v.contains("\"camera\":\"world\""),
+        |rec, t| {
+            rec.record(Stage::JointStates(0), t, &state());
+            rec.record(Stage::Gripper, t, &[0.0, 0.0]);
+        },
+    );
+    assert_eq!(got.position, Q);
+    assert_eq!(got.name[0], "shoulder_pan_joint");
+}
+
+#[test]
+fn the_dual_arm_view_shows_both_arms_and_follows_the_operators_camera() {
+    let s = dual_arm::DualScenario::parse(dual_arm::DUAL_SCENARIO, "embedded").expect("parses");
+    let a = dual_arm::assemble(&s, 1).expect("assembles");
+    let info = dual_arm::recording_info(&a, dual_arm::DUAL_SCENARIO, "embedded", &s.name, 1);
+    let got = serve(
+        dual_arm::live_scene(&s),
+        info,
+        &[
+            "/a/joint_states",
+            "/b/joint_states",
+            "/a/tracker/filtered",
+            "/b/guard",
+            "/tf",
+            "/scene",
+            "/view",
+        ],
+        "/b/joint_states",
+        // The operator switched to the side camera: the view turned with it.
+        |v| v.contains("yaw 90 deg"),
+        |rec, t| {
+            rec.record(Stage::JointStates(1), t, &state());
+            rec.record(Stage::ServoEvent(0), t, &[4.0, 0.0, 90.0, 1.0]);
+        },
+    );
+    assert_eq!(got.position, Q);
 }

@@ -6,7 +6,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use gauntlet::config::Loaded;
-use gauntlet::scenario::assemble;
+use gauntlet::scenarios::glove_fuzzy_ur3e::assemble;
 use gauntlet_core::NullTap;
 use gauntlet_mapping::Fuzzy;
 

@@ -5,8 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use gauntlet::config::Loaded;
-use gauntlet::replay::{Recording, inspect, replay};
-use gauntlet::scenario::{RunOptions, run};
+use gauntlet::inspect::inspect;
+use gauntlet::replay::{Recording, replay};
+use gauntlet::scenarios::RunOptions;
+use gauntlet::scenarios::glove_fuzzy_ur3e::run;
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gauntlet-record-{}-{name}", std::process::id()));
@@ -21,7 +23,7 @@ fn short(seconds: f64) -> Loaded {
         .expect("loads")
 }
 
-fn record(loaded: &Loaded, path: &Path) -> gauntlet::scenario::Summary {
+fn record(loaded: &Loaded, path: &Path) -> gauntlet::scenarios::glove_fuzzy_ur3e::Summary {
     let opts = RunOptions {
         record: Some(path.to_owned()),
         ..RunOptions::default()

@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use gauntlet::config::Loaded;
-use gauntlet::scenario::{RunOptions, run};
+use gauntlet::scenarios::RunOptions;
+use gauntlet::scenarios::glove_fuzzy_ur3e::run;
 
 fn chromium() -> Option<PathBuf> {
     ["/usr/bin/chromium", "/usr/bin/chromium-browser"]

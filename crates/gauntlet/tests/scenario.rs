@@ -1,7 +1,8 @@
 //! The default scenario end to end, and how it behaves under bad input.
 
 use gauntlet::config::{ControllerKind, Loaded};
-use gauntlet::scenario::{RunOptions, assemble, run};
+use gauntlet::scenarios::RunOptions;
+use gauntlet::scenarios::glove_fuzzy_ur3e::{assemble, run};
 use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSample, Hand, NullTap};
 use gauntlet_mapping::Fuzzy;
 
@@ -60,7 +61,7 @@ fn a_vanished_glove_brings_the_arm_to_rest() {
     let mut t = 0.0;
     // Run until the arm is moving fast, then pull the right glove.
     let mut k = 0;
-    while a.arm.state().velocity.amax() < 0.2 {
+    while a.joints.arm().state().velocity.amax() < 0.2 {
         t = k as f64 * a.dt;
         a.world_step(t);
         a.control_step(t, &mut NullTap).expect("arm accepts");
@@ -78,11 +79,11 @@ fn a_vanished_glove_brings_the_arm_to_rest() {
         a.physics_step(t, &mut NullTap);
     }
     assert!(refused > 0);
-    assert!(a.arm.stats().stale_commands > 0);
+    assert!(a.joints.arm().stats().stale_commands > 0);
     assert!(
-        a.arm.state().velocity.amax() < 1e-3,
+        a.joints.arm().state().velocity.amax() < 1e-3,
         "still moving: {}",
-        a.arm.state().velocity
+        a.joints.arm().state().velocity
     );
 }
 
@@ -136,12 +137,13 @@ fn the_collision_guard_brakes_an_arm_driven_into_the_pad() {
     use nalgebra::SVector;
     let loaded = Loaded::embedded().expect("embedded");
     let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("rule base");
-    let mut a = gauntlet::scenario::assemble(&loaded, controller, 1).expect("assembles");
+    let mut a =
+        gauntlet::scenarios::glove_fuzzy_ur3e::assemble(&loaded, controller, 1).expect("assembles");
     // Swing over the object, then lower the TCP as the plan's grasp does (elbow up, wrist 1
     // down) and keep going, into the pad under it.
     for k in 0..6000u64 {
         let t = k as f64 * a.dt;
-        let q = a.arm.state().position;
+        let q = a.joints.arm().state().position;
         let mut v = SVector::<f64, 6>::zeros();
         if q[0] < 45f64.to_radians() {
             v[0] = 0.5;
@@ -149,17 +151,20 @@ fn the_collision_guard_brakes_an_arm_driven_into_the_pad() {
             v[2] = 0.3;
             v[3] = -0.3;
         }
-        a.send(JointVelocityCommand {
-            t,
-            input_t: t,
-            velocity: v,
-        })
+        a.send(
+            JointVelocityCommand {
+                t,
+                input_t: t,
+                velocity: v,
+            },
+            &mut NullTap,
+        )
         .expect("sends");
-        a.arm.inner_mut().inner_mut().advance(a.dt);
+        a.joints.arm_mut().inner_mut().inner_mut().advance(a.dt);
     }
-    assert!(a.guard_counts.braked > 0, "the guard never had to act");
-    assert_eq!(a.guard_counts.invalid_configurations_sent, 0);
-    let q = a.arm.state().position;
+    assert!(a.joints.counts().braked > 0, "the guard never had to act");
+    assert_eq!(a.joints.counts().invalid_configurations_sent, 0);
+    let q = a.joints.arm().state().position;
     assert!(
         a.guard.is_free(0, &q),
         "the arm ended in collision at {q:?}"

@@ -14,9 +14,7 @@ pub use reader::{
     VerdictMsg, walk,
 };
 pub use stream::{JointField, Links, StreamKind, StreamSpec};
-pub use writer::{
-    FLUSH_EVERY, Mirror, Overflow, Recorder, RecordingInfo, RecordingStats, WIDTH,
-};
+pub use writer::{FLUSH_EVERY, Mirror, Overflow, Recorder, RecordingInfo, RecordingStats, WIDTH};
 
 /// Version of the recording layout (topics, schemas, metadata keys). A reader refuses to
 /// replay a recording of another format version.

@@ -59,7 +59,10 @@ pub fn definition(name: &str) -> Option<String> {
             "geometry_msgs/TransformStamped[] transforms\n{SEP}MSG: geometry_msgs/TransformStamped\nstd_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform\n{SEP}MSG: geometry_msgs/Transform\ngeometry_msgs/Vector3 translation\ngeometry_msgs/Quaternion rotation\n{SEP}MSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n{SEP}MSG: geometry_msgs/Quaternion\nfloat64 x\nfloat64 y\nfloat64 z\nfloat64 w\n{SEP}{HEADER}{SEP}{TIME}"
         ),
         STRING => "string data\n".to_owned(),
-        DECISION => format!("{}{SEP}{HEADER}{SEP}{TIME}", gauntlet_msg("SupervisorDecision")),
+        DECISION => format!(
+            "{}{SEP}{HEADER}{SEP}{TIME}",
+            gauntlet_msg("SupervisorDecision")
+        ),
         GUARD_VERDICT => format!("{}{SEP}{HEADER}{SEP}{TIME}", gauntlet_msg("GuardVerdict")),
         SERVO_EVENT => format!("{}{SEP}{HEADER}{SEP}{TIME}", gauntlet_msg("ServoEvent")),
         POSE_STAMPED => format!(

@@ -290,7 +290,6 @@ impl Recorder {
     }
 }
 
-
 /// One channel of the output.
 struct Channel {
     topic: String,
@@ -509,7 +508,14 @@ impl Output {
             .f64s(&[]);
     }
 
-    fn transform(c: &mut cdr::Writer, ns: u64, parent: &str, child: &str, p: [f64; 3], q: [f64; 4]) {
+    fn transform(
+        c: &mut cdr::Writer,
+        ns: u64,
+        parent: &str,
+        child: &str,
+        p: [f64; 3],
+        q: [f64; 4],
+    ) {
         c.stamp(ns).string(parent).string(child);
         c.f64(p[0]).f64(p[1]).f64(p[2]);
         c.f64(q[0]).f64(q[1]).f64(q[2]).f64(q[3]);
@@ -596,8 +602,7 @@ impl Output {
                 // Only when it moves (and once a second): the object rests most of a run.
                 let p = [at(0), at(1), at(2)];
                 if v.len() != 3
-                    || s
-                        .last_point
+                    || s.last_point
                         .is_some_and(|(q, at)| q == p && ns < at + 1_000_000_000)
                 {
                     None

@@ -26,7 +26,11 @@ fn record(path: &std::path::Path, steps: u64) -> Vec<[f64; 6]> {
                 "/glove/left/raw",
                 joints(JointField::Position),
             ),
-            StreamSpec::new(Stage::Command(0), "/arm/command", joints(JointField::Velocity)),
+            StreamSpec::new(
+                Stage::Command(0),
+                "/arm/command",
+                joints(JointField::Velocity),
+            ),
             StreamSpec::new(
                 Stage::JointStates(0),
                 topic::JOINT_STATES,
@@ -148,7 +152,11 @@ fn every_stream_kind_decodes_to_what_was_tapped() {
                     frame_id: "tracker".into(),
                 },
             ),
-            StreamSpec::new(Stage::TrackerButtons(0), "/a/tracker/buttons", StreamKind::Buttons),
+            StreamSpec::new(
+                Stage::TrackerButtons(0),
+                "/a/tracker/buttons",
+                StreamKind::Buttons,
+            ),
             StreamSpec::new(
                 Stage::GuardVerdict(0),
                 "/a/guard",
@@ -183,7 +191,10 @@ fn every_stream_kind_decodes_to_what_was_tapped() {
         match m.channel.topic.as_str() {
             "/a/tracker/raw" => {
                 let p = PoseMsg::decode(m.data).expect("pose");
-                assert_eq!((p.stamp, p.frame_id.as_str(), p.pose), (1_500_000_000, "tracker", pose));
+                assert_eq!(
+                    (p.stamp, p.frame_id.as_str(), p.pose),
+                    (1_500_000_000, "tracker", pose)
+                );
             }
             "/a/tracker/buttons" => {
                 assert_eq!(ButtonsMsg::decode(m.data).expect("joy").buttons, [1]);

@@ -172,14 +172,19 @@ pub struct SceneBox {
 }
 
 /// The first colliding pair found.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Contact {
-    /// One body ("robot/link" or the scene object's name).
-    pub a: String,
+    /// One body, by index: [`CollisionChecker::body_name`] names it ("robot/link" or the scene
+    /// object's name). Indices, not names, so that a refusal in the control loop allocates
+    /// nothing.
+    pub a: usize,
     /// The other.
-    pub b: String,
+    pub b: usize,
     /// Which kind of pair.
     pub kind: ContactKind,
+    /// Their distance, m (below the margin in force; 0 for a pair that cannot be measured,
+    /// which counts as touching).
+    pub distance: f64,
 }
 
 /// The kind of a colliding pair.
@@ -413,6 +418,12 @@ impl CollisionChecker {
     }
 
     fn touching(&self, a: usize, b: usize) -> bool {
+        self.gap(a, b).is_some()
+    }
+
+    /// The distance of two bodies if it is below the margin (`Some(0)` for a shape pair that
+    /// cannot be measured: never silently unchecked).
+    fn gap(&self, a: usize, b: usize) -> Option<f64> {
         let (x, y) = (&self.bodies[a], &self.bodies[b]);
         for p in &x.parts {
             let pp = self.poses[a] * p.local;
@@ -429,12 +440,13 @@ impl CollisionChecker {
                     q.shape.as_ref(),
                 ) {
                     Ok(d) if d.distance > self.margin => {}
+                    Ok(d) => return Some(d.distance.max(0.0)),
                     // An unsupported pair is treated as touching: never silently unchecked.
-                    _ => return true,
+                    Err(_) => return Some(0.0),
                 }
             }
         }
-        false
+        None
     }
 
     /// The first pair closer than the margin for joint values `q[r]` of each robot, if any.
@@ -514,10 +526,10 @@ impl CollisionChecker {
                 (false, true) => moved(0, y.dofs),
             };
             self.margin = base + pad;
-            let hit = self.touching(a, b);
+            let hit = self.gap(a, b);
             self.margin = base;
-            if hit {
-                return Some(self.contact(a, b));
+            if let Some(d) = hit {
+                return Some(self.contact(a, b, d));
             }
         }
         None
@@ -538,7 +550,23 @@ impl CollisionChecker {
         found
     }
 
-    fn contact(&self, a: usize, b: usize) -> Contact {
+    /// The name of body `i` of a [`Contact`] ("robot/link", or the scene object's name; `"?"`
+    /// for an index that is not a body).
+    pub fn body_name(&self, i: usize) -> &str {
+        self.bodies.get(i).map_or("?", |b| b.name.as_str())
+    }
+
+    /// Every body's name, by index.
+    pub fn body_names(&self) -> impl Iterator<Item = &str> {
+        self.bodies.iter().map(|b| b.name.as_str())
+    }
+
+    /// `a – b`, the names of a contact's bodies, for messages.
+    pub fn describe(&self, c: &Contact) -> String {
+        format!("{} – {}", self.body_name(c.a), self.body_name(c.b))
+    }
+
+    fn contact(&self, a: usize, b: usize, distance: f64) -> Contact {
         let (x, y) = (&self.bodies[a], &self.bodies[b]);
         let kind = match (x.robot, y.robot) {
             (Some(r), Some(s)) if r == s => ContactKind::SelfCollision,
@@ -546,9 +574,10 @@ impl CollisionChecker {
             _ => ContactKind::Environment,
         };
         Contact {
-            a: x.name.clone(),
-            b: y.name.clone(),
+            a,
+            b,
             kind,
+            distance,
         }
     }
 
@@ -561,8 +590,8 @@ impl CollisionChecker {
             {
                 continue;
             }
-            if self.touching(a, b) {
-                return Some(self.contact(a, b));
+            if let Some(d) = self.gap(a, b) {
+                return Some(self.contact(a, b, d));
             }
         }
         None
@@ -611,7 +640,11 @@ mod tests {
         let down = [0.0, 0.6, 0.0, 0.0, 0.0, 0.0];
         let hit = c.check(&[&down, &HOME]).expect("in the table");
         assert_eq!(hit.kind, ContactKind::Environment);
-        assert!(hit.a.starts_with("a/") && hit.b == "table", "{hit:?}");
+        assert!(
+            c.body_name(hit.a).starts_with("a/") && c.body_name(hit.b) == "table",
+            "{hit:?}"
+        );
+        assert!(hit.distance < 0.005, "{hit:?}");
     }
 
     #[test]

@@ -6,7 +6,7 @@
 
 use nalgebra::{SVector, Vector6};
 
-use crate::collision::{CollisionChecker, ContactKind};
+use crate::collision::{CollisionChecker, Contact, ContactKind};
 use gauntlet_kinematics::{condition_number, split};
 
 /// Thresholds of the guard.
@@ -115,6 +115,26 @@ pub enum HoldReason {
 }
 
 impl HoldReason {
+    /// Every reason, in the order of their codes (1, 2, …; 0 is "valid").
+    pub const ALL: [HoldReason; 7] = [
+        HoldReason::Collision(ContactKind::SelfCollision),
+        HoldReason::Collision(ContactKind::RobotRobot),
+        HoldReason::Collision(ContactKind::Environment),
+        HoldReason::Workspace,
+        HoldReason::Singularity,
+        HoldReason::JointLimit,
+        HoldReason::TrackingError,
+    ];
+
+    /// The reason's code in recordings: its place in [`HoldReason::ALL`] plus one (0 is
+    /// "valid").
+    pub fn code(self) -> u8 {
+        Self::ALL
+            .iter()
+            .position(|r| *r == self)
+            .map_or(0, |i| i as u8 + 1)
+    }
+
     /// A short name for summaries.
     pub fn name(self) -> &'static str {
         match self {
@@ -129,13 +149,64 @@ impl HoldReason {
     }
 }
 
+/// What was wrong with a refused configuration: enough to print it, nothing allocated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Detail {
+    /// A joint value is NaN or infinite.
+    NonFinite,
+    /// Joint `joint` at `value` rad, inside its limit margin and moving further in.
+    Joint {
+        /// Joint index.
+        joint: usize,
+        /// Its value, rad.
+        value: f64,
+    },
+    /// The TCP's coordinate `axis` (0 x, 1 y, 2 z) at `value` m, outside `[min, max]`.
+    Workspace {
+        /// Axis.
+        axis: usize,
+        /// The coordinate, m.
+        value: f64,
+        /// Lower edge, m.
+        min: f64,
+        /// Upper edge, m.
+        max: f64,
+    },
+    /// The condition number at the step.
+    Condition(f64),
+    /// The pose error left by the limited IK step, m and rad.
+    PoseError {
+        /// Position error, m.
+        m: f64,
+        /// Orientation error, rad.
+        rad: f64,
+    },
+    /// Two bodies closer than the margin (on the way to the stop point).
+    Contact(Contact),
+}
+
+/// Why a step was refused: the reason and what was hit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Refusal {
+    /// The reason.
+    pub reason: HoldReason,
+    /// What was wrong.
+    pub detail: Detail,
+}
+
 /// The guard's answer.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Verdict {
     /// Send it.
     Valid,
     /// Hold the last valid configuration; why, and what was hit.
-    Invalid(HoldReason, String),
+    Invalid(Refusal),
+}
+
+impl Verdict {
+    fn refuse(reason: HoldReason, detail: Detail) -> Self {
+        Verdict::Invalid(Refusal { reason, detail })
+    }
 }
 
 /// Validates commanded configurations of the robots of a [`CollisionChecker`].
@@ -182,7 +253,11 @@ impl<const N: usize> ConfigurationGuard<N> {
     /// The speed factor (0…1) for robot `r` at `q`: 1 below the slow threshold, falling
     /// linearly to 0 at the stop threshold.
     pub fn speed_scale(&self, r: usize, q: &SVector<f64, N>) -> f64 {
-        let c = self.condition(r, q);
+        self.speed_scale_for(self.condition(r, q))
+    }
+
+    /// The speed factor (0…1) at condition number `c` (see [`ConfigurationGuard::speed_scale`]).
+    pub fn speed_scale_for(&self, c: f64) -> f64 {
         let (lo, hi) = (self.config.slow_condition, self.config.stop_condition);
         if c <= lo {
             1.0
@@ -217,7 +292,7 @@ impl<const N: usize> ConfigurationGuard<N> {
         stop_offset: &SVector<f64, N>,
     ) -> Verdict {
         if !q_new.iter().all(|v| v.is_finite()) {
-            return Verdict::Invalid(HoldReason::JointLimit, "non-finite joint value".into());
+            return Verdict::refuse(HoldReason::JointLimit, Detail::NonFinite);
         }
         let robot = &self.checker.robots()[r];
         let limits = robot.chain().limits();
@@ -227,9 +302,12 @@ impl<const N: usize> ConfigurationGuard<N> {
             let moving_in =
                 (q_new[k] > hi && q_new[k] > q_now[k]) || (q_new[k] < lo && q_new[k] < q_now[k]);
             if moving_in {
-                return Verdict::Invalid(
+                return Verdict::refuse(
                     HoldReason::JointLimit,
-                    format!("{} at {:.3} rad", robot.chain().joint_names()[k], q_new[k]),
+                    Detail::Joint {
+                        joint: k,
+                        value: q_new[k],
+                    },
                 );
             }
         }
@@ -253,34 +331,30 @@ impl<const N: usize> ConfigurationGuard<N> {
                     || (v > w.max[i] && v > was[i] + 1e-4)
                     || (v < w.min[i] && v < was[i] - 1e-4);
                 if outward {
-                    return Verdict::Invalid(
+                    return Verdict::refuse(
                         HoldReason::Workspace,
-                        format!(
-                            "TCP {} = {v:.3} m outside [{}, {}]",
-                            ["x", "y", "z"][i],
-                            w.min[i],
-                            w.max[i]
-                        ),
+                        Detail::Workspace {
+                            axis: i,
+                            value: v,
+                            min: w.min[i],
+                            max: w.max[i],
+                        },
                     );
                 }
             }
         }
         let c_new = self.condition(r, q_new);
         if c_new >= self.config.stop_condition && c_new >= self.condition(r, q_now) {
-            return Verdict::Invalid(
-                HoldReason::Singularity,
-                format!("condition number {c_new:.1}"),
-            );
+            return Verdict::refuse(HoldReason::Singularity, Detail::Condition(c_new));
         }
         let (ep, er) = split(pose_error);
         if ep.norm() > self.config.max_pose_error_m || er.norm() > self.config.max_pose_error_rad {
-            return Verdict::Invalid(
+            return Verdict::refuse(
                 HoldReason::TrackingError,
-                format!(
-                    "{:.1} mm / {:.2} rad from the commanded pose",
-                    ep.norm() * 1e3,
-                    er.norm()
-                ),
+                Detail::PoseError {
+                    m: ep.norm(),
+                    rad: er.norm(),
+                },
             );
         }
         // Collisions of the whole braking path at once: the command checked with each pair's
@@ -293,9 +367,47 @@ impl<const N: usize> ConfigurationGuard<N> {
             .checker
             .check_swept(&qs[..n], r, stop_offset.as_slice())
         {
-            return Verdict::Invalid(HoldReason::Collision(c.kind), format!("{} – {}", c.a, c.b));
+            return Verdict::refuse(HoldReason::Collision(c.kind), Detail::Contact(c));
         }
         Verdict::Valid
+    }
+
+    /// A refusal in words, for messages and traces (names of joints and bodies; made only when
+    /// printed).
+    pub fn describe(&self, r: usize, refusal: &Refusal) -> String {
+        match refusal.detail {
+            Detail::NonFinite => "non-finite joint value".into(),
+            Detail::Joint { joint, value } => {
+                let names = self.checker.robots()[r].chain().joint_names();
+                format!(
+                    "{} at {value:.3} rad",
+                    names.get(joint).map_or("?", String::as_str)
+                )
+            }
+            Detail::Workspace {
+                axis,
+                value,
+                min,
+                max,
+            } => format!(
+                "TCP {} = {value:.3} m outside [{min}, {max}]",
+                ["x", "y", "z"].get(axis).unwrap_or(&"?")
+            ),
+            Detail::Condition(c) => format!("condition number {c:.1}"),
+            Detail::PoseError { m, rad } => {
+                format!("{:.1} mm / {rad:.2} rad from the commanded pose", m * 1e3)
+            }
+            Detail::Contact(c) => format!(
+                "{} ({:.1} mm apart)",
+                self.checker.describe(&c),
+                c.distance * 1e3
+            ),
+        }
+    }
+
+    /// The collision checker.
+    pub fn checker(&self) -> &CollisionChecker {
+        &self.checker
     }
 
     /// Whether a held robot `r` may resume toward `q`: `q` is valid (see

@@ -93,7 +93,7 @@ proptest! {
         }
         if c_new < GuardConfig::default().stop_condition {
             // Out of the stop zone: nothing about the singularity may refuse it.
-            prop_assert!(!matches!(verdict, Verdict::Invalid(gauntlet_safety::guard::HoldReason::Singularity, _)));
+            prop_assert!(!matches!(verdict, Verdict::Invalid(r) if r.reason == gauntlet_safety::guard::HoldReason::Singularity));
         }
         // The speed factor there is at or near 0, never negative.
         prop_assert!((0.0..=1.0).contains(&g.speed_scale(0, &now)));

@@ -2,6 +2,7 @@
 //! with Gaussian position and orientation noise of the published static precision (seed 002:
 //! Polhemus Fastrak 0.8 mm / 0.15° at 120 Hz; Ascension Flock of Birds 1.8 mm / 0.5° at 144 Hz).
 
+use gauntlet_core::TrackerSample;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
@@ -35,17 +36,6 @@ pub const FLOCK_OF_BIRDS: TrackerModel = TrackerModel {
     position_sd_m: 1.8e-3,
     orientation_sd_rad: 0.5 * std::f64::consts::PI / 180.0,
 };
-
-/// One tracker reading.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrackerSample {
-    /// Time of the reading, s (on the nanosecond clock).
-    pub t: f64,
-    /// Wrist pose in the operator's workspace frame.
-    pub pose: Isometry3<f64>,
-    /// The clutch button on the tracker is pressed.
-    pub clutch: bool,
-}
 
 /// A simulated tracker on the operator's wrist.
 #[derive(Debug, Clone)]

@@ -1,76 +1,28 @@
-//! The `glove-fuzzy-ur3e` scenario: assembly, the control loop, and the summary.
-
-use std::path::PathBuf;
-use std::time::Instant;
+//! The `glove-fuzzy-ur3e` scenario (seed 000): assembly, its streams and its summary; the loop
+//! is the runtime's.
 
 use anyhow::{Context, Result, bail};
 use gauntlet_core::{
-    ArmDriver, GLOVE_CHANNELS, GloveSource, Hand, JointVelocityCommand, Stage, Tap,
+    ArmDriver, GLOVE_CHANNELS, GloveSource, Hand, JointVelocityCommand, Stage, Tap, channel_name,
 };
 use gauntlet_kinematics::Chain;
 use gauntlet_mapping::{
     ARM_JOINTS, Fuzzy, Gripper, IntentMapper, JointVelocityController, Piecewise,
 };
-use gauntlet_record::{Overflow, Recorder, RecordingInfo, RecordingStats};
+use gauntlet_record::{JointField, Links, RecordingInfo, StreamKind, StreamSpec, topic};
+use gauntlet_runtime::{Pacing, Percentiles, Progress, Recording, RecordingSummary, RunStats};
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
-use gauntlet_safety::guard::{
-    ConfigurationGuard, GuardConfig, Verdict, Workspace, braking_offset, coordinated_brake,
-};
+use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
 use gauntlet_safety::{ArmLimits, Supervisor, SupervisorStats};
+use gauntlet_servo::{GuardCounts, GuardedJoints};
 use gauntlet_signal::{Butterworth, Calibration, ChannelRange};
 use gauntlet_sim::{Action, OperatorConfig, SimArm, SimGlove, SimOperator, SpeedCurve, Workcell};
 use nalgebra::{Point3, SVector};
 use serde::Serialize;
 
+use super::RunOptions;
 use crate::config::{ControllerKind, Loaded};
 use crate::pipeline::Pipeline;
-
-/// Run options from the command line.
-#[derive(Debug, Clone, Default)]
-pub struct RunOptions {
-    /// Record every stream to this MCAP file.
-    pub record: Option<PathBuf>,
-    /// Serve a live view (Foxglove WebSocket) on this port of 127.0.0.1 (0: any free port).
-    /// Implies real-time pacing.
-    pub live: Option<u16>,
-    /// Override the scenario's controller.
-    pub controller: Option<ControllerKind>,
-    /// Override the scenario's seed.
-    pub seed: Option<u64>,
-    /// Pace simulated time to the wall clock.
-    pub realtime: bool,
-}
-
-/// Percentiles of a measured distribution.
-#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
-pub struct Percentiles {
-    /// Median.
-    pub p50: f64,
-    /// 99th percentile.
-    pub p99: f64,
-    /// Largest.
-    pub max: f64,
-}
-
-impl Percentiles {
-    /// Percentiles of `v` (sorted in place); NaN for an empty slice.
-    pub fn of(v: &mut [f64]) -> Self {
-        if v.is_empty() {
-            return Self {
-                p50: f64::NAN,
-                p99: f64::NAN,
-                max: f64::NAN,
-            };
-        }
-        v.sort_by(f64::total_cmp);
-        let at = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
-        Self {
-            p50: at(0.5),
-            p99: at(0.99),
-            max: v[v.len() - 1],
-        }
-    }
-}
 
 /// What a run measured.
 #[derive(Debug, Clone, Serialize)]
@@ -110,36 +62,13 @@ pub struct Summary {
     pub steps: u64,
     /// Wall-clock duration of the run, s.
     pub wall_time_s: f64,
+    /// Control steps that ended after the next was due (real-time runs only).
+    pub deadline_misses: u64,
     /// Wall-clock time of handing one iteration's records to the recorder thread, µs (after
     /// the command has been sent; recorded runs only).
     pub recording_handoff_us: Option<Percentiles>,
     /// The recording, if the run was recorded.
     pub recording: Option<RecordingSummary>,
-}
-
-/// Where a run was recorded and what the file holds.
-#[derive(Debug, Clone, Serialize)]
-pub struct RecordingSummary {
-    /// The MCAP file.
-    pub path: PathBuf,
-    /// Messages written.
-    pub messages: u64,
-    /// Records dropped because the writer fell behind (real-time runs only; otherwise the
-    /// loop waits and nothing is dropped).
-    pub dropped: u64,
-    /// File size, bytes.
-    pub bytes: u64,
-}
-
-impl RecordingSummary {
-    fn new(path: PathBuf, s: RecordingStats) -> Self {
-        Self {
-            path,
-            messages: s.messages,
-            dropped: s.dropped,
-            bytes: s.bytes,
-        }
-    }
 }
 
 /// Supervisor counters in the summary.
@@ -169,21 +98,6 @@ impl From<SupervisorStats> for SupervisorCounts {
     }
 }
 
-/// Progress callbacks (the CLI draws a bar with them).
-pub trait Progress {
-    /// The plan has `steps` steps.
-    fn start(&mut self, steps: usize);
-    /// Now at plan step `index`, named `what`, at simulated time `t`.
-    fn update(&mut self, index: usize, what: &str, t: f64);
-    /// Something the user should know before the run goes on (where the live view is).
-    fn note(&mut self, _what: &str) {}
-}
-
-impl Progress for () {
-    fn start(&mut self, _: usize) {}
-    fn update(&mut self, _: usize, _: &str, _: f64) {}
-}
-
 fn deg(v: [f64; 6]) -> SVector<f64, 6> {
     SVector::from(v.map(f64::to_radians))
 }
@@ -192,8 +106,8 @@ fn deg(v: [f64; 6]) -> SVector<f64, 6> {
 pub struct Assembly<C> {
     /// Operator-side pipeline.
     pub pipeline: Pipeline<C>,
-    /// Supervisor around the simulated arm.
-    pub arm: Supervisor<SimArm, 6>,
+    /// The simulated arm behind the configuration guard and the supervisor.
+    pub joints: GuardedJoints<SimArm, 6>,
     /// Gloves, left then right.
     pub gloves: [SimGlove; 2],
     /// Gripper, object, table.
@@ -210,20 +124,10 @@ pub struct Assembly<C> {
     pub filter: Butterworth,
     /// The configuration guard: the arm against itself and the table, every command.
     pub guard: ConfigurationGuard<6>,
-    /// What the guard did.
-    pub guard_counts: GuardCounts,
-    acceleration: SVector<f64, 6>,
-}
-
-/// What the configuration guard did in a joint-velocity scenario.
-#[derive(Debug, Clone, Copy, Default, Serialize)]
-pub struct GuardCounts {
-    /// Commands replaced by coordinated braking because where they led (or the braking path from
-    /// there) collides.
-    pub braked: u64,
-    /// Commands sent whose configuration (the limiter's reference) collides: the audit. Must
-    /// be 0.
-    pub invalid_configurations_sent: u64,
+    /// Glove samples refused so far.
+    pub rejected: u64,
+    time_limit_s: f64,
+    metrics: Metrics,
 }
 
 /// Build the scenario with controller `C`.
@@ -277,6 +181,7 @@ pub fn assemble<C: JointVelocityController>(
     let dt = 1.0 / s.control.rate_hz;
     let home = deg(s.task.home_deg);
     let arm = Supervisor::new(SimArm::ur3e(home), limits, dt, s.control.watchdog_s)?;
+    let joints = GuardedJoints::new(arm, 0, deg(s.robot.acceleration_limit_deg_s2), dt);
     let filter = Butterworth::lowpass(s.filter.order, s.filter.cutoff_hz, s.glove.rate_hz)
         .context("`[filter]`")?;
     let calibration = Calibration::from_toml(&loaded.calibration.0, &loaded.calibration.1)?;
@@ -361,7 +266,7 @@ pub fn assemble<C: JointVelocityController>(
         })?;
     }
     if let Some(c) = checker.check(&[home.as_slice()]) {
-        bail!("the home pose collides: {} – {}", c.a, c.b);
+        bail!("the home pose collides: {}", checker.describe(&c));
     }
     let guard = ConfigurationGuard::new(
         checker,
@@ -419,7 +324,7 @@ pub fn assemble<C: JointVelocityController>(
     );
     Ok(Assembly {
         pipeline,
-        arm,
+        joints,
         gloves,
         workcell,
         operator,
@@ -428,8 +333,12 @@ pub fn assemble<C: JointVelocityController>(
         dt,
         filter,
         guard,
-        guard_counts: GuardCounts::default(),
-        acceleration: deg(s.robot.acceleration_limit_deg_s2),
+        rejected: 0,
+        time_limit_s: s.time_limit_s,
+        metrics: Metrics {
+            dt,
+            ..Metrics::default()
+        },
     })
 }
 
@@ -437,7 +346,7 @@ impl<C: JointVelocityController> Assembly<C> {
     /// The world before the control step: the operator watches the arm and moves; the
     /// gloves sense the hands.
     pub fn world_step(&mut self, t: f64) {
-        let q = self.arm.state().position;
+        let q = self.joints.arm().state().position;
         self.operator.advance(t, self.dt, &q);
         for g in &mut self.gloves {
             g.sense(self.operator.hand(g.hand()));
@@ -445,8 +354,9 @@ impl<C: JointVelocityController> Assembly<C> {
     }
 
     /// One control step: poll the gloves, run the pipeline, send the command through the
-    /// supervisor. Returns how many samples were refused (non-finite, out of order, or a
-    /// glove that has vanished — then no fresh input arrives and the watchdog stops the arm).
+    /// guard and the supervisor. Returns how many samples were refused (non-finite, out of
+    /// order, or a glove that has vanished — then no fresh input arrives and the watchdog stops
+    /// the arm).
     pub fn control_step(
         &mut self,
         t: f64,
@@ -465,65 +375,34 @@ impl<C: JointVelocityController> Assembly<C> {
             }
         }
         let command = self.pipeline.command(t, tap);
-        self.send(command)?;
-        tap.record(
-            Stage::Command,
-            t,
-            self.arm.inner().last_command().as_slice(),
-        );
-        let flags = self.arm.decision().flags.map(f64::from);
-        tap.record(Stage::SupervisorDecision, t, &flags);
+        self.send(command, tap)?;
         Ok(rejected)
     }
 
-    /// Send `command` through the configuration guard and the supervisor: where the limiter
-    /// would take the arm with it, and the braking path from there, must be free of collisions
-    /// (itself, the pads); otherwise the arm brakes along the path validated with the previous
-    /// command. Every sent configuration is audited.
+    /// Send `command` through the configuration guard (where the limiter would take the arm,
+    /// and the braking path from there, must be free of the arm itself and the pads; otherwise
+    /// the arm brakes along the path validated before) and the supervisor, audited.
     pub fn send(
         &mut self,
         command: JointVelocityCommand<6>,
+        tap: &mut impl Tap,
     ) -> Result<(), gauntlet_core::DriverError> {
-        // The guard: where the limiter would take the arm with this request, and the braking
-        // path from there, must be free; otherwise the arm brakes along the path validated
-        // with the previous command.
-        let limiter = self.arm.inner();
-        let r = limiter
-            .reference()
-            .copied()
-            .unwrap_or_else(|| self.arm.state().position);
-        let v = limiter.preview(&command.velocity);
-        let next = r + v * self.dt;
-        let stop = braking_offset(&v, &self.acceleration, self.dt);
-        let verdict = self
-            .guard
-            .assess(0, &r, &next, &nalgebra::Vector6::zeros(), &stop);
-        let command = if verdict == Verdict::Valid {
-            self.guard.commit(0, next);
-            command
-        } else {
-            self.guard_counts.braked += 1;
-            JointVelocityCommand {
-                velocity: coordinated_brake(limiter.last_command(), &self.acceleration, self.dt),
-                ..command
-            }
-        };
-        self.arm.command(&command)?;
-        if let Some(sent) = self.arm.inner().reference().copied()
-            && sent != next
-            && !self.guard.is_free(0, &sent)
-        {
-            self.guard_counts.invalid_configurations_sent += 1;
-        }
-        Ok(())
+        self.joints.send(command, &mut self.guard, tap)
     }
 
     /// Physics after the control step: the arm's joint loops and the gripper.
     pub fn physics_step(&mut self, t: f64, tap: &mut impl Tap) {
-        self.arm.inner_mut().inner_mut().advance(self.dt);
-        let after = self.arm.state();
-        tap.record(Stage::RobotPosition, t, after.position.as_slice());
-        tap.record(Stage::RobotVelocity, t, after.velocity.as_slice());
+        self.joints
+            .arm_mut()
+            .inner_mut()
+            .inner_mut()
+            .advance(self.dt);
+        let after = self.joints.arm().state();
+        let mut state = [0.0; 12];
+        state[..6].copy_from_slice(after.position.as_slice());
+        state[6..].copy_from_slice(after.velocity.as_slice());
+        tap.record(Stage::JointStates(0), t, &state);
+        self.metrics.add(after.velocity.into());
         let closed = self.pipeline.gripper() == Gripper::Closed;
         self.workcell
             .advance(self.dt, after.position.as_slice(), closed);
@@ -538,7 +417,48 @@ impl<C: JointVelocityController> Assembly<C> {
     }
 }
 
-/// Collects the figures of the summary from the tapped streams.
+impl<C: JointVelocityController> gauntlet_runtime::Scenario for Assembly<C> {
+    fn period_s(&self) -> f64 {
+        self.dt
+    }
+
+    fn time_limit_s(&self) -> f64 {
+        self.time_limit_s
+    }
+
+    fn plan(&self) -> Vec<&'static str> {
+        self.plan_names.clone()
+    }
+
+    fn world(&mut self, t: f64, _tap: &mut impl Tap) {
+        self.world_step(t);
+    }
+
+    fn control(&mut self, t: f64, tap: &mut impl Tap) -> Result<(), String> {
+        self.rejected += self
+            .control_step(t, tap)
+            .map_err(|e| format!("arm refused a command: {e}"))?;
+        Ok(())
+    }
+
+    fn physics(&mut self, t: f64, tap: &mut impl Tap) {
+        self.physics_step(t, tap);
+    }
+
+    fn input_age(&self, t: f64) -> Option<f64> {
+        Some(t - self.pipeline.newest_sample_t())
+    }
+
+    fn plan_step(&self) -> usize {
+        self.operator.step_index()
+    }
+
+    fn finished(&self) -> bool {
+        self.operator.finished_at().is_some()
+    }
+}
+
+/// Collects the figures of the summary from the measured joint velocities.
 #[derive(Debug, Default)]
 struct Metrics {
     peak: [f64; 6],
@@ -549,13 +469,8 @@ struct Metrics {
     dt: f64,
 }
 
-impl Tap for Metrics {
-    fn record(&mut self, stage: Stage, _t: f64, values: &[f64]) {
-        if stage != Stage::RobotVelocity {
-            return;
-        }
-        let mut v = [0.0; 6];
-        v.iter_mut().zip(values).for_each(|(a, b)| *a = *b);
+impl Metrics {
+    fn add(&mut self, v: [f64; 6]) {
         for j in 0..6 {
             self.peak[j] = self.peak[j].max(v[j].abs());
         }
@@ -575,23 +490,79 @@ impl Tap for Metrics {
     }
 }
 
-/// The tap of a run: the summary's metrics, and the recorder when recording.
-struct RunTap<'a> {
-    metrics: &'a mut Metrics,
-    recorder: Option<&'a mut Recorder>,
-}
-
-impl Tap for RunTap<'_> {
-    #[inline]
-    fn record(&mut self, stage: Stage, t: f64, values: &[f64]) {
-        self.metrics.record(stage, t, values);
-        if let Some(r) = &mut self.recorder {
-            r.record(stage, t, values);
+/// The streams a run of this scenario records, on the topics seed 000's tools read.
+pub fn streams(chain: &Chain) -> Vec<StreamSpec> {
+    let joints = chain.joint_names().to_vec();
+    let glove: Vec<String> = (0..GLOVE_CHANNELS).map(channel_name).collect();
+    let kind = |names: &[String], field| StreamKind::Joints {
+        names: names.to_vec(),
+        field,
+        links: None,
+    };
+    let mut out = Vec::new();
+    for (hand, side) in [(Hand::Left, "left"), (Hand::Right, "right")] {
+        for (stage, what) in [
+            (Stage::GloveRaw(hand), "raw"),
+            (Stage::GloveFiltered(hand), "filtered"),
+            (Stage::Normalised(hand), "normalised"),
+        ] {
+            out.push(StreamSpec::new(
+                stage,
+                format!("/glove/{side}/{what}"),
+                kind(&glove, JointField::Position),
+            ));
         }
     }
+    out.extend([
+        StreamSpec::new(
+            Stage::ControllerOutput,
+            "/arm/controller_output",
+            kind(&joints, JointField::Velocity),
+        ),
+        StreamSpec::new(
+            Stage::SupervisorDecision(0),
+            "/arm/supervisor",
+            StreamKind::Decision {
+                names: joints.clone(),
+            },
+        ),
+        StreamSpec::new(
+            Stage::Command(0),
+            "/arm/command",
+            kind(&joints, JointField::Velocity),
+        ),
+        StreamSpec::new(
+            Stage::Gripper,
+            "/gripper",
+            kind(&["closure".into(), "holding".into()], JointField::Position),
+        ),
+        StreamSpec::new(
+            Stage::JointStates(0),
+            topic::JOINT_STATES,
+            StreamKind::Joints {
+                names: joints,
+                field: JointField::PositionVelocity,
+                links: Some(Links {
+                    chain: chain.clone(),
+                    prefix: String::new(),
+                    base_in_world: None,
+                }),
+            },
+        ),
+        StreamSpec::new(
+            Stage::ObjectPosition,
+            topic::TF,
+            StreamKind::Point {
+                parent: "base_link".into(),
+                child: "object".into(),
+            },
+        ),
+    ]);
+    out
 }
 
-/// The metadata a recording of this run stores, enough to rebuild the pipeline for a replay.
+/// The metadata a recording of this run stores, enough to rebuild the pipeline for a replay,
+/// and its streams.
 pub fn recording_info(loaded: &Loaded, kind: ControllerKind, seed: u64) -> Result<RecordingInfo> {
     let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
         .with_context(|| format!("robot description {}", loaded.urdf.1))?;
@@ -602,14 +573,7 @@ pub fn recording_info(loaded: &Loaded, kind: ControllerKind, seed: u64) -> Resul
         ("fll", loaded.fll.0.clone()),
         ("urdf", loaded.urdf.0.clone()),
         ("calibration", loaded.calibration.0.clone()),
-        (
-            "controller",
-            match kind {
-                ControllerKind::Fuzzy => "fuzzy",
-                ControllerKind::Piecewise => "piecewise",
-            }
-            .to_owned(),
-        ),
+        ("controller", kind.name().to_owned()),
         ("seed", seed.to_string()),
     ]
     .into_iter()
@@ -617,17 +581,16 @@ pub fn recording_info(loaded: &Loaded, kind: ControllerKind, seed: u64) -> Resul
     .collect();
     Ok(RecordingInfo {
         metadata,
-        joint_names: chain.joint_names().to_vec(),
-        chain: Some(chain),
-        urdf: Some(loaded.urdf.0.clone()),
+        streams: streams(&chain),
+        latched: vec![(topic::ROBOT_DESCRIPTION.into(), loaded.urdf.0.clone())],
     })
 }
 
 /// Run the scenario to completion and summarise.
-pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut impl Progress) -> Result<Summary> {
+pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut dyn Progress) -> Result<Summary> {
     let kind = opts.controller.unwrap_or(loaded.scenario.controller);
     let seed = opts.seed.unwrap_or(loaded.scenario.seed);
-    let realtime = opts.realtime || opts.live.is_some();
+    let pacing = opts.pacing();
     let (live, mirror) = match opts.live {
         Some(port) => {
             let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
@@ -636,211 +599,115 @@ pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut impl Progress) -> R
                 Point3::from(chain.forward(deg(pose).as_slice()).translation.vector)
             };
             let t = &loaded.scenario.task;
-            let (view, mirror) = crate::live::start(
-                "127.0.0.1",
-                port,
-                &loaded.urdf.0,
-                at(t.grasp_deg),
-                at(t.place_deg),
-            )?;
-            progress.note(&format!(
-                "live view on ws://127.0.0.1:{} (Foxglove: open connection, Foxglove WebSocket; \
-                 3-D panel display frame `view`)",
-                view.port()
-            ));
+            let scene =
+                crate::live::Scene::single(&loaded.urdf.0, at(t.grasp_deg), at(t.place_deg));
+            let (view, mirror) = crate::live::start("127.0.0.1", port, scene)?;
+            progress.note(&view.banner());
             (Some(view), Some(mirror))
         }
         None => (None, None),
     };
-    let mut recorder = if opts.record.is_some() || mirror.is_some() {
-        if let Some(dir) = opts
-            .record
-            .as_deref()
-            .and_then(|p| p.parent())
-            .filter(|d| !d.as_os_str().is_empty())
-        {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("creating the recording folder {}", dir.display()))?;
-        }
-        let overflow = if realtime {
-            Overflow::Drop
-        } else {
-            Overflow::Wait
-        };
-        Some(Recorder::start(
-            opts.record.as_deref(),
-            recording_info(loaded, kind, seed)?,
-            overflow,
+    let recording = if opts.record.is_some() || mirror.is_some() {
+        Some(Recording {
+            path: opts.record.clone(),
+            info: recording_info(loaded, kind, seed)?,
             mirror,
-        )?)
+        })
     } else {
         None
     };
     let summary = match kind {
         ControllerKind::Fuzzy => {
             let c = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1)?;
-            run_with(loaded, c, seed, realtime, recorder.as_mut(), progress)
+            run_with(loaded, c, seed, pacing, recording, progress)
         }
-        ControllerKind::Piecewise => run_with(
-            loaded,
-            Piecewise,
-            seed,
-            realtime,
-            recorder.as_mut(),
-            progress,
-        ),
-    };
-    // A failed run still closes its recording: nothing recorded is lost.
-    let recorder = match (recorder, &opts.record) {
-        (Some(r), None) => {
-            // Live view only: no file to report.
-            r.finish(None)?;
-            None
-        }
-        (r, _) => r,
+        ControllerKind::Piecewise => run_with(loaded, Piecewise, seed, pacing, recording, progress),
     };
     if let Some(view) = live {
         view.stop();
     }
-    let summary = match (summary, recorder) {
-        (Ok(s), Some(r)) => {
-            let path = r.path().to_owned();
-            let stats = r.finish(Some(serde_json::to_string(&s)?))?;
-            Summary {
-                recording: Some(RecordingSummary::new(path, stats)),
-                ..s
-            }
-        }
-        (Err(e), Some(r)) => {
-            let path = r.path().display().to_string();
-            r.finish(None)
-                .with_context(|| format!("after the run failed: {e:#}"))?;
-            return Err(e.context(format!("the run was recorded up to the failure in {path}")));
-        }
-        (s, None) => s?,
-    };
-    Ok(summary)
+    summary
 }
 
 fn run_with<C: JointVelocityController>(
     loaded: &Loaded,
     controller: C,
     seed: u64,
-    realtime: bool,
-    recorder: Option<&mut Recorder>,
-    progress: &mut impl Progress,
+    pacing: Pacing,
+    recording: Option<Recording>,
+    progress: &mut dyn Progress,
 ) -> Result<Summary> {
     let name = controller.name();
     let mut a = assemble(loaded, controller, seed)?;
+    let path = recording.as_ref().and_then(|r| r.path.clone());
+    let out = gauntlet_runtime::run(&mut a, pacing, recording, progress, |a, run| {
+        summarise(loaded, a, name, seed, run)
+    })
+    .with_context(|| match &path {
+        Some(p) => format!("recording {}", p.display()),
+        None => "running the scenario".to_owned(),
+    })?;
+    Ok(Summary {
+        recording: out.recording,
+        ..out.summary
+    })
+}
+
+fn summarise<C: JointVelocityController>(
+    loaded: &Loaded,
+    a: &Assembly<C>,
+    controller: &'static str,
+    seed: u64,
+    run: &RunStats,
+) -> Summary {
     let s = &loaded.scenario;
-    let steps_max = (s.time_limit_s / a.dt).ceil() as u64;
-    let mut metrics = Metrics {
-        dt: a.dt,
-        ..Metrics::default()
-    };
-    let mut tap = RunTap {
-        metrics: &mut metrics,
-        recorder,
-    };
-    let mut step_us = Vec::with_capacity(steps_max.min(1 << 22) as usize);
-    let mut latency_ms = Vec::with_capacity(step_us.capacity());
-    let mut handoff_us = Vec::with_capacity(if tap.recorder.is_some() {
-        step_us.capacity()
-    } else {
-        0
-    });
-    let mut rejected = 0u64;
-    let mut failure = None;
-    let wall = Instant::now();
-    progress.start(a.plan_names.len());
-    let mut shown = usize::MAX;
-    let mut steps = 0;
-    let mut t = 0.0;
-    let mut finished = false;
-    for k in 0..steps_max {
-        t = gauntlet_core::clock::on_clock(k as f64 * a.dt);
-        a.world_step(t);
-        let started = Instant::now();
-        match a.control_step(t, &mut tap) {
-            Ok(r) => rejected += r,
-            Err(e) => {
-                failure = Some(format!("arm refused a command at t = {t:.3} s: {e}"));
-                break;
-            }
-        }
-        let elapsed = started.elapsed().as_secs_f64();
-        step_us.push(elapsed * 1e6);
-        latency_ms.push((t - a.pipeline.newest_sample_t() + elapsed) * 1e3);
-        a.physics_step(t, &mut tap);
-        if let Some(r) = &mut tap.recorder {
-            // After the command has left: the hand-over to the writer thread never delays it.
-            let started = Instant::now();
-            r.publish();
-            handoff_us.push(started.elapsed().as_secs_f64() * 1e6);
-        }
-        steps += 1;
-        let index = a.operator.step_index();
-        if index != shown {
-            shown = index;
-            progress.update(index, a.plan_names.get(index).copied().unwrap_or("done"), t);
-        }
-        if a.operator.finished_at().is_some() {
-            finished = true;
-            break;
-        }
-        if realtime {
-            let ahead = t - wall.elapsed().as_secs_f64();
-            if ahead > 0.0 {
-                std::thread::sleep(std::time::Duration::from_secs_f64(ahead));
-            }
-        }
-    }
     let w = a.workcell.state();
     let placement_error_mm = (w.object_in_world - a.target).norm() * 1e3;
-    if failure.is_none() {
-        failure = if !finished {
-            Some(format!(
-                "time limit {} s reached at plan step {:?}",
-                s.time_limit_s,
-                a.plan_names.get(a.operator.step_index())
-            ))
-        } else if w.dropped {
-            Some("the object was dropped".into())
-        } else if w.holding {
-            Some("the object is still in the gripper".into())
-        } else if placement_error_mm > s.task.success_radius_mm {
-            Some(format!(
-                "object {placement_error_mm:.1} mm from the target (limit {} mm)",
-                s.task.success_radius_mm
-            ))
-        } else {
-            None
-        };
-    }
-    let rms = |j: usize| {
-        (metrics.jerk_sq[j] / metrics.jerk_n.max(1) as f64)
-            .sqrt()
-            .to_degrees()
+    let finished = a.operator.finished_at().is_some();
+    let failure = if let Some(f) = &run.failure {
+        Some(f.clone())
+    } else if !finished {
+        Some(format!(
+            "time limit {} s reached at plan step {:?}",
+            s.time_limit_s,
+            a.plan_names.get(a.operator.step_index())
+        ))
+    } else if w.dropped {
+        Some("the object was dropped".into())
+    } else if w.holding {
+        Some("the object is still in the gripper".into())
+    } else if placement_error_mm > s.task.success_radius_mm {
+        Some(format!(
+            "object {placement_error_mm:.1} mm from the target (limit {} mm)",
+            s.task.success_radius_mm
+        ))
+    } else {
+        None
     };
-    Ok(Summary {
+    let m = &a.metrics;
+    let rms = |j: usize| (m.jerk_sq[j] / m.jerk_n.max(1) as f64).sqrt().to_degrees();
+    Summary {
         scenario: s.name.clone(),
-        controller: name,
+        controller,
         seed,
         task_success: failure.is_none(),
         failure,
         placement_error_mm,
-        task_time_s: a.operator.finished_at().unwrap_or(t),
-        peak_joint_velocity_deg_s: metrics.peak.map(f64::to_degrees),
+        task_time_s: a.operator.finished_at().unwrap_or(run.end_s),
+        peak_joint_velocity_deg_s: m.peak.map(f64::to_degrees),
         rms_jerk_deg_s3: std::array::from_fn(rms),
-        control_step_us: Percentiles::of(&mut step_us),
-        sample_to_command_latency_ms: Percentiles::of(&mut latency_ms),
+        control_step_us: run.control_step_us,
+        sample_to_command_latency_ms: run
+            .sample_to_command_latency_ms
+            .unwrap_or_else(|| Percentiles::of(&mut [])),
         filter_group_delay_ms: a.filter.dc_group_delay_s() * 1e3,
-        supervisor: a.arm.stats().into(),
-        guard: a.guard_counts,
-        rejected_samples: rejected,
-        steps,
-        wall_time_s: wall.elapsed().as_secs_f64(),
-        recording_handoff_us: (!handoff_us.is_empty()).then(|| Percentiles::of(&mut handoff_us)),
+        supervisor: a.joints.arm().stats().into(),
+        guard: a.joints.counts(),
+        rejected_samples: a.rejected,
+        steps: run.steps,
+        wall_time_s: run.wall_time_s,
+        deadline_misses: run.deadline_misses,
+        recording_handoff_us: run.recording_handoff_us,
         recording: None,
-    })
+    }
 }

@@ -1,0 +1,617 @@
+//! The `dual-arm` scenario (seed 002): two arms on one table teleoperated from two magnetic
+//! wrist trackers through the virtual coupling of Eqs. 1–2, each through the pose servo of
+//! `gauntlet-servo` (configuration guard, joint limiter, watchdog; holds, automatic and manual
+//! re-synchronisation). This file assembles it, lists its streams and summarises it; the loop
+//! is the runtime's.
+
+mod config;
+mod operator;
+mod replay;
+
+use anyhow::{Context, Result, bail};
+use gauntlet_core::{ArmDriver, Stage, Tap};
+use gauntlet_kinematics::Chain;
+use gauntlet_record::{JointField, Links, RecordingInfo, StreamKind, StreamSpec, topic};
+use gauntlet_runtime::{Percentiles, Progress, Recording, RecordingSummary, RunStats};
+use gauntlet_safety::collision::{CollisionChecker, SceneBox};
+use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, HoldReason, Workspace};
+use gauntlet_safety::{ArmLimits, Supervisor};
+use gauntlet_servo::{PoseServo, PoseServoConfig, ServoCounts, ServoEvent};
+use gauntlet_signal::Butterworth;
+use gauntlet_sim::{SimArm, SimTracker, Workcell};
+use nalgebra::{Isometry3, Point3, SVector};
+use serde::Serialize;
+
+pub use config::{DUAL_SCENARIO, DualScenario};
+pub use replay::replay;
+
+use super::RunOptions;
+use config::{SceneConfig, tracker_model};
+use operator::HandOperator;
+
+/// The robot both arms are (UR3e with a parallel gripper).
+const URDF: &str = crate::config::DEFAULT_URDF;
+/// The arms' names: the prefix of their topics and frames.
+pub const ARMS: [&str; 2] = ["a", "b"];
+
+fn deg6(v: [f64; 6]) -> SVector<f64, 6> {
+    SVector::from(v.map(f64::to_radians))
+}
+
+/// The two arms, their guard, trackers, operators and the workcell, assembled and validated.
+pub struct DualArm {
+    /// The guard over both arms, the table and the box.
+    pub guard: ConfigurationGuard<6>,
+    /// The arms' servos, A then B.
+    pub servos: Vec<PoseServo<SimArm>>,
+    trackers: Vec<SimTracker>,
+    operators: [HandOperator; 2],
+    workcell: Workcell,
+    scene: SceneConfig,
+    dt: f64,
+    time_limit_s: f64,
+    pairs: usize,
+}
+
+/// The guard over both arms, the arms' servos at home and their trackers.
+pub fn build(
+    s: &DualScenario,
+    seed: u64,
+) -> Result<(
+    ConfigurationGuard<6>,
+    Vec<PoseServo<SimArm>>,
+    Vec<SimTracker>,
+)> {
+    let dt = 1.0 / s.control.rate_hz;
+    let g = &s.guard;
+    let mut checker = CollisionChecker::new(g.collision_margin_m);
+    let arms_cfg = [&s.arm_a, &s.arm_b];
+    for (k, a) in arms_cfg.iter().enumerate() {
+        checker
+            .add_robot(
+                ARMS[k],
+                URDF,
+                "base_link",
+                "tcp",
+                Isometry3::translation(a.base[0], a.base[1], a.base[2]),
+            )
+            .context("robot model")?;
+    }
+    for b in scene_boxes(&s.scene) {
+        checker.add_box(b)?;
+    }
+    let start: Vec<SVector<f64, 6>> = arms_cfg.iter().map(|a| deg6(a.home_deg)).collect();
+    {
+        let qs: Vec<&[f64]> = start.iter().map(|q| q.as_slice()).collect();
+        if let Some(c) = checker.check(&qs) {
+            bail!("the home configurations collide: {}", checker.describe(&c));
+        }
+    }
+    let workspaces: Vec<Workspace> = arms_cfg
+        .iter()
+        .map(|a| Workspace {
+            min: a.workspace_min,
+            max: a.workspace_max,
+        })
+        .collect();
+    let guard = ConfigurationGuard::new(
+        checker,
+        workspaces,
+        start.clone(),
+        GuardConfig {
+            slow_condition: g.slow_condition,
+            stop_condition: g.stop_condition,
+            joint_margin_rad: g.joint_margin_deg.to_radians(),
+            max_pose_error_m: g.max_pose_error_m,
+            characteristic_length_m: g.characteristic_length_m,
+            ..GuardConfig::default()
+        },
+    );
+    let chain = Chain::from_urdf(URDF, "base_link", "tcp")?;
+    let lim = chain.limits().to_vec();
+    let filter = Butterworth::lowpass(
+        s.tracker.filter_order,
+        s.tracker.cutoff_hz,
+        s.control.rate_hz,
+    )
+    .context("`[tracker]`")?;
+    let trace = std::env::var_os("GAUNTLET_TRACE").is_some();
+    let mut servos = Vec::new();
+    let mut trackers = Vec::new();
+    for (k, a) in arms_cfg.iter().enumerate() {
+        let limits = ArmLimits::new(
+            SVector::from_fn(|j, _| lim[j].lower),
+            SVector::from_fn(|j, _| lim[j].upper),
+            SVector::from_fn(|j, _| lim[j].velocity),
+            deg6(a.acceleration_limit_deg_s2),
+        )?;
+        let home = deg6(a.home_deg);
+        let arm = Supervisor::new(SimArm::ur3e(home), limits, dt, s.control.watchdog_s)?;
+        let config = PoseServoConfig {
+            base_in_world: Isometry3::translation(a.base[0], a.base[1], a.base[2]),
+            camera_yaw_deg: s.coupling.camera_yaw_deg,
+            scale: s.coupling.scale,
+            speed_rad_s: a.speed_deg_s.to_radians(),
+            acceleration: deg6(a.acceleration_limit_deg_s2),
+            dt,
+            filter: filter.clone(),
+            // A few iterations per tick from the previous solution.
+            ik_iterations: 8,
+            trace,
+        };
+        servos.push(PoseServo::new(k, chain.clone(), arm, &config));
+        trackers.push(SimTracker::new(
+            tracker_model(&a.tracker)?,
+            seed ^ ((k as u64 + 1) * 0x9E37),
+        ));
+    }
+    Ok((guard, servos, trackers))
+}
+
+/// Assemble the scenario for `seed`.
+pub fn assemble(s: &DualScenario, seed: u64) -> Result<DualArm> {
+    let (guard, servos, trackers) = build(s, seed)?;
+    let chain = Chain::from_urdf(URDF, "base_link", "tcp")?;
+    let b = &servos[1];
+    let b_home = b.base_in_world() * b.tcp_in_base(b.reference());
+    let operators = operator::operators(s, Point3::from(b_home.translation.vector));
+    let workcell = Workcell::new(chain, Point3::from(s.scene.prism), s.scene.capture_radius_m);
+    Ok(DualArm {
+        pairs: guard.checker().pair_count(),
+        guard,
+        servos,
+        trackers,
+        operators,
+        workcell,
+        scene: s.scene.clone(),
+        dt: 1.0 / s.control.rate_hz,
+        time_limit_s: s.time_limit_s,
+    })
+}
+
+impl gauntlet_runtime::Scenario for DualArm {
+    fn period_s(&self) -> f64 {
+        self.dt
+    }
+
+    fn time_limit_s(&self) -> f64 {
+        self.time_limit_s
+    }
+
+    fn plan(&self) -> Vec<&'static str> {
+        self.operators[0].plan.iter().map(|p| p.0).collect()
+    }
+
+    fn world(&mut self, t: f64, tap: &mut impl Tap) {
+        for (op, servo) in self.operators.iter_mut().zip(self.servos.iter_mut()) {
+            op.advance(t, servo);
+            if let Some((yaw, scale)) = op.view.take() {
+                servo.set_view(t, yaw, scale, tap);
+            }
+        }
+    }
+
+    fn control(&mut self, t: f64, tap: &mut impl Tap) -> Result<(), String> {
+        for (k, servo) in self.servos.iter_mut().enumerate() {
+            let op = &self.operators[k];
+            let sample = self.trackers[k].poll(t, &op.hand, op.clutch);
+            servo
+                .step(t, sample, &mut self.guard, tap)
+                .map_err(|e| format!("arm {} refused a command: {e}", ARMS[k]))?;
+        }
+        Ok(())
+    }
+
+    fn physics(&mut self, t: f64, tap: &mut impl Tap) {
+        for (k, servo) in self.servos.iter_mut().enumerate() {
+            servo.arm_mut().inner_mut().inner_mut().advance(self.dt);
+            let after = servo.arm().state();
+            let mut state = [0.0; 12];
+            state[..6].copy_from_slice(after.position.as_slice());
+            state[6..].copy_from_slice(after.velocity.as_slice());
+            tap.record(Stage::JointStates(k as u8), t, &state);
+        }
+        let qa = self.servos[0].arm().state().position;
+        self.workcell
+            .advance(self.dt, qa.as_slice(), self.operators[0].grip);
+        let w = self.workcell.state();
+        tap.record(
+            Stage::Gripper,
+            t,
+            &[w.closure, f64::from(u8::from(w.holding))],
+        );
+        let o = w.object_in_world;
+        tap.record(Stage::ObjectPosition, t, &[o.x, o.y, o.z]);
+    }
+
+    fn input_age(&self, t: f64) -> Option<f64> {
+        let oldest = self
+            .servos
+            .iter()
+            .map(|s| s.input_t())
+            .fold(f64::INFINITY, f64::min);
+        oldest.is_finite().then_some(t - oldest)
+    }
+
+    fn plan_step(&self) -> usize {
+        self.operators[0].at
+    }
+
+    fn finished(&self) -> bool {
+        self.operators.iter().all(|o| o.finished_at.is_some())
+    }
+}
+
+/// What a dual-arm run measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct DualSummary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Simulation seed.
+    pub seed: u64,
+    /// The prism ended inside the box, both operators finished, nothing invalid was sent.
+    pub task_success: bool,
+    /// Why not, if not.
+    pub failure: Option<String>,
+    /// Distance from the prism to the box's centre line, mm.
+    pub placement_error_mm: f64,
+    /// Simulated time until both operators finished, s.
+    pub task_time_s: f64,
+    /// Arm A's supervision.
+    pub arm_a: ServoCounts,
+    /// Arm B's supervision.
+    pub arm_b: ServoCounts,
+    /// Commands sent in collision or outside the workspace, both arms. Must be 0.
+    pub invalid_configurations_sent: u64,
+    /// Wall-clock time of one control step for both arms (tracker polling, coupling, IK,
+    /// guard with collision checks, limiter, watchdog), µs.
+    pub control_step_us: Percentiles,
+    /// Age of the older arm's newest tracker reading when the commands leave, plus the step's
+    /// compute time, ms.
+    pub sample_to_command_latency_ms: Option<Percentiles>,
+    /// Collision pairs checked per configuration.
+    pub collision_pairs: usize,
+    /// Control steps simulated.
+    pub steps: u64,
+    /// Wall-clock duration, s.
+    pub wall_time_s: f64,
+    /// Control steps that ended after the next was due (real-time runs only).
+    pub deadline_misses: u64,
+    /// Wall-clock time of handing one iteration's records to the recorder thread, µs.
+    pub recording_handoff_us: Option<Percentiles>,
+    /// The recording, if the run was recorded.
+    pub recording: Option<RecordingSummary>,
+}
+
+fn scene_boxes(sc: &SceneConfig) -> Vec<SceneBox> {
+    let [cx, cy, cz] = sc.box_center;
+    let [ix, iy] = sc.box_inner;
+    let (h, w) = (sc.box_wall_height, sc.box_wall_thickness);
+    let b = |name, center, size| SceneBox { name, center, size };
+    vec![
+        b("table", sc.table_center, sc.table_size),
+        b(
+            "box wall -x",
+            [cx - ix / 2.0 - w / 2.0, cy, cz + h / 2.0],
+            [w, iy + 2.0 * w, h],
+        ),
+        b(
+            "box wall +x",
+            [cx + ix / 2.0 + w / 2.0, cy, cz + h / 2.0],
+            [w, iy + 2.0 * w, h],
+        ),
+        b(
+            "box wall -y",
+            [cx, cy - iy / 2.0 - w / 2.0, cz + h / 2.0],
+            [ix, w, h],
+        ),
+        b(
+            "box wall +y",
+            [cx, cy + iy / 2.0 + w / 2.0, cz + h / 2.0],
+            [ix, w, h],
+        ),
+    ]
+}
+
+/// The streams of a dual-arm run: per arm (`/a/…`, `/b/…`) the tracker as read and filtered
+/// (`geometry_msgs/msg/PoseStamped`) and its clutch (`sensor_msgs/msg/Joy`), the coupling's
+/// target, the IK solution with its residual, every guard verdict, the servo's events, the
+/// command, the supervisor's decision, the joint states with the links on `/tf`; the gripper
+/// and the prism.
+pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
+    let chain = Chain::from_urdf(URDF, "base_link", "tcp").ok();
+    let joints: Vec<String> = chain
+        .as_ref()
+        .map(|c| c.joint_names().to_vec())
+        .unwrap_or_default();
+    let reasons: Vec<String> = std::iter::once("valid")
+        .chain(HoldReason::ALL.iter().map(|r| r.name()))
+        .map(str::to_owned)
+        .collect();
+    let bodies: Vec<String> = a.guard.checker().body_names().map(str::to_owned).collect();
+    let events: Vec<String> = ServoEvent::ALL
+        .iter()
+        .map(|e| e.name().to_owned())
+        .collect();
+    let mut ik = joints.clone();
+    ik.extend(["residual_m".to_owned(), "residual_rad".to_owned()]);
+    let mut out = Vec::new();
+    for (k, p) in ARMS.iter().enumerate() {
+        let i = k as u8;
+        let joint_kind = |names: &[String], field| StreamKind::Joints {
+            names: names.to_vec(),
+            field,
+            links: None,
+        };
+        let pose = |frame: String| StreamKind::Pose { frame_id: frame };
+        out.extend([
+            StreamSpec::new(
+                Stage::TrackerRaw(i),
+                format!("/{p}/tracker/raw"),
+                pose(format!("{p}/tracker")),
+            ),
+            StreamSpec::new(
+                Stage::TrackerButtons(i),
+                format!("/{p}/tracker/buttons"),
+                StreamKind::Buttons,
+            ),
+            StreamSpec::new(
+                Stage::TrackerFiltered(i),
+                format!("/{p}/tracker/filtered"),
+                pose(format!("{p}/tracker")),
+            ),
+            StreamSpec::new(
+                Stage::PoseTarget(i),
+                format!("/{p}/target"),
+                pose(format!("{p}/base_link")),
+            ),
+            StreamSpec::new(
+                Stage::IkSolution(i),
+                format!("/{p}/ik"),
+                joint_kind(&ik, JointField::Position),
+            ),
+            StreamSpec::new(
+                Stage::GuardVerdict(i),
+                format!("/{p}/guard"),
+                StreamKind::Verdict {
+                    reasons: reasons.clone(),
+                    bodies: bodies.clone(),
+                },
+            ),
+            StreamSpec::new(
+                Stage::ServoEvent(i),
+                format!("/{p}/events"),
+                StreamKind::Event {
+                    events: events.clone(),
+                    reasons: std::iter::once(String::new())
+                        .chain(reasons[1..].iter().cloned())
+                        .collect(),
+                },
+            ),
+            StreamSpec::new(
+                Stage::Command(i),
+                format!("/{p}/command"),
+                joint_kind(&joints, JointField::Velocity),
+            ),
+            StreamSpec::new(
+                Stage::SupervisorDecision(i),
+                format!("/{p}/supervisor"),
+                StreamKind::Decision {
+                    names: joints.clone(),
+                },
+            ),
+            StreamSpec::new(
+                Stage::JointStates(i),
+                format!("/{p}/joint_states"),
+                StreamKind::Joints {
+                    names: joints.clone(),
+                    field: JointField::PositionVelocity,
+                    links: chain.as_ref().map(|c| Links {
+                        chain: c.clone(),
+                        prefix: format!("{p}/"),
+                        base_in_world: Some(*a.servos[k].base_in_world()),
+                    }),
+                },
+            ),
+        ]);
+    }
+    out.extend([
+        StreamSpec::new(
+            Stage::Gripper,
+            "/a/gripper",
+            StreamKind::Joints {
+                names: vec!["closure".into(), "holding".into()],
+                field: JointField::Position,
+                links: None,
+            },
+        ),
+        StreamSpec::new(
+            Stage::ObjectPosition,
+            topic::TF,
+            StreamKind::Point {
+                parent: "a/base_link".into(),
+                child: "prism".into(),
+            },
+        ),
+    ]);
+    out
+}
+
+/// What a recording of a dual-arm run stores: the scenario file, the robot description, the
+/// seed (enough to replay it) and its streams.
+pub fn recording_info(
+    a: &DualArm,
+    text: &str,
+    origin: &str,
+    name: &str,
+    seed: u64,
+) -> RecordingInfo {
+    let metadata = [
+        ("scenario", name.to_owned()),
+        ("scenario_kind", super::DUAL_ARM.to_owned()),
+        ("scenario_toml", text.to_owned()),
+        ("scenario_origin", origin.to_owned()),
+        ("urdf", URDF.to_owned()),
+        ("seed", seed.to_string()),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_owned(), v))
+    .collect();
+    RecordingInfo {
+        metadata,
+        streams: streams(a),
+        latched: ARMS
+            .iter()
+            .map(|p| (format!("/{p}/robot_description"), URDF.to_owned()))
+            .collect(),
+    }
+}
+
+/// The live view's scene: both arms, the table, the box and the prism; the camera the
+/// operator of arm A uses.
+pub fn live_scene(s: &DualScenario) -> crate::live::Scene {
+    use crate::live::{CameraRule, Scene, ViewBox};
+    let mut boxes: Vec<ViewBox> = scene_boxes(&s.scene)
+        .into_iter()
+        .map(|b| ViewBox {
+            id: b.name.to_owned(),
+            frame: "world".into(),
+            locked: false,
+            center: b.center,
+            size: b.size,
+            rgba: if b.name == "table" {
+                [0.6, 0.45, 0.3, 1.0]
+            } else {
+                [0.35, 0.35, 0.4, 0.8]
+            },
+        })
+        .collect();
+    boxes.push(ViewBox {
+        id: "prism".into(),
+        frame: "prism".into(),
+        locked: true,
+        center: [0.0; 3],
+        size: [0.03, 0.03, 0.06],
+        rgba: [0.85, 0.2, 0.2, 1.0],
+    });
+    Scene {
+        robots: ARMS
+            .iter()
+            .map(|p| (URDF.to_owned(), format!("{p}/")))
+            .collect(),
+        boxes,
+        camera: CameraRule::ServoView {
+            events: "/a/events".into(),
+            parent: "world".into(),
+            at: [s.scene.table_center[0], s.scene.table_center[1], 0.1],
+            yaw_deg: s.coupling.camera_yaw_deg,
+        },
+    }
+}
+
+/// Run the dual-arm scenario from `text` (named `origin` in errors).
+pub fn run(
+    text: &str,
+    origin: &str,
+    opts: RunOptions,
+    progress: &mut dyn Progress,
+) -> Result<DualSummary> {
+    let s = DualScenario::parse(text, origin)?;
+    let seed = opts.seed.unwrap_or(s.seed);
+    let mut a = assemble(&s, seed)?;
+    let (live, mirror) = match opts.live {
+        Some(port) => {
+            let (view, mirror) = crate::live::start("127.0.0.1", port, live_scene(&s))?;
+            progress.note(&view.banner());
+            (Some(view), Some(mirror))
+        }
+        None => (None, None),
+    };
+    let recording = (opts.record.is_some() || mirror.is_some()).then(|| Recording {
+        path: opts.record.clone(),
+        info: recording_info(&a, text, origin, &s.name, seed),
+        mirror,
+    });
+    let path = opts.record.clone();
+    let out = gauntlet_runtime::run(&mut a, opts.pacing(), recording, progress, |a, run| {
+        summarise(&s, a, seed, run)
+    })
+    .with_context(|| match &path {
+        Some(p) => format!("recording {}", p.display()),
+        None => "running the scenario".to_owned(),
+    });
+    if let Some(view) = live {
+        view.stop();
+    }
+    let out = out?;
+    Ok(DualSummary {
+        recording: out.recording,
+        ..out.summary
+    })
+}
+
+fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSummary {
+    let sc = &a.scene;
+    let box_floor = Point3::from(sc.box_center);
+    let w = a.workcell.state();
+    let inside = (w.object_in_world.x - box_floor.x).abs() <= sc.box_inner[0] / 2.0
+        && (w.object_in_world.y - box_floor.y).abs() <= sc.box_inner[1] / 2.0
+        && w.object_in_world.z <= box_floor.z + sc.box_wall_height;
+    let placement_error_mm = ((w.object_in_world.x - box_floor.x).powi(2)
+        + (w.object_in_world.y - box_floor.y).powi(2))
+    .sqrt()
+        * 1e3;
+    let invalid: u64 = a
+        .servos
+        .iter()
+        .map(|s| s.counts().invalid_configurations_sent)
+        .sum();
+    let ops = &a.operators;
+    let finished = ops.iter().all(|o| o.finished_at.is_some());
+    let failure = if let Some(f) = &run.failure {
+        Some(f.clone())
+    } else if !finished {
+        Some(format!(
+            "time limit {} s reached at `{}`",
+            s.time_limit_s,
+            ops[0].step_name()
+        ))
+    } else if invalid > 0 {
+        Some(format!("{invalid} invalid configurations were sent"))
+    } else if w.holding {
+        Some("the prism is still in the gripper".into())
+    } else if !inside {
+        Some(format!(
+            "the prism rests at ({:.3}, {:.3}, {:.3}), outside the box",
+            w.object_in_world.x, w.object_in_world.y, w.object_in_world.z
+        ))
+    } else {
+        None
+    };
+    DualSummary {
+        scenario: s.name.clone(),
+        seed,
+        task_success: failure.is_none(),
+        failure,
+        placement_error_mm,
+        task_time_s: ops
+            .iter()
+            .filter_map(|o| o.finished_at)
+            .fold(0.0, f64::max)
+            .max(if finished { 0.0 } else { run.end_s }),
+        arm_a: a.servos[0].counts().clone(),
+        arm_b: a.servos[1].counts().clone(),
+        invalid_configurations_sent: invalid,
+        control_step_us: run.control_step_us,
+        sample_to_command_latency_ms: run.sample_to_command_latency_ms,
+        collision_pairs: a.pairs,
+        steps: run.steps,
+        wall_time_s: run.wall_time_s,
+        deadline_misses: run.deadline_misses,
+        recording_handoff_us: run.recording_handoff_us,
+        recording: None,
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,238 @@
+//! The simulated operator of the dual-arm scenario: scripted hand moves through the coupling,
+//! clutch presses and camera changes, adapting when the coupling changes.
+
+use gauntlet_core::ArmDriver;
+use gauntlet_mapping::Coupling;
+use gauntlet_servo::PoseServo;
+use nalgebra::{Isometry3, Point3, Translation3, Vector3};
+
+use super::config::DualScenario;
+
+/// A step of the operator's plan for one arm.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Step {
+    /// Bring the TCP to this world position (the operator aims there through the coupling).
+    Move(Point3<f64>),
+    /// Close or open the gripper.
+    Grip(bool),
+    /// Wait.
+    Pause(f64),
+    /// Press the clutch, move the hand by this much (operator frame) to a more comfortable
+    /// place, release.
+    Clutch(Vector3<f64>),
+    /// Switch to the camera of this yaw (deg) and this displacement scale.
+    View(f64, f64),
+}
+
+/// The simulated operator of one arm: minimum-jerk hand moves toward the hand pose that the
+/// current coupling maps onto the wanted TCP position; a move restarts from where the hand is
+/// when the coupling changes (the operator sees the arm and adapts).
+pub(super) struct HandOperator {
+    pub(super) plan: Vec<(&'static str, Step)>,
+    pub(super) at: usize,
+    pub(super) hand: Isometry3<f64>,
+    pub(super) from: Isometry3<f64>,
+    pub(super) to: Isometry3<f64>,
+    pub(super) t0: f64,
+    pub(super) duration: f64,
+    pub(super) started: bool,
+    pub(super) version: u64,
+    pub(super) clutch: bool,
+    pub(super) grip: bool,
+    /// A camera / scale change the operator asks for (taken by the loop).
+    pub(super) view: Option<(f64, f64)>,
+    pub(super) speed: f64,
+    pub(super) finished_at: Option<f64>,
+}
+
+pub(super) fn min_jerk(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+}
+
+impl HandOperator {
+    pub(super) fn new(plan: Vec<(&'static str, Step)>, hand: Isometry3<f64>, speed: f64) -> Self {
+        Self {
+            plan,
+            at: 0,
+            hand,
+            from: hand,
+            to: hand,
+            t0: 0.0,
+            duration: 0.0,
+            started: false,
+            version: 0,
+            clutch: false,
+            grip: false,
+            view: None,
+            speed,
+            finished_at: None,
+        }
+    }
+
+    fn begin_move(&mut self, t: f64, to: Isometry3<f64>) {
+        self.from = self.hand;
+        self.to = to;
+        self.t0 = t;
+        let d = (to.translation.vector - self.hand.translation.vector).norm();
+        self.duration = (d / self.speed).max(0.3);
+    }
+
+    /// Move at `t`, watching `arm` (the coupling it is under, where it is).
+    pub(super) fn advance<D: ArmDriver<6>>(&mut self, t: f64, arm: &PoseServo<D>) {
+        let Some((_, step)) = self.plan.get(self.at).copied() else {
+            self.finished_at.get_or_insert(t);
+            return;
+        };
+        let coupling = arm.coupling().copied();
+        let base = arm.base_in_world();
+        let aim = |p: Point3<f64>, c: &Coupling| {
+            let world = Isometry3::from_parts(
+                Translation3::from(p.coords),
+                base.rotation * arm.tcp_in_base(arm.reference()).rotation,
+            );
+            c.hand_for(&(base.inverse() * world))
+        };
+        match step {
+            Step::Move(p) => {
+                let Some(c) = coupling else { return };
+                if !self.started || arm.coupling_version() != self.version {
+                    self.begin_move(t, aim(p, &c));
+                    self.started = true;
+                    self.version = arm.coupling_version();
+                }
+            }
+            Step::Pause(d) => {
+                if !self.started {
+                    self.begin_move(t, self.hand);
+                    self.duration = d;
+                    self.started = true;
+                }
+            }
+            Step::Grip(close) => {
+                self.grip = close;
+                self.next();
+                return;
+            }
+            Step::View(yaw, scale) => {
+                self.view = Some((yaw, scale));
+                self.next();
+                return;
+            }
+            Step::Clutch(shift) => {
+                if !self.started {
+                    self.clutch = true;
+                    let to = Isometry3::from_parts(
+                        Translation3::from(self.hand.translation.vector + shift),
+                        self.hand.rotation,
+                    );
+                    self.begin_move(t, to);
+                    self.duration = self.duration.max(1.0);
+                    self.started = true;
+                }
+            }
+        }
+        let s = min_jerk((t - self.t0) / self.duration.max(1e-9));
+        self.hand = Isometry3::from_parts(
+            Translation3::from(
+                self.from
+                    .translation
+                    .vector
+                    .lerp(&self.to.translation.vector, s),
+            ),
+            self.from.rotation.slerp(&self.to.rotation, s),
+        );
+        if t - self.t0 >= self.duration {
+            if matches!(step, Step::Clutch(_)) {
+                self.clutch = false;
+            }
+            self.next();
+        }
+    }
+
+    fn next(&mut self) {
+        self.at += 1;
+        self.started = false;
+    }
+
+    pub(super) fn step_name(&self) -> &'static str {
+        self.plan.get(self.at).map_or("done", |p| p.0)
+    }
+}
+
+/// The two operators' plans, in world TCP positions: arm A picks the prism, pushes into the
+/// table, reaches past the workspace edge, clutches, switches camera and scale and places the
+/// prism in the box; arm B moves toward the box and back (`b_home`: its TCP at home, world).
+pub(super) fn operators(s: &DualScenario, b_home: Point3<f64>) -> [HandOperator; 2] {
+    let sc = &s.scene;
+    let prism = Point3::from(sc.prism);
+    let over = |p: Point3<f64>| Point3::new(p.x, p.y, 0.15);
+    let box_floor = Point3::from(sc.box_center);
+    let place = Point3::new(
+        box_floor.x,
+        box_floor.y,
+        box_floor.z + sc.box_wall_height * 0.75,
+    );
+    let o = &s.operator;
+    let wa = &s.arm_a;
+    let plan_a = vec![
+        ("pause", Step::Pause(o.pause_s)),
+        ("move above the prism", Step::Move(over(prism))),
+        ("descend to the prism", Step::Move(prism)),
+        ("grasp", Step::Grip(true)),
+        ("wait for the grip", Step::Pause(1.0)),
+        ("lift", Step::Move(over(prism))),
+        (
+            "push into the table",
+            Step::Move(Point3::new(prism.x, prism.y + 0.05, -o.overshoot_m)),
+        ),
+        ("notice the hold", Step::Pause(o.pause_s)),
+        ("come back up", Step::Move(over(prism))),
+        (
+            "reach past the workspace edge",
+            Step::Move(Point3::new(
+                wa.workspace_max[0] + o.reach_past_edge_m,
+                prism.y,
+                0.15,
+            )),
+        ),
+        ("notice the hold", Step::Pause(o.pause_s)),
+        ("come back", Step::Move(over(prism))),
+        (
+            "clutch: re-centre the hand",
+            Step::Clutch(Vector3::new(-0.12, 0.0, -0.05)),
+        ),
+        ("switch to the side camera", Step::View(90.0, 1.0)),
+        ("move above the box", Step::Move(over(box_floor))),
+        ("fine scale for the placement", Step::View(90.0, 0.5)),
+        ("lower into the box", Step::Move(place)),
+        ("release", Step::Grip(false)),
+        ("wait for the release", Step::Pause(1.0)),
+        ("lift clear", Step::Move(over(box_floor))),
+    ];
+    let b0 = b_home;
+    let plan_b = vec![
+        ("pause", Step::Pause(2.0)),
+        (
+            "move toward the box",
+            Step::Move(Point3::new(b0.x + 0.05, b0.y - 0.15, 0.2)),
+        ),
+        ("hold still", Step::Pause(5.0)),
+        ("move back", Step::Move(Point3::new(b0.x, b0.y, b0.z))),
+    ];
+    // The operator's hands start at the origin of their tracker workspaces, in the pose the
+    // trackers read as identity.
+    let [a, b] = hand_start();
+    [
+        HandOperator::new(plan_a, a, o.speed_m_s),
+        HandOperator::new(plan_b, b, o.speed_m_s),
+    ]
+}
+
+/// Where the operator's hands start, tracker frames.
+pub(super) fn hand_start() -> [Isometry3<f64>; 2] {
+    [
+        Isometry3::translation(0.3, 0.0, 1.0),
+        Isometry3::translation(0.3, 0.6, 1.0),
+    ]
+}

@@ -1,0 +1,115 @@
+//! Replay of a dual-arm recording: both arms' servos rebuilt from the recorded scenario file and
+//! seed, fed the recorded tracker readings (pose and clutch) and camera/scale changes in the
+//! order they were recorded; every sent command of both arms compared bit for bit.
+
+use anyhow::{Context, Result, bail};
+use gauntlet_core::clock::seconds;
+use gauntlet_core::{NullTap, TrackerSample};
+use gauntlet_record::{ButtonsMsg, EventMsg, JointStateMsg, PoseMsg};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+
+use super::{ARMS, DualScenario, build};
+use crate::replay::{Recording, ReplayReport};
+
+/// What the walk over the file found, in file order.
+enum Event {
+    Reading(usize, TrackerSample),
+    Clutch(usize, bool),
+    View(usize, f64, f64, f64),
+    Command(usize, f64, Vec<f64>),
+}
+
+/// A recorded pose, exactly as it was (the quaternion is not renormalised).
+fn pose(v: &[f64; 7]) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(v[0], v[1], v[2]),
+        UnitQuaternion::new_unchecked(Quaternion::new(v[6], v[3], v[4], v[5])),
+    )
+}
+
+/// Replay `rec`, a recording of the dual-arm scenario.
+pub fn replay(rec: &Recording) -> Result<ReplayReport> {
+    rec.check_format()?;
+    let origin = format!("{} (recorded scenario)", rec.origin);
+    let s = DualScenario::parse(rec.get("scenario_toml")?, &origin)?;
+    let seed = rec.seed()?;
+    let mut events = Vec::new();
+    let mut bad = None;
+    gauntlet_record::walk(&rec.bytes, |m| {
+        if bad.is_some() {
+            return;
+        }
+        let topic = m.channel.topic.as_str();
+        let Some((k, what)) = ARMS.iter().enumerate().find_map(|(k, p)| {
+            topic
+                .strip_prefix('/')
+                .and_then(|t| t.strip_prefix(p))
+                .and_then(|t| t.strip_prefix('/'))
+                .map(|w| (k, w))
+        }) else {
+            return;
+        };
+        let decoded = match what {
+            "tracker/raw" => PoseMsg::decode(m.data).map(|p| {
+                events.push(Event::Reading(
+                    k,
+                    TrackerSample {
+                        t: seconds(p.stamp),
+                        pose: pose(&p.pose),
+                        clutch: false,
+                    },
+                ))
+            }),
+            "tracker/buttons" => ButtonsMsg::decode(m.data)
+                .map(|b| events.push(Event::Clutch(k, b.buttons.first().is_some_and(|b| *b != 0)))),
+            "events" => EventMsg::decode(m.data).map(|e| {
+                if e.event == "view" {
+                    events.push(Event::View(k, seconds(e.stamp), e.camera_yaw_deg, e.scale));
+                }
+            }),
+            "command" => JointStateMsg::decode(m.data)
+                .map(|j| events.push(Event::Command(k, seconds(j.stamp), j.velocity))),
+            _ => Ok(()),
+        };
+        if let Err(e) = decoded {
+            bad = Some(format!("{topic} message at {} ns: {e}", m.log_time));
+        }
+    })?;
+    if let Some(e) = bad {
+        bail!("{}: {e}", rec.origin);
+    }
+    let (mut guard, mut servos, _) = build(&s, seed)?;
+    let dt = 1.0 / s.control.rate_hz;
+    let mut pending: [Option<TrackerSample>; 2] = [None, None];
+    let mut report = ReplayReport::new(rec)?;
+    for e in events {
+        match e {
+            Event::Reading(k, sample) => {
+                pending[k] = Some(sample);
+                report.samples += 1;
+            }
+            Event::Clutch(k, pressed) => {
+                if let Some(p) = &mut pending[k] {
+                    p.clutch = pressed;
+                }
+            }
+            Event::View(k, t, yaw, scale) => servos[k].set_view(t, yaw, scale, &mut NullTap),
+            Event::Command(k, t, recorded) => {
+                let servo = &mut servos[k];
+                servo
+                    .step(t, pending[k].take(), &mut guard, &mut NullTap)
+                    .with_context(|| format!("replayed command of arm {} at t = {t} s", ARMS[k]))?;
+                let replayed = servo.arm().inner().last_command();
+                report.compare(
+                    &format!("/{}/command", ARMS[k]),
+                    t,
+                    &recorded,
+                    replayed.as_slice(),
+                );
+                // The arm moves as it did: the servo's first reference is its measured state.
+                servo.arm_mut().inner_mut().inner_mut().advance(dt);
+            }
+        }
+    }
+    Ok(report)
+}

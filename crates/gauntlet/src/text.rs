@@ -1,0 +1,290 @@
+//! What the commands print: summaries, replay and inspection reports.
+
+use std::path::{Path, PathBuf};
+
+use crate::inspect::Inspection;
+use crate::replay::ReplayReport;
+use crate::scenarios::dual_arm::DualSummary;
+use crate::scenarios::glove_fuzzy_ur3e::Summary;
+
+/// Append one formatted line to a `String`.
+macro_rules! out {
+    ($s:expr, $($arg:tt)*) => {{
+        $s.push_str(&format!($($arg)*));
+        $s.push('\n');
+    }};
+}
+
+/// The summary of a `glove-fuzzy-ur3e` run, as printed.
+pub fn glove_summary(s: &Summary) -> String {
+    let mut text = String::new();
+    let t = &mut text;
+    let row = |v: &[f64; 6], digits: usize| {
+        v.iter()
+            .map(|x| format!("{x:.digits$}"))
+            .collect::<Vec<_>>()
+            .join("  ")
+    };
+    out!(
+        t,
+        "scenario            {} (controller {}, seed {})",
+        s.scenario,
+        s.controller,
+        s.seed
+    );
+    match &s.failure {
+        None => out!(t, "task                success"),
+        Some(why) => out!(t, "task                FAILED: {why}"),
+    }
+    out!(t, "placement error     {:.1} mm", s.placement_error_mm);
+    out!(
+        t,
+        "task time           {:.1} s (simulated; {} control steps in {:.2} s wall)",
+        s.task_time_s,
+        s.steps,
+        s.wall_time_s
+    );
+    out!(
+        t,
+        "peak joint speed    {} deg/s (joints 1-6)",
+        row(&s.peak_joint_velocity_deg_s, 1)
+    );
+    out!(
+        t,
+        "RMS jerk            {} deg/s^3",
+        row(&s.rms_jerk_deg_s3, 0)
+    );
+    let p = s.control_step_us;
+    out!(
+        t,
+        "control step        p50 {:.1} us   p99 {:.1} us   p99.9 {:.1} us   max {:.1} us",
+        p.p50,
+        p.p99,
+        p.p99_9,
+        p.max
+    );
+    if s.deadline_misses > 0 {
+        out!(t, "deadline misses     {}", s.deadline_misses);
+    }
+    let l = s.sample_to_command_latency_ms;
+    out!(
+        t,
+        "sample->command     p50 {:.2} ms   p99 {:.2} ms   (+ filter group delay {:.1} ms)",
+        l.p50,
+        l.p99,
+        s.filter_group_delay_ms
+    );
+    let v = &s.supervisor;
+    out!(
+        t,
+        "supervisor          {} commands: {} clamped ({} near position limits), {} non-finite, {} stale",
+        v.commands,
+        v.clamped,
+        v.position_clamps,
+        v.non_finite,
+        v.stale
+    );
+    out!(
+        t,
+        "collision guard     {} commands braked; {} invalid configurations sent",
+        s.guard.braked,
+        s.guard.invalid_configurations_sent
+    );
+    out!(t, "rejected samples    {}", s.rejected_samples);
+    text
+}
+
+/// The summary of a `dual-arm` run, as printed.
+pub fn dual_summary(s: &DualSummary) -> String {
+    let mut text = String::new();
+    let t = &mut text;
+    out!(t, "scenario            {} (seed {})", s.scenario, s.seed);
+    match &s.failure {
+        None => out!(t, "task                success"),
+        Some(why) => out!(t, "task                FAILED: {why}"),
+    }
+    out!(
+        t,
+        "placement error     {:.1} mm from the box centre",
+        s.placement_error_mm
+    );
+    out!(
+        t,
+        "task time           {:.1} s (simulated; {} control steps in {:.2} s wall)",
+        s.task_time_s,
+        s.steps,
+        s.wall_time_s
+    );
+    for (name, a) in [("arm a", &s.arm_a), ("arm b", &s.arm_b)] {
+        let holds: Vec<String> = a.holds.iter().map(|(k, v)| format!("{k} {v}")).collect();
+        out!(
+            t,
+            "{name}               holds: {}; re-syncs: {} automatic, {} manual; {} re-couplings for a camera or scale change; {} steps holding; {} limiter clamps",
+            if holds.is_empty() {
+                "none".to_owned()
+            } else {
+                holds.join(", ")
+            },
+            a.automatic_resyncs,
+            a.manual_resyncs,
+            a.view_recouplings,
+            a.steps_holding,
+            a.limiter_clamps
+        );
+    }
+    out!(
+        t,
+        "invalid sent        {} configurations",
+        s.invalid_configurations_sent
+    );
+    let p = s.control_step_us;
+    out!(
+        t,
+        "control step        p50 {:.1} us   p99 {:.1} us   max {:.1} us (two arms, {} collision pairs)",
+        p.p50,
+        p.p99,
+        p.max,
+        s.collision_pairs
+    );
+    text
+}
+
+/// `runs/<scenario>-<YYYYmmdd-HHMMSS>.mcap`, UTC.
+pub fn default_recording(scenario: &str) -> PathBuf {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
+    let days = (secs / 86_400) as i64 + 719_468;
+    let era = days.div_euclid(146_097);
+    let doe = days.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    let s = secs % 86_400;
+    PathBuf::from("runs").join(format!(
+        "{scenario}-{y:04}{m:02}{d:02}-{:02}{:02}{:02}.mcap",
+        s / 3600,
+        s / 60 % 60,
+        s % 60
+    ))
+}
+
+/// What `gauntlet replay` prints.
+pub fn replay(file: &Path, r: &ReplayReport) -> String {
+    let mut s = String::new();
+    out!(
+        s,
+        "replay              {} (recorded by Gauntlet {})",
+        file.display(),
+        r.recorded_by
+    );
+    out!(s, "glove samples       {}", r.samples);
+    out!(
+        s,
+        "commands            {} of {} identical to the last bit",
+        r.identical,
+        r.commands
+    );
+    if let Some(m) = &r.first_mismatch {
+        out!(
+            s,
+            "first difference    t = {} s: recorded {:?}, replayed {:?}",
+            m.t,
+            m.recorded,
+            m.replayed
+        );
+    }
+    if let Some(d) = &r.damage {
+        out!(s, "damage              {d} (replayed up to there)");
+    }
+    out!(
+        s,
+        "result              {}",
+        if r.reproduced() {
+            "reproduced bit for bit"
+        } else {
+            "NOT reproduced"
+        }
+    );
+    s
+}
+
+/// What `gauntlet inspect` prints.
+pub fn inspection(i: &Inspection) -> String {
+    let mut s = String::new();
+    out!(s, "file      {} ({} bytes)", i.file, i.bytes);
+    out!(
+        s,
+        "state     {}",
+        match (&i.damage, i.complete) {
+            (None, true) => "complete".to_owned(),
+            (Some(d), _) => format!("DAMAGED {d}; everything before is readable"),
+            (None, false) => "incomplete".to_owned(),
+        }
+    );
+    for k in [
+        "version",
+        "format",
+        "scenario",
+        "scenario_kind",
+        "controller",
+        "seed",
+        "scenario_origin",
+    ] {
+        if let Some(v) = i.metadata.get(k) {
+            out!(s, "{k:<9} {v}");
+        }
+    }
+    out!(
+        s,
+        "\n{:<26} {:<38} {:>8} {:>10} {:>9} {:>16}",
+        "topic",
+        "schema",
+        "messages",
+        "rate (Hz)",
+        "span (s)",
+        "largest gap (s)"
+    );
+    for c in &i.channels {
+        out!(
+            s,
+            "{:<26} {:<38} {:>8} {:>10.1} {:>9.2} {:>8.4} at {:.2}",
+            c.topic,
+            c.schema,
+            c.messages,
+            c.rate_hz,
+            c.span_s.1 - c.span_s.0,
+            c.largest_gap_s.0,
+            c.largest_gap_s.1
+        );
+    }
+    s.push('\n');
+    for (topic, v) in &i.peak_joint_speed_deg_s {
+        let peak: Vec<String> = v.iter().map(|v| format!("{v:.1}")).collect();
+        out!(s, "peak joint speed    {} deg/s ({topic})", peak.join("  "));
+    }
+    for (topic, n) in &i.supervised_commands_altered {
+        out!(s, "supervisor          {n} commands altered ({topic})");
+    }
+    match &i.summary {
+        Some(j) => {
+            let f = |k: &str| j.get(k).map(|v| v.to_string()).unwrap_or_default();
+            out!(
+                s,
+                "run summary         task_success {}, placement_error_mm {}, task_time_s {}, steps {}",
+                f("task_success"),
+                f("placement_error_mm"),
+                f("task_time_s"),
+                f("steps")
+            );
+        }
+        None => {
+            out!(s, "run summary         none (the run did not finish)");
+        }
+    }
+    s
+}

@@ -1,0 +1,7 @@
+#![doc = include_str!("../README.md")]
+
+pub mod joint;
+pub mod pose;
+
+pub use joint::{GuardCounts, GuardedJoints, send_audited};
+pub use pose::{PoseServo, PoseServoConfig, ServoCounts, ServoEvent, ServoState, pose_values};
