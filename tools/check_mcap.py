@@ -2,7 +2,8 @@
 """Read a Gauntlet recording with the reference MCAP reader (PyPI `mcap`) and decode every
 message with the reference ROS 2 decoder (`mcap-ros2-support`, which builds its CDR decoder
 from the file's ros2msg schemas). Prints JSON: per topic the message count and schema, the
-first decoded message of each topic, and every /arm/command velocity (floats as repr, exact).
+first decoded message of each topic, and every command's velocities per command topic
+(`/arm/command`, `/a/command`, …; floats as repr, exact).
 
     tools/.venv/bin/python tools/check_mcap.py FILE.mcap
 """
@@ -21,11 +22,13 @@ def plain(msg):
         return {k: plain(getattr(msg, k)) for k in msg.__slots__}
     if isinstance(msg, (bytes, bytearray)):
         return list(msg)
+    if isinstance(msg, float) and msg != msg:
+        return None  # NaN ("none") is not JSON
     return msg
 
 
 def main(path):
-    out = {"topics": {}, "metadata": {}, "commands": []}
+    out = {"topics": {}, "metadata": {}, "commands": {}}
     with open(path, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         for m in reader.iter_metadata():
@@ -37,8 +40,8 @@ def main(path):
             t["count"] += 1
             if t["count"] == 1:
                 t["first"] = plain(decoded)
-            if channel.topic == "/arm/command":
-                out["commands"].append([repr(v) for v in decoded.velocity])
+            if channel.topic.endswith("/command"):
+                out["commands"].setdefault(channel.topic, []).append([repr(v) for v in decoded.velocity])
     json.dump(out, sys.stdout)
 
 

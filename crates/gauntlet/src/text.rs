@@ -140,12 +140,16 @@ pub fn dual_summary(s: &DualSummary) -> String {
     let p = s.control_step_us;
     out!(
         t,
-        "control step        p50 {:.1} us   p99 {:.1} us   max {:.1} us (two arms, {} collision pairs)",
+        "control step        p50 {:.1} us   p99 {:.1} us   p99.9 {:.1} us   max {:.1} us (two arms, {} collision pairs)",
         p.p50,
         p.p99,
+        p.p99_9,
         p.max,
         s.collision_pairs
     );
+    if s.deadline_misses > 0 {
+        out!(t, "deadline misses     {}", s.deadline_misses);
+    }
     text
 }
 
@@ -182,7 +186,16 @@ pub fn replay(file: &Path, r: &ReplayReport) -> String {
         file.display(),
         r.recorded_by
     );
-    out!(s, "glove samples       {}", r.samples);
+    out!(
+        s,
+        "operator samples    {} ({})",
+        r.samples,
+        if r.scenario == crate::scenarios::DUAL_ARM {
+            "tracker readings"
+        } else {
+            "glove samples"
+        }
+    );
     out!(
         s,
         "commands            {} of {} identical to the last bit",

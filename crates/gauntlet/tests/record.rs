@@ -119,7 +119,7 @@ fn the_reference_mcap_reader_decodes_the_recording() {
         }
     })
     .expect("walks");
-    let theirs = j["commands"].as_array().expect("commands");
+    let theirs = j["commands"]["/arm/command"].as_array().expect("commands");
     assert_eq!(theirs.len(), ours.len());
     for (t, o) in theirs.iter().zip(&ours) {
         let t: Vec<f64> = t
@@ -228,4 +228,15 @@ fn a_foreign_or_cut_file_gets_a_clear_error() {
     assert_eq!(code, 1);
     assert!(err.contains("missing.mcap"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_recording_made_before_the_runtime_still_replays_bit_for_bit() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/recorded-before-the-runtime.mcap");
+    let rec = Recording::open(&path).expect("opens");
+    let report = replay(&rec).expect("replays");
+    assert_eq!(report.scenario, "glove-fuzzy-ur3e");
+    assert_eq!(report.commands, 1000);
+    assert!(report.reproduced(), "{:?}", report.first_mismatch);
 }

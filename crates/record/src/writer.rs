@@ -548,12 +548,12 @@ impl Output {
         };
         let (channel, tf) = (s.channel, s.tf);
         let c = &mut self.cdr;
+        // A name by code; a negative or non-finite code (none) is the empty string.
         let name = |names: &[String], code: f64| -> String {
-            names
-                .get(code.max(0.0) as usize)
-                .filter(|_| code.is_finite())
-                .cloned()
-                .unwrap_or_default()
+            if !(code >= 0.0) || !code.is_finite() {
+                return String::new();
+            }
+            names.get(code as usize).cloned().unwrap_or_default()
         };
         let at = |i: usize| v.get(i).copied().unwrap_or(f64::NAN);
         // Which channel gets the encoded message; joint streams with links add `/tf` after.

@@ -182,6 +182,11 @@ fn every_stream_kind_decodes_to_what_was_tapped() {
     rec.record(Stage::TrackerRaw(0), 1.5, &pose);
     rec.record(Stage::TrackerButtons(0), 1.5, &[1.0]);
     rec.record(Stage::GuardVerdict(0), 1.5, &[1.0, 0.0, 1.0, 0.004, 12.5]);
+    rec.record(
+        Stage::GuardVerdict(0),
+        1.6,
+        &[0.0, -1.0, -1.0, f64::NAN, 9.0],
+    );
     rec.record(Stage::ServoEvent(0), 1.5, &[1.0, 0.0, 90.0, 0.5]);
     rec.finish(None).expect("finish");
     let file = std::fs::read(&path).expect("read");
@@ -198,6 +203,14 @@ fn every_stream_kind_decodes_to_what_was_tapped() {
             }
             "/a/tracker/buttons" => {
                 assert_eq!(ButtonsMsg::decode(m.data).expect("joy").buttons, [1]);
+            }
+            "/a/guard" if m.log_time == 1_600_000_000 => {
+                let v = VerdictMsg::decode(m.data).expect("verdict");
+                assert_eq!(
+                    (v.verdict.as_str(), v.body_a.as_str(), v.body_b.as_str()),
+                    ("valid", "", "")
+                );
+                assert!(v.distance.is_nan());
             }
             "/a/guard" => {
                 let v = VerdictMsg::decode(m.data).expect("verdict");
@@ -217,7 +230,33 @@ fn every_stream_kind_decodes_to_what_was_tapped() {
         }
     })
     .expect("reads");
-    assert_eq!(seen, 5);
+    assert_eq!(seen, 6);
     assert!(c.complete);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_shipped_ros2_interface_package_matches_the_recorded_schemas() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../ros2/gauntlet_msgs");
+    let cmake = std::fs::read_to_string(dir.join("CMakeLists.txt")).expect("CMakeLists.txt");
+    for (name, text) in gauntlet_record::schema::GAUNTLET_MSGS {
+        let file = dir.join("msg").join(format!("{name}.msg"));
+        let shipped = std::fs::read_to_string(&file).expect("shipped .msg");
+        assert_eq!(
+            shipped,
+            text,
+            "{} differs from the recorded schema",
+            file.display()
+        );
+        assert!(
+            cmake.contains(&format!("\"msg/{name}.msg\"")),
+            "{name} not built"
+        );
+        let schema = gauntlet_record::schema::definition(&format!("gauntlet_msgs/msg/{name}"))
+            .expect("a schema");
+        assert!(
+            schema.starts_with(text),
+            "{name}: the recording's schema starts with the .msg"
+        );
+    }
 }

@@ -1,0 +1,202 @@
+//! Dual-arm recordings: the same seed records the same run (every message, to the byte), a
+//! recording replays bit for bit through the rebuilt servos and a changed scenario does not,
+//! and two independent readers — the reference MCAP reader and `rosbags` — decode every
+//! message and read the same commands.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use gauntlet::inspect::inspect;
+use gauntlet::replay::{Recording, replay};
+use gauntlet::scenarios::RunOptions;
+use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO, DualSummary};
+use gauntlet_record::JointStateMsg;
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gauntlet-dual-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+fn record(path: &Path, seed: u64) -> DualSummary {
+    let opts = RunOptions {
+        record: Some(path.to_owned()),
+        seed: Some(seed),
+        ..RunOptions::default()
+    };
+    dual_arm::run(DUAL_SCENARIO, "embedded", opts, &mut ()).expect("runs")
+}
+
+/// Every message of a file: topic, log time, bytes.
+fn messages(path: &Path) -> Vec<(String, u64, Vec<u8>)> {
+    let bytes = std::fs::read(path).expect("reads");
+    let mut out = Vec::new();
+    gauntlet_record::walk(&bytes, |m| {
+        out.push((m.channel.topic.clone(), m.log_time, m.data.to_vec()));
+    })
+    .expect("walks");
+    out
+}
+
+/// Every command of each arm as our reader decodes it.
+fn commands(path: &Path) -> BTreeMap<String, Vec<Vec<f64>>> {
+    let mut out: BTreeMap<String, Vec<Vec<f64>>> = BTreeMap::new();
+    for (topic, _, data) in messages(path) {
+        if topic.ends_with("/command") {
+            let v = JointStateMsg::decode(&data).expect("decodes").velocity;
+            out.entry(topic).or_default().push(v);
+        }
+    }
+    out
+}
+
+#[test]
+fn the_same_seed_records_the_same_run_and_it_replays_bit_for_bit() {
+    let dir = temp("replay");
+    let (a, b) = (dir.join("a.mcap"), dir.join("b.mcap"));
+    let s = record(&a, 3);
+    assert!(s.task_success, "{:?}", s.failure);
+    let r = s.recording.as_ref().expect("recorded");
+    assert_eq!(r.dropped, 0);
+    record(&b, 3);
+    // The determinism contract: recording A equals recording B, message for message.
+    let (ma, mb) = (messages(&a), messages(&b));
+    assert_eq!(ma.len(), mb.len());
+    assert!(ma == mb, "two runs of seed 3 recorded different messages");
+
+    let rec = Recording::open(&a).expect("opens");
+    let report = replay(&rec).expect("replays");
+    assert_eq!(report.scenario, "dual-arm");
+    assert_eq!(report.commands, 2 * s.steps);
+    assert!(report.reproduced(), "{:?}", report.first_mismatch);
+    assert!(report.samples > 17 * (120 + 144));
+
+    // The same readings through a servo with another scale give other commands: the check can
+    // fail.
+    let mut other = Recording::open(&a).expect("opens");
+    let meta = other
+        .contents
+        .metadata
+        .get_mut("gauntlet")
+        .expect("metadata");
+    let toml = meta["scenario_toml"].replace("scale = 1.0", "scale = 0.9");
+    meta.insert("scenario_toml".into(), toml);
+    let report = replay(&other).expect("replays");
+    assert!(!report.reproduced());
+    assert!(report.first_mismatch.is_some());
+
+    let i = inspect(&rec).expect("inspects");
+    let topic = |name: &str| i.channels.iter().find(|c| c.topic == name).expect(name);
+    assert!((topic("/a/command").rate_hz - 500.0).abs() < 1.0);
+    assert!((topic("/a/tracker/raw").rate_hz - 120.0).abs() < 1.0);
+    assert!((topic("/b/tracker/raw").rate_hz - 144.0).abs() < 1.0);
+    assert_eq!(
+        topic("/a/tracker/raw").schema,
+        "geometry_msgs/msg/PoseStamped"
+    );
+    assert_eq!(topic("/b/guard").schema, "gauntlet_msgs/msg/GuardVerdict");
+    assert!(
+        topic("/a/events").messages >= 4,
+        "holds, re-syncs, clutch, views"
+    );
+    assert!(i.peak_joint_speed_deg_s.contains_key("/b/joint_states"));
+    assert!(i.summary.is_some());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn python() -> Option<PathBuf> {
+    let Some(python) = std::env::var_os("GAUNTLET_REFERENCE_PYTHON") else {
+        eprintln!("GAUNTLET_REFERENCE_PYTHON not set: reference reader checks skipped");
+        return None;
+    };
+    // A relative path is relative to the workspace root (where `.ci/run` sets it).
+    Some(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(python),
+    )
+}
+
+fn tool(python: &Path, script: &str, file: &Path) -> serde_json::Value {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tools")
+        .join(script);
+    let out = Command::new(python)
+        .arg(script)
+        .arg(file)
+        .output()
+        .expect("python runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+fn same_commands(theirs: &serde_json::Value, ours: &BTreeMap<String, Vec<Vec<f64>>>, who: &str) {
+    for (topic, ours) in ours {
+        let theirs = theirs[topic].as_array().expect("commands");
+        assert_eq!(theirs.len(), ours.len(), "{who}: {topic}");
+        for (t, o) in theirs.iter().zip(ours) {
+            let t: Vec<u64> = t
+                .as_array()
+                .expect("row")
+                .iter()
+                .map(|v| {
+                    v.as_str()
+                        .expect("repr")
+                        .parse::<f64>()
+                        .expect("float")
+                        .to_bits()
+                })
+                .collect();
+            assert_eq!(
+                t,
+                o.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                "{who}"
+            );
+        }
+    }
+}
+
+#[test]
+fn two_independent_readers_decode_a_dual_arm_recording() {
+    let Some(python) = python() else { return };
+    let dir = temp("readers");
+    let path = dir.join("run.mcap");
+    record(&path, 7);
+    let ours = commands(&path);
+    assert_eq!(ours.len(), 2);
+    let ours_topics: BTreeMap<String, usize> =
+        messages(&path)
+            .into_iter()
+            .fold(BTreeMap::new(), |mut m, (t, _, _)| {
+                *m.entry(t).or_default() += 1;
+                m
+            });
+    for script in ["check_mcap.py", "check_rosbags.py"] {
+        let j = tool(&python, script, &path);
+        // Every topic, every message decoded.
+        for (topic, n) in &ours_topics {
+            assert_eq!(
+                j["topics"][topic]["count"].as_u64(),
+                Some(*n as u64),
+                "{script}: {topic}"
+            );
+        }
+        same_commands(&j["commands"], &ours, script);
+    }
+    // What rosbags read of our own message types and of the latched description.
+    let j = tool(&python, "check_rosbags.py", &path);
+    let verdict = &j["topics"]["/a/guard"]["first"];
+    assert!(verdict["condition_number"].as_f64().is_some(), "{verdict}");
+    assert_eq!(
+        j["qos"]["/a/robot_description"].as_str(),
+        Some("transient_local"),
+        "{}",
+        j["qos"]
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
