@@ -7,16 +7,16 @@
 mod config;
 mod operator;
 mod replay;
+mod streams;
 
 use anyhow::{Context, Result, bail};
 use gauntlet_core::{ArmDriver, Stage, Tap};
 use gauntlet_kinematics::Chain;
-use gauntlet_record::{JointField, Links, RecordingInfo, StreamKind, StreamSpec, topic};
 use gauntlet_runtime::{Percentiles, Progress, Recording, RecordingSummary, RunStats};
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
-use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, HoldReason, Workspace};
+use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
 use gauntlet_safety::{ArmLimits, Supervisor};
-use gauntlet_servo::{PoseServo, PoseServoConfig, ServoCounts, ServoEvent};
+use gauntlet_servo::{PoseServo, PoseServoConfig, ServoCounts};
 use gauntlet_signal::Butterworth;
 use gauntlet_sim::{SimArm, SimTracker, Workcell};
 use nalgebra::{Isometry3, Point3, SVector};
@@ -24,6 +24,7 @@ use serde::Serialize;
 
 pub use config::{DUAL_SCENARIO, DualScenario};
 pub use replay::replay;
+pub use streams::{live_scene, recording_info, streams};
 
 use super::RunOptions;
 use config::{SceneConfig, tracker_model};
@@ -283,7 +284,7 @@ pub struct DualSummary {
     pub recording: Option<RecordingSummary>,
 }
 
-fn scene_boxes(sc: &SceneConfig) -> Vec<SceneBox> {
+pub(super) fn scene_boxes(sc: &SceneConfig) -> Vec<SceneBox> {
     let [cx, cy, cz] = sc.box_center;
     let [ix, iy] = sc.box_inner;
     let (h, w) = (sc.box_wall_height, sc.box_wall_thickness);
@@ -311,202 +312,6 @@ fn scene_boxes(sc: &SceneConfig) -> Vec<SceneBox> {
             [ix, w, h],
         ),
     ]
-}
-
-/// The streams of a dual-arm run: per arm (`/a/…`, `/b/…`) the tracker as read and filtered
-/// (`geometry_msgs/msg/PoseStamped`) and its clutch (`sensor_msgs/msg/Joy`), the coupling's
-/// target, the IK solution with its residual, every guard verdict, the servo's events, the
-/// command, the supervisor's decision, the joint states with the links on `/tf`; the gripper
-/// and the prism.
-pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
-    let chain = Chain::from_urdf(URDF, "base_link", "tcp").ok();
-    let joints: Vec<String> = chain
-        .as_ref()
-        .map(|c| c.joint_names().to_vec())
-        .unwrap_or_default();
-    let reasons: Vec<String> = std::iter::once("valid")
-        .chain(HoldReason::ALL.iter().map(|r| r.name()))
-        .map(str::to_owned)
-        .collect();
-    let bodies: Vec<String> = a.guard.checker().body_names().map(str::to_owned).collect();
-    let events: Vec<String> = ServoEvent::ALL
-        .iter()
-        .map(|e| e.name().to_owned())
-        .collect();
-    let mut ik = joints.clone();
-    ik.extend(["residual_m".to_owned(), "residual_rad".to_owned()]);
-    let mut out = Vec::new();
-    for (k, p) in ARMS.iter().enumerate() {
-        let i = k as u8;
-        let joint_kind = |names: &[String], field| StreamKind::Joints {
-            names: names.to_vec(),
-            field,
-            links: None,
-        };
-        let pose = |frame: String| StreamKind::Pose { frame_id: frame };
-        out.extend([
-            StreamSpec::new(
-                Stage::TrackerRaw(i),
-                format!("/{p}/tracker/raw"),
-                pose(format!("{p}/tracker")),
-            ),
-            StreamSpec::new(
-                Stage::TrackerButtons(i),
-                format!("/{p}/tracker/buttons"),
-                StreamKind::Buttons,
-            ),
-            StreamSpec::new(
-                Stage::TrackerFiltered(i),
-                format!("/{p}/tracker/filtered"),
-                pose(format!("{p}/tracker")),
-            ),
-            StreamSpec::new(
-                Stage::PoseTarget(i),
-                format!("/{p}/target"),
-                pose(format!("{p}/base_link")),
-            ),
-            StreamSpec::new(
-                Stage::IkSolution(i),
-                format!("/{p}/ik"),
-                joint_kind(&ik, JointField::Position),
-            ),
-            StreamSpec::new(
-                Stage::GuardVerdict(i),
-                format!("/{p}/guard"),
-                StreamKind::Verdict {
-                    reasons: reasons.clone(),
-                    bodies: bodies.clone(),
-                },
-            ),
-            StreamSpec::new(
-                Stage::ServoEvent(i),
-                format!("/{p}/events"),
-                StreamKind::Event {
-                    events: events.clone(),
-                    reasons: std::iter::once(String::new())
-                        .chain(reasons[1..].iter().cloned())
-                        .collect(),
-                },
-            ),
-            StreamSpec::new(
-                Stage::Command(i),
-                format!("/{p}/command"),
-                joint_kind(&joints, JointField::Velocity),
-            ),
-            StreamSpec::new(
-                Stage::SupervisorDecision(i),
-                format!("/{p}/supervisor"),
-                StreamKind::Decision {
-                    names: joints.clone(),
-                },
-            ),
-            StreamSpec::new(
-                Stage::JointStates(i),
-                format!("/{p}/joint_states"),
-                StreamKind::Joints {
-                    names: joints.clone(),
-                    field: JointField::PositionVelocity,
-                    links: chain.as_ref().map(|c| Links {
-                        chain: c.clone(),
-                        prefix: format!("{p}/"),
-                        base_in_world: Some(*a.servos[k].base_in_world()),
-                    }),
-                },
-            ),
-        ]);
-    }
-    out.extend([
-        StreamSpec::new(
-            Stage::Gripper,
-            "/a/gripper",
-            StreamKind::Joints {
-                names: vec!["closure".into(), "holding".into()],
-                field: JointField::Position,
-                links: None,
-            },
-        ),
-        StreamSpec::new(
-            Stage::ObjectPosition,
-            topic::TF,
-            StreamKind::Point {
-                parent: "a/base_link".into(),
-                child: "prism".into(),
-            },
-        ),
-    ]);
-    out
-}
-
-/// What a recording of a dual-arm run stores: the scenario file, the robot description, the
-/// seed (enough to replay it) and its streams.
-pub fn recording_info(
-    a: &DualArm,
-    text: &str,
-    origin: &str,
-    name: &str,
-    seed: u64,
-) -> RecordingInfo {
-    let metadata = [
-        ("scenario", name.to_owned()),
-        ("scenario_kind", super::DUAL_ARM.to_owned()),
-        ("scenario_toml", text.to_owned()),
-        ("scenario_origin", origin.to_owned()),
-        ("urdf", URDF.to_owned()),
-        ("seed", seed.to_string()),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_owned(), v))
-    .collect();
-    RecordingInfo {
-        metadata,
-        streams: streams(a),
-        latched: ARMS
-            .iter()
-            .map(|p| (format!("/{p}/robot_description"), URDF.to_owned()))
-            .collect(),
-    }
-}
-
-/// The live view's scene: both arms, the table, the box and the prism; the camera the
-/// operator of arm A uses.
-pub fn live_scene(s: &DualScenario) -> crate::live::Scene {
-    use crate::live::{CameraRule, Scene, ViewBox};
-    let mut boxes: Vec<ViewBox> = scene_boxes(&s.scene)
-        .into_iter()
-        .map(|b| ViewBox {
-            id: b.name.to_owned(),
-            frame: "world".into(),
-            locked: false,
-            center: b.center,
-            size: b.size,
-            rgba: if b.name == "table" {
-                [0.6, 0.45, 0.3, 1.0]
-            } else {
-                [0.35, 0.35, 0.4, 0.8]
-            },
-        })
-        .collect();
-    boxes.push(ViewBox {
-        id: "prism".into(),
-        frame: "prism".into(),
-        locked: true,
-        center: [0.0; 3],
-        size: [0.03, 0.03, 0.06],
-        rgba: [0.85, 0.2, 0.2, 1.0],
-    });
-    Scene {
-        robots: ARMS
-            .iter()
-            .map(|p| (URDF.to_owned(), format!("{p}/")))
-            .collect(),
-        boxes,
-        camera: CameraRule::ServoView {
-            events: "/a/events".into(),
-            parent: "world".into(),
-            at: [s.scene.table_center[0], s.scene.table_center[1], 0.1],
-            yaw_deg: s.coupling.camera_yaw_deg,
-        },
-    }
 }
 
 /// Run the dual-arm scenario from `text` (named `origin` in errors).
