@@ -8,6 +8,7 @@ pub mod config;
 pub mod inspect;
 pub mod live;
 pub mod pipeline;
+pub mod plot;
 pub mod replay;
 pub mod report;
 pub mod scenarios;

@@ -147,30 +147,68 @@ fn terms_panel(
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 16))
         .margin(8)
-        .x_label_area_size(24)
-        .y_label_area_size(32)
-        .build_cartesian_2d(range.0..range.1, 0.0..1.05)?;
-    chart.configure_mesh().disable_mesh().draw()?;
+        .x_label_area_size(36)
+        .y_label_area_size(48)
+        .build_cartesian_2d(range.0..range.1, 0.0..1.25)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("value")
+        .y_desc("membership")
+        .draw()?;
     for (k, t) in terms.iter().enumerate() {
-        let color = Palette99::pick(k).to_rgba();
+        let c = crate::plot::color(k);
         let pts: Vec<(f64, f64)> = (0..=400)
             .map(|i| {
                 let x = range.0 + (range.1 - range.0) * i as f64 / 400.0;
                 (x, t.membership(x).clamp(0.0, 1.05))
             })
             .collect();
-        chart
-            .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
-            .label(t.name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 14, y)], color.stroke_width(2))
-            });
+        // Each term is named above its peak, in its colour: no legend box over the curves.
+        let peak = pts
+            .iter()
+            .copied()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or((range.0, 0.0));
+        chart.draw_series(LineSeries::new(pts, c.stroke_width(2)))?;
+        chart.draw_series([Text::new(
+            t.name.clone(),
+            (peak.0, peak.1 + 0.17),
+            ("sans-serif", 12).into_font().color(&c),
+        )])?;
     }
-    chart
-        .configure_series_labels()
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.8))
+    Ok(())
+}
+
+/// The heat map's colour for `u` in 0…1 (blue … red).
+fn heat(u: f64) -> HSLColor {
+    HSLColor(0.66 * (1.0 - u.clamp(0.0, 1.0)), 0.8, 0.5)
+}
+
+/// A colour bar for the heat map: `zmin` … `zmax` of `what`.
+fn color_bar(
+    area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    what: &str,
+    (zmin, zmax): (f64, f64),
+) -> Result<()> {
+    let mut bar = ChartBuilder::on(area)
+        .caption(what, ("sans-serif", 14))
+        .margin_top(40)
+        .margin_bottom(44)
+        .margin_right(8)
+        .y_label_area_size(52)
+        .build_cartesian_2d(0.0..1.0, zmin..zmax)?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(7)
         .draw()?;
+    let n = 100;
+    bar.draw_series((0..n).map(|i| {
+        let (a, b) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
+        let (z0, z1) = (zmin + (zmax - zmin) * a, zmin + (zmax - zmin) * b);
+        Rectangle::new([(0.0, z0), (1.0, z1)], heat((a + b) / 2.0).filled())
+    }))?;
     Ok(())
 }
 
@@ -208,7 +246,10 @@ pub fn to_svg(engine: &Engine, s: &Surface) -> Result<String> {
         match &s.y {
             Some((yname, ys)) => {
                 let (ylo, yhi) = (ys[0], ys[ys.len() - 1]);
-                let mut chart = ChartBuilder::on(&bottom)
+                let (w, _) = bottom.dim_in_pixel();
+                let (map, bar) = bottom.split_horizontally(w.saturating_sub(110));
+                color_bar(&bar, &s.output, (zmin, zmax))?;
+                let mut chart = ChartBuilder::on(&map)
                     .caption(
                         format!(
                             "{} over ({}, {}), range {zmin:.3} … {zmax:.3}",
@@ -236,7 +277,7 @@ pub fn to_svg(engine: &Engine, s: &Surface) -> Result<String> {
                             0.5
                         };
                         let color = if z.is_finite() {
-                            HSLColor(0.66 * (1.0 - u), 0.8, 0.5).filled()
+                            heat(u).filled()
                         } else {
                             BLACK.filled()
                         };

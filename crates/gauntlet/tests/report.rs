@@ -6,6 +6,7 @@ use std::process::Command;
 
 use gauntlet::config::Loaded;
 use gauntlet::scenarios::RunOptions;
+use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO};
 use gauntlet::scenarios::glove_fuzzy_ur3e::run;
 
 fn chromium() -> Option<PathBuf> {
@@ -33,7 +34,40 @@ fn the_report_draws_every_figure_in_headless_chromium() {
     let dir = std::env::temp_dir().join(format!("gauntlet-report-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let mcap = recorded(&dir);
-    let html = dir.join("report.html");
+    check(
+        &dir,
+        &mcap,
+        &[
+            "fig4", "fig8-10", "fig13-14", "fig15-18", "fig17", "fig19", "latency",
+        ],
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_dual_arm_report_draws_seed_002s_figures_in_headless_chromium() {
+    let dir = std::env::temp_dir().join(format!("gauntlet-report-dual-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let mcap = dir.join("dual.mcap");
+    let opts = RunOptions {
+        record: Some(mcap.clone()),
+        ..RunOptions::default()
+    };
+    dual_arm::run(DUAL_SCENARIO, "embedded", opts, &mut ()).expect("runs");
+    let page = check(&dir, &mcap, &["fig5", "clearance", "holds"]);
+    // The summary table reads as numbers, not raw floats or `null`.
+    assert!(
+        !page.contains("null") && !page.contains("0000000"),
+        "raw values in the table"
+    );
+    assert!(page.contains("× hold") && page.contains("hold: environment_collision"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Write the report of `mcap`, check that it holds exactly the figures `ids` and no network
+/// reference, and that headless Chromium draws every one of them with no error. Returns the page.
+fn check(dir: &Path, mcap: &Path, ids: &[&str]) -> String {
+    let html = mcap.with_extension("html");
     let out = Command::new(env!("CARGO_BIN_EXE_gauntlet"))
         .args([
             "report".as_ref(),
@@ -49,12 +83,10 @@ fn the_report_draws_every_figure_in_headless_chromium() {
         String::from_utf8_lossy(&out.stderr)
     );
     let page = std::fs::read_to_string(&html).expect("written");
-    assert_eq!(page.matches("<figure").count(), 7);
+    assert_eq!(page.matches("<figure").count(), ids.len());
     // No network: nothing is loaded from elsewhere (SVG's namespace URLs are only names).
     assert!(!page.contains("src=\"http") && !page.contains("href=\"http"));
-    for id in [
-        "fig4", "fig8-10", "fig13-14", "fig15-18", "fig17", "fig19", "latency",
-    ] {
+    for id in ids {
         assert!(page.contains(&format!("id=\"{id}\"")), "{id}");
     }
 
@@ -65,9 +97,12 @@ fn the_report_draws_every_figure_in_headless_chromium() {
             "tools/setup.sh ran but /usr/bin/chromium is missing"
         );
         eprintln!("chromium not installed: browser check skipped (tools/setup.sh installs it)");
-        return;
+        return page;
     };
-    let profile = dir.join("profile");
+    let profile = dir.join(format!(
+        "profile-{}",
+        mcap.file_stem().and_then(|s| s.to_str()).unwrap_or("x")
+    ));
     let out = Command::new(browser)
         .args([
             "--headless",
@@ -95,8 +130,10 @@ fn the_report_draws_every_figure_in_headless_chromium() {
         .find(|l| l.contains("<body"))
         .unwrap_or_else(|| panic!("no body in the dumped DOM: {dom:.400}"));
     assert!(!body.contains("data-errors"), "script errors: {body}");
+    let n = ids.len();
     assert!(
-        body.contains("data-figures=\"7\"") && body.contains("data-drawn=\"7\""),
+        body.contains(&format!("data-figures=\"{n}\""))
+            && body.contains(&format!("data-drawn=\"{n}\"")),
         "not every figure drawn: {body}"
     );
     let console_errors: Vec<&str> = log
@@ -104,5 +141,5 @@ fn the_report_draws_every_figure_in_headless_chromium() {
         .filter(|l| l.contains("CONSOLE") && (l.contains("Uncaught") || l.contains("rror")))
         .collect();
     assert!(console_errors.is_empty(), "{console_errors:?}");
-    std::fs::remove_dir_all(&dir).ok();
+    page
 }

@@ -597,6 +597,48 @@ impl CollisionChecker {
         None
     }
 
+    /// The nearest other body to robot `robot` — another robot or the scene, among the pairs
+    /// the checker checks; its own links are left out — for joint values `q[r]` of each robot:
+    /// the two bodies and their distance (0 if they overlap).
+    /// Every pair is measured — no early exit — so this is for analysis (a report's clearance
+    /// figure), not for the control loop.
+    pub fn clearance(&mut self, q: &[&[f64]], robot: usize) -> Option<Contact> {
+        self.place(q);
+        let mut best: Option<Contact> = None;
+        for &(a, b) in &self.pairs {
+            let (x, y) = (self.bodies[a].robot, self.bodies[b].robot);
+            if (x != Some(robot) && y != Some(robot)) || x == y {
+                continue;
+            }
+            let d = self.distance(a, b);
+            if best.is_none_or(|c| d < c.distance) {
+                best = Some(self.contact(a, b, d));
+            }
+        }
+        best
+    }
+
+    /// The distance of two placed bodies (0 for shapes that overlap or cannot be measured).
+    fn distance(&self, a: usize, b: usize) -> f64 {
+        let (x, y) = (&self.bodies[a], &self.bodies[b]);
+        let mut best = f64::INFINITY;
+        for p in &x.parts {
+            let pp = self.poses[a] * p.local;
+            for q in &y.parts {
+                let pq = self.poses[b] * q.local;
+                let d = parry3d_f64::query::distance(
+                    &to_parry(&pp),
+                    p.shape.as_ref(),
+                    &to_parry(&pq),
+                    q.shape.as_ref(),
+                )
+                .map_or(0.0, |d| d.distance.max(0.0));
+                best = best.min(d);
+            }
+        }
+        best
+    }
+
     /// Pairs checked per call.
     pub fn pair_count(&self) -> usize {
         self.pairs.len()
@@ -645,6 +687,14 @@ mod tests {
             "{hit:?}"
         );
         assert!(hit.distance < 0.005, "{hit:?}");
+        // At home the nearest thing to arm a is some 10 cm or more away, and the clearance
+        // grows as the arm rises from the table.
+        let near = c.clearance(&[&HOME, &HOME], 0).expect("pairs");
+        assert!(near.distance > 0.005, "{near:?}");
+        assert_eq!(
+            c.clearance(&[&down, &HOME], 0).expect("pairs").distance,
+            0.0
+        );
     }
 
     #[test]
