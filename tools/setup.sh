@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Creates tools/.venv with the reference packages (scipy, pyfuzzylite, mcap) from PyPI, and
+# Creates tools/.venv with the reference packages (scipy, pyfuzzylite, mcap, rosbags) and
+# tools/.venv-kin with Pinocchio and TRAC-IK from PyPI, and
 # installs Debian's Chromium for the report's browser test if it is missing.
 # The tests read the committed fixtures and need neither; with them they also compare against
 # live references and load the HTML report in a headless browser.
@@ -10,6 +11,12 @@ if [ ! -x "$here/.venv/bin/python" ]; then
 fi
 "$here/.venv/bin/pip" install -q -r "$here/requirements.txt"
 echo "reference environment ready: $here/.venv"
+# Pinocchio and TRAC-IK for tools/ik_vs_tracik.py: a venv of their own (they need numpy 2).
+if [ ! -x "$here/.venv-kin/bin/python" ]; then
+  python3 -m venv "$here/.venv-kin"
+fi
+"$here/.venv-kin/bin/pip" install -q -r "$here/requirements-kin.txt"
+echo "kinematics references ready: $here/.venv-kin"
 if [ ! -x /usr/bin/chromium ]; then
   sudo=""
   [ "$(id -u)" = 0 ] || sudo="sudo"

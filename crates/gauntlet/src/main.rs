@@ -191,8 +191,14 @@ enum KinCommand {
         chain: ChainArgs,
     },
     /// Tip poses on stdin (CSV `x,y,z,qx,qy,qz,qw`), joint values, `converged` (1/0),
-    /// `residual_m` and `residual_rad` on stdout. Damped least squares with adaptive damping;
-    /// each row starts from the previous solution.
+    /// `residual_m` and `residual_rad` on stdout. Damped least squares with adaptive damping.
+    ///
+    /// A row may give its own start in `start_<joint>` columns, one for every joint (e.g. the
+    /// robot's current configuration, as a teleoperation loop would); without them each row
+    /// starts from the previous row's solution (the first from the joints' mid-range). If that
+    /// start does not converge, five fallback shapes (mid-range, elbow up and down, shoulder
+    /// left and right) and then up to `--restarts` random configurations are tried; the first
+    /// that converges is returned, else the closest. Any other column is an error.
     Ik {
         #[command(flatten)]
         chain: ChainArgs,
@@ -205,6 +211,13 @@ enum KinCommand {
         /// Orientation tolerance, rad.
         #[arg(long, default_value_t = 1e-4)]
         tolerance_rad: f64,
+        /// Random restarts after the given and fallback starts (deterministic: the same input
+        /// gives the same output).
+        #[arg(long, default_value_t = 32)]
+        restarts: usize,
+        /// Add a `solve_us` column: each row's solve time, µs.
+        #[arg(long)]
+        time: bool,
     },
 }
 
@@ -541,6 +554,8 @@ fn run(cli: Cli) -> Result<()> {
                     iterations,
                     tolerance_m,
                     tolerance_rad,
+                    restarts,
+                    time,
                 },
         } => {
             for (name, v) in [
@@ -552,13 +567,22 @@ fn run(cli: Cli) -> Result<()> {
                 }
             }
             let c = gauntlet::tools::load_chain(&chain.urdf, &chain.base, &chain.tip)?;
-            let ik = gauntlet_kinematics::DlsIk {
-                max_iterations: iterations.max(1),
-                tolerance_m,
-                tolerance_rad,
-                ..Default::default()
+            let options = gauntlet::tools::IkOptions {
+                ik: gauntlet_kinematics::DlsIk {
+                    max_iterations: iterations.max(1),
+                    tolerance_m,
+                    tolerance_rad,
+                    ..Default::default()
+                },
+                restarts,
+                time,
             };
-            gauntlet::tools::kin_ik(&c, &ik, std::io::stdin().lock(), std::io::stdout().lock())?;
+            gauntlet::tools::kin_ik(
+                &c,
+                &options,
+                std::io::stdin().lock(),
+                std::io::stdout().lock(),
+            )?;
         }
         Command::Signal {
             command:

@@ -240,34 +240,20 @@ pub fn kin_fk(
     Ok(())
 }
 
-/// Starts tried, in order, when the previous row's solution does not converge: the joints'
-/// mid-range (0 for ±2π joints), then elbow-up / elbow-down shapes of a 6-axis arm.
-fn ik_starts<const N: usize>(chain: &gauntlet_kinematics::Chain) -> Vec<nalgebra::SVector<f64, N>> {
-    let mid = nalgebra::SVector::<f64, N>::from_fn(|k, _| {
-        let l = chain.limits()[k];
-        if l.lower.is_finite() && l.upper.is_finite() {
-            (l.lower + l.upper) / 2.0
-        } else {
-            0.0
-        }
-    });
-    let mut starts = vec![mid];
-    for shape in [
-        [0.0, -1.2, 1.6, -1.6, -1.6, 0.0],
-        [0.0, -2.0, -1.6, -1.0, 1.6, 0.0],
-        [1.6, -1.0, 1.0, 0.0, 1.0, 0.0],
-        [-1.6, -1.0, 1.0, 0.0, -1.0, 0.0],
-    ] {
-        starts.push(nalgebra::SVector::<f64, N>::from_fn(|k, _| {
-            shape.get(k).copied().unwrap_or(0.0)
-        }));
-    }
-    starts
+/// How `kin ik` solves each row.
+#[derive(Debug, Clone, Copy)]
+pub struct IkOptions {
+    /// The solver.
+    pub ik: gauntlet_kinematics::DlsIk,
+    /// Random restarts after the given and fallback starts.
+    pub restarts: usize,
+    /// Add a `solve_us` column: the wall-clock time of the row's solve, µs.
+    pub time: bool,
 }
 
 fn kin_ik_n<const N: usize>(
     chain: &gauntlet_kinematics::Chain,
-    ik: &gauntlet_kinematics::DlsIk,
+    o: &IkOptions,
     input: impl Read,
     output: impl Write,
 ) -> Result<()> {
@@ -283,11 +269,35 @@ fn kin_ik_n<const N: usize>(
             })
         })
         .collect::<Result<_>>()?;
+    let names = chain.joint_names();
+    let start_cols: Vec<Option<usize>> = names
+        .iter()
+        .map(|n| header.iter().position(|h| *h == format!("start_{n}")))
+        .collect();
+    let given = start_cols.iter().filter(|c| c.is_some()).count();
+    if given != 0 && given != N {
+        bail!(
+            "stdin: start columns for {given} of the {N} joints; give `start_<joint>` for all of {} or none",
+            names.join(", ")
+        );
+    }
+    for h in &header {
+        let known =
+            POSE_COLUMNS.contains(&h.as_str()) || names.iter().any(|n| *h == format!("start_{n}"));
+        if !known {
+            bail!(
+                "stdin: unknown column `{h}` (kin ik reads x,y,z,qx,qy,qz,qw and optionally start_<joint> for each of {})",
+                names.join(", ")
+            );
+        }
+    }
     let mut out = csv::Writer::from_writer(output);
-    let mut head: Vec<String> = chain.joint_names().to_vec();
+    let mut head: Vec<String> = names.to_vec();
     head.extend(["converged", "residual_m", "residual_rad"].map(String::from));
+    if o.time {
+        head.push("solve_us".into());
+    }
     out.write_record(&head)?;
-    let starts = ik_starts::<N>(chain);
     let mut warm: Option<nalgebra::SVector<f64, N>> = None;
     let mut line = 1u64;
     rows(&mut reader, &header, |v| {
@@ -307,21 +317,21 @@ fn kin_ik_n<const N: usize>(
             nalgebra::Translation3::new(p(0), p(1), p(2)),
             nalgebra::UnitQuaternion::from_quaternion(quat),
         );
-        let mut best: Option<gauntlet_kinematics::IkSolution<N>> = None;
-        for start in warm.iter().chain(&starts) {
-            let s = ik.solve(chain, &target, start);
-            let better =
-                best.is_none_or(|b| s.residual_m + s.residual_rad < b.residual_m + b.residual_rad);
-            if better {
-                best = Some(s);
+        // The row's own start if it has one, else the previous row's solution.
+        let start = if given == N {
+            let q =
+                nalgebra::SVector::<f64, N>::from_fn(|k, _| start_cols[k].map_or(0.0, |c| v[c]));
+            if let Some(k) = q.iter().position(|x| !x.is_finite()) {
+                bail!("stdin line {line}: `start_{}` is {}", names[k], q[k]);
             }
-            if s.converged {
-                break;
-            }
-        }
-        let Some(s) = best else {
-            bail!("no start configuration");
+            Some(q)
+        } else {
+            warm
         };
+        let started = std::time::Instant::now();
+        let s =
+            o.ik.solve_multi(chain, &target, start.as_slice(), o.restarts, line);
+        let us = started.elapsed().as_secs_f64() * 1e6;
         if s.converged {
             warm = Some(s.q);
         }
@@ -329,6 +339,9 @@ fn kin_ik_n<const N: usize>(
         row.push(u8::from(s.converged).to_string());
         row.push(format_number(s.residual_m));
         row.push(format_number(s.residual_rad));
+        if o.time {
+            row.push(format!("{us:.2}"));
+        }
         out.write_record(&row)?;
         Ok(())
     })?;
@@ -336,24 +349,25 @@ fn kin_ik_n<const N: usize>(
     Ok(())
 }
 
-/// `gauntlet kin ik`: poses in (`x,y,z,qx,qy,qz,qw`), joint values, `converged` (1/0) and the
-/// residuals out. Each row starts from the previous row's solution, then from a few fixed
-/// configurations.
+/// `gauntlet kin ik`: poses in (`x,y,z,qx,qy,qz,qw`, optionally `start_<joint>` for every
+/// joint), joint values, `converged` (1/0) and the residuals out. Each row starts from its own
+/// start if given, else from the previous row's solution; then from fallback shapes and random
+/// restarts until one converges.
 pub fn kin_ik(
     chain: &gauntlet_kinematics::Chain,
-    ik: &gauntlet_kinematics::DlsIk,
+    o: &IkOptions,
     input: impl Read,
     output: impl Write,
 ) -> Result<()> {
     match chain.dof() {
-        1 => kin_ik_n::<1>(chain, ik, input, output),
-        2 => kin_ik_n::<2>(chain, ik, input, output),
-        3 => kin_ik_n::<3>(chain, ik, input, output),
-        4 => kin_ik_n::<4>(chain, ik, input, output),
-        5 => kin_ik_n::<5>(chain, ik, input, output),
-        6 => kin_ik_n::<6>(chain, ik, input, output),
-        7 => kin_ik_n::<7>(chain, ik, input, output),
-        8 => kin_ik_n::<8>(chain, ik, input, output),
+        1 => kin_ik_n::<1>(chain, o, input, output),
+        2 => kin_ik_n::<2>(chain, o, input, output),
+        3 => kin_ik_n::<3>(chain, o, input, output),
+        4 => kin_ik_n::<4>(chain, o, input, output),
+        5 => kin_ik_n::<5>(chain, o, input, output),
+        6 => kin_ik_n::<6>(chain, o, input, output),
+        7 => kin_ik_n::<7>(chain, o, input, output),
+        8 => kin_ik_n::<8>(chain, o, input, output),
         n => bail!("kin ik handles chains of 1 to 8 joints; this one has {n}"),
     }
 }

@@ -250,3 +250,66 @@ fn the_dual_arm_scenario_reports_holds_and_resyncs_as_json() {
     assert!(j["arm_a"]["manual_resyncs"].as_u64() == Some(1));
     assert!(j["control_step_us"]["p99"].as_f64().is_some());
 }
+
+#[test]
+fn kin_ik_takes_a_start_per_row_and_refuses_unknown_columns() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/robots/ur3e_gripper.urdf"
+    );
+    let q = "0.5,-1.2,1.0,-1.0,-1.2,0.3";
+    let (_, poses, _) = gauntlet(
+        &["kin", "fk", "--urdf", urdf],
+        &format!("a,b,c,d,e,f\n{q}\n"),
+    );
+    let pose = poses.lines().nth(1).expect("a pose");
+    let joints = [
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    ];
+    let starts: Vec<String> = joints.iter().map(|j| format!("start_{j}")).collect();
+    // Started next to the true configuration, the solution is that configuration (not another
+    // of the arm's eight branches).
+    let near = "0.45,-1.15,1.05,-0.95,-1.25,0.35";
+    let (code, out, err) = gauntlet(
+        &["kin", "ik", "--urdf", urdf, "--time"],
+        &format!("x,y,z,qx,qy,qz,qw,{}\n{pose},{near}\n", starts.join(",")),
+    );
+    assert_eq!(code, 0, "{err}");
+    let mut lines = out.lines();
+    assert!(
+        lines
+            .next()
+            .expect("header")
+            .ends_with("residual_rad,solve_us")
+    );
+    let cells: Vec<f64> = lines
+        .next()
+        .expect("row")
+        .split(',')
+        .map(|v| v.parse().expect("number"))
+        .collect();
+    let truth: Vec<f64> = q.split(',').map(|v| v.parse().expect("number")).collect();
+    for k in 0..6 {
+        assert!((cells[k] - truth[k]).abs() < 1e-3, "{cells:?}");
+    }
+    assert_eq!(cells[6], 1.0, "converged");
+    // A typo in a column name is an error naming it, not a silently ignored start.
+    let (code, _, err) = gauntlet(
+        &["kin", "ik", "--urdf", urdf],
+        &format!("x,y,z,qx,qy,qz,qw,strat_elbow_joint\n{pose},1.0\n"),
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("strat_elbow_joint"), "{err}");
+    // Starts for some joints but not all are refused too.
+    let (code, _, err) = gauntlet(
+        &["kin", "ik", "--urdf", urdf],
+        &format!("x,y,z,qx,qy,qz,qw,start_elbow_joint\n{pose},1.0\n"),
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("1 of the 6"), "{err}");
+}

@@ -5,5 +5,6 @@ mod ik;
 
 pub use chain::{Chain, JointKind, JointLimit, KinematicsError};
 pub use ik::{
-    DlsIk, IkSolution, condition_number, manipulability, pose_error, singular_values, split,
+    DlsIk, IkSolution, condition_number, fallback_starts, manipulability, pose_error,
+    singular_values, split,
 };
