@@ -229,10 +229,10 @@ pub fn replay(file: &Path, r: &ReplayReport) -> String {
 /// What `gauntlet inspect` prints.
 pub fn inspection(i: &Inspection) -> String {
     let mut s = String::new();
-    out!(s, "file      {} ({} bytes)", i.file, i.bytes);
+    out!(s, "file            {} ({} bytes)", i.file, i.bytes);
     out!(
         s,
-        "state     {}",
+        "state           {}",
         match (&i.damage, i.complete) {
             (None, true) => "complete".to_owned(),
             (Some(d), _) => format!("DAMAGED {d}; everything before is readable"),
@@ -249,7 +249,7 @@ pub fn inspection(i: &Inspection) -> String {
         "scenario_origin",
     ] {
         if let Some(v) = i.metadata.get(k) {
-            out!(s, "{k:<9} {v}");
+            out!(s, "{k:<15} {v}");
         }
     }
     out!(
@@ -285,7 +285,7 @@ pub fn inspection(i: &Inspection) -> String {
     }
     match &i.summary {
         Some(j) => {
-            let f = |k: &str| j.get(k).map(|v| v.to_string()).unwrap_or_default();
+            let f = |k: &str| j.get(k).map(crate::plot::show).unwrap_or_default();
             out!(
                 s,
                 "run summary         task_success {}, placement_error_mm {}, task_time_s {}, steps {}",

@@ -200,3 +200,25 @@ fn two_independent_readers_decode_a_dual_arm_recording() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn dual_arm_runs_in_real_time_with_its_deadlines_counted() {
+    let short = DUAL_SCENARIO.replace("time_limit_s = 120.0", "time_limit_s = 1.0");
+    assert_ne!(
+        short, DUAL_SCENARIO,
+        "the time limit moved: update the test"
+    );
+    let opts = RunOptions {
+        realtime: true,
+        ..RunOptions::default()
+    };
+    let s = dual_arm::run(&short, "short", opts, &mut ()).expect("runs");
+    // Cut at 1 s: the task is unfinished, which the summary says.
+    assert!(!s.task_success && s.failure.is_some());
+    assert_eq!(s.steps, 500);
+    // Paced to the wall clock: 500 steps of 2 ms take about a second, not 25 ms.
+    assert!(s.wall_time_s >= 0.95, "{} s", s.wall_time_s);
+    assert!(s.deadline_misses <= s.steps);
+    assert!(s.control_step_us.p99_9 >= s.control_step_us.p99);
+    assert!(s.control_step_us.worst_at_s.is_some());
+}
