@@ -25,6 +25,9 @@ struct Run {
     recording: Option<RecordingSummary>,
 }
 
+/// Runs a scenario with the given options.
+type Runner<'a> = Box<dyn Fn(RunOptions) -> Run + 'a>;
+
 fn main() {
     let rounds: usize = std::env::args()
         .skip(1)
@@ -42,7 +45,7 @@ fn main() {
         "the dual-arm time limit moved: update the bench"
     );
     let path = std::env::temp_dir().join(format!("gauntlet-bench-rec-{}.mcap", std::process::id()));
-    let scenarios: [(&str, Box<dyn Fn(RunOptions) -> Run>); 2] = [
+    let scenarios: [(&str, Runner<'_>); 2] = [
         (
             "glove-fuzzy-ur3e",
             Box::new(|opts| {
