@@ -14,6 +14,20 @@ pub struct JointState<const N: usize> {
 }
 
 impl<const N: usize> JointState<N> {
+    /// Positions then velocities, into `out` (2·N values: what `Stage::JointStates` records);
+    /// returns the filled part.
+    pub fn values<'a>(&self, out: &'a mut [f64]) -> &'a [f64] {
+        let n = (2 * N).min(out.len());
+        for (k, o) in out.iter_mut().take(n).enumerate() {
+            *o = if k < N {
+                self.position[k]
+            } else {
+                self.velocity[k - N]
+            };
+        }
+        &out[..n]
+    }
+
     /// A robot at rest at `position`.
     pub fn at_rest(t: f64, position: SVector<f64, N>) -> Self {
         Self {

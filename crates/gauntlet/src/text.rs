@@ -15,6 +15,21 @@ macro_rules! out {
     }};
 }
 
+/// The control-step line of a summary (and the deadline misses of a real-time run).
+fn control_step(t: &mut String, p: &gauntlet_runtime::Percentiles, note: &str, misses: u64) {
+    out!(
+        t,
+        "control step        p50 {:.1} us   p99 {:.1} us   p99.9 {:.1} us   max {:.1} us{note}",
+        p.p50,
+        p.p99,
+        p.p99_9,
+        p.max
+    );
+    if misses > 0 {
+        out!(t, "deadline misses     {misses}");
+    }
+}
+
 /// The summary of a `glove-fuzzy-ur3e` run, as printed.
 pub fn glove_summary(s: &Summary) -> String {
     let mut text = String::new();
@@ -54,18 +69,7 @@ pub fn glove_summary(s: &Summary) -> String {
         "RMS jerk            {} deg/s^3",
         row(&s.rms_jerk_deg_s3, 0)
     );
-    let p = s.control_step_us;
-    out!(
-        t,
-        "control step        p50 {:.1} us   p99 {:.1} us   p99.9 {:.1} us   max {:.1} us",
-        p.p50,
-        p.p99,
-        p.p99_9,
-        p.max
-    );
-    if s.deadline_misses > 0 {
-        out!(t, "deadline misses     {}", s.deadline_misses);
-    }
+    control_step(t, &s.control_step_us, "", s.deadline_misses);
     let l = s.sample_to_command_latency_ms;
     out!(
         t,
@@ -137,19 +141,8 @@ pub fn dual_summary(s: &DualSummary) -> String {
         "invalid sent        {} configurations",
         s.invalid_configurations_sent
     );
-    let p = s.control_step_us;
-    out!(
-        t,
-        "control step        p50 {:.1} us   p99 {:.1} us   p99.9 {:.1} us   max {:.1} us (two arms, {} collision pairs)",
-        p.p50,
-        p.p99,
-        p.p99_9,
-        p.max,
-        s.collision_pairs
-    );
-    if s.deadline_misses > 0 {
-        out!(t, "deadline misses     {}", s.deadline_misses);
-    }
+    let pairs = format!(" (two arms, {} collision pairs)", s.collision_pairs);
+    control_step(t, &s.control_step_us, &pairs, s.deadline_misses);
     text
 }
 

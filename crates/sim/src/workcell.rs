@@ -33,6 +33,18 @@ pub struct Workcell {
 }
 
 impl Workcell {
+    /// Tap the gripper (closure, whether it holds the object) and the object's position.
+    pub fn record(&self, t: f64, tap: &mut impl gauntlet_core::Tap) {
+        let w = self.state();
+        tap.record(
+            gauntlet_core::Stage::Gripper,
+            t,
+            &[w.closure, f64::from(u8::from(w.holding))],
+        );
+        let o = w.object_in_world;
+        tap.record(gauntlet_core::Stage::ObjectPosition, t, &[o.x, o.y, o.z]);
+    }
+
     /// Closing or opening speed, full travel per second.
     const SPEED: f64 = 2.5;
     /// Released from higher than this above rest, the object counts as dropped.

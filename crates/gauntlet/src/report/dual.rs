@@ -12,7 +12,7 @@ use plotters::prelude::*;
 use super::{Figures, MAX_POINTS, Mark, Series, tcp_views};
 use crate::plot::{LEGEND_W, Line, chart_on, color, legend, lines, svg};
 use crate::replay::Recording;
-use crate::scenarios::dual_arm::{ARMS, DualScenario, build};
+use crate::scenarios::dual_arm::{ARMS, DualScenario, arm_topic, build};
 
 /// What one arm's streams hold.
 #[derive(Default)]
@@ -32,13 +32,7 @@ fn collect(rec: &Recording) -> Result<[Arm; 2]> {
     let mut bad = None;
     gauntlet_record::walk(&rec.bytes, |m| {
         let topic = m.channel.topic.as_str();
-        let Some((k, what)) = ARMS.iter().enumerate().find_map(|(k, p)| {
-            topic
-                .strip_prefix('/')
-                .and_then(|t| t.strip_prefix(p))
-                .and_then(|t| t.strip_prefix('/'))
-                .map(|w| (k, w))
-        }) else {
+        let Some((k, what)) = arm_topic(topic) else {
             return;
         };
         let a = &mut arms[k];

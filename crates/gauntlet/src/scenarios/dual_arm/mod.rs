@@ -35,6 +35,18 @@ const URDF: &str = crate::config::DEFAULT_URDF;
 /// The arms' names: the prefix of their topics and frames.
 pub const ARMS: [&str; 2] = ["a", "b"];
 
+/// The arm of a topic of this scenario and the rest of its name: `/b/tracker/raw` → (1,
+/// `tracker/raw`).
+pub fn arm_topic(topic: &str) -> Option<(usize, &str)> {
+    ARMS.iter().enumerate().find_map(|(k, p)| {
+        topic
+            .strip_prefix('/')
+            .and_then(|t| t.strip_prefix(p))
+            .and_then(|t| t.strip_prefix('/'))
+            .map(|w| (k, w))
+    })
+}
+
 fn deg6(v: [f64; 6]) -> SVector<f64, 6> {
     SVector::from(v.map(f64::to_radians))
 }
@@ -207,22 +219,12 @@ impl gauntlet_runtime::Scenario for DualArm {
         for (k, servo) in self.servos.iter_mut().enumerate() {
             servo.arm_mut().inner_mut().inner_mut().advance(self.dt);
             let after = servo.arm().state();
-            let mut state = [0.0; 12];
-            state[..6].copy_from_slice(after.position.as_slice());
-            state[6..].copy_from_slice(after.velocity.as_slice());
-            tap.record(Stage::JointStates(k as u8), t, &state);
+            tap.record(Stage::JointStates(k as u8), t, after.values(&mut [0.0; 12]));
         }
         let qa = self.servos[0].arm().state().position;
         self.workcell
             .advance(self.dt, qa.as_slice(), self.operators[0].grip);
-        let w = self.workcell.state();
-        tap.record(
-            Stage::Gripper,
-            t,
-            &[w.closure, f64::from(u8::from(w.holding))],
-        );
-        let o = w.object_in_world;
-        tap.record(Stage::ObjectPosition, t, &[o.x, o.y, o.z]);
+        self.workcell.record(t, tap);
     }
 
     fn input_age(&self, t: f64) -> Option<f64> {

@@ -8,7 +8,7 @@ use gauntlet_core::{NullTap, TrackerSample};
 use gauntlet_record::{ButtonsMsg, EventMsg, JointStateMsg, PoseMsg};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 
-use super::{ARMS, DualScenario, build};
+use super::{ARMS, DualScenario, arm_topic, build};
 use crate::replay::{Recording, ReplayReport};
 
 /// What the walk over the file found, in file order.
@@ -40,13 +40,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
             return;
         }
         let topic = m.channel.topic.as_str();
-        let Some((k, what)) = ARMS.iter().enumerate().find_map(|(k, p)| {
-            topic
-                .strip_prefix('/')
-                .and_then(|t| t.strip_prefix(p))
-                .and_then(|t| t.strip_prefix('/'))
-                .map(|w| (k, w))
-        }) else {
+        let Some((k, what)) = arm_topic(topic) else {
             return;
         };
         let decoded = match what {

@@ -322,22 +322,12 @@ impl<C: JointVelocityController> Assembly<C> {
             .inner_mut()
             .advance(self.dt);
         let after = self.joints.arm().state();
-        let mut state = [0.0; 12];
-        state[..6].copy_from_slice(after.position.as_slice());
-        state[6..].copy_from_slice(after.velocity.as_slice());
-        tap.record(Stage::JointStates(0), t, &state);
+        tap.record(Stage::JointStates(0), t, after.values(&mut [0.0; 12]));
         self.metrics.add(after.velocity.into());
         let closed = self.pipeline.gripper() == Gripper::Closed;
         self.workcell
             .advance(self.dt, after.position.as_slice(), closed);
-        let w = self.workcell.state();
-        tap.record(
-            Stage::Gripper,
-            t,
-            &[w.closure, f64::from(u8::from(w.holding))],
-        );
-        let o = w.object_in_world;
-        tap.record(Stage::ObjectPosition, t, &[o.x, o.y, o.z]);
+        self.workcell.record(t, tap);
     }
 }
 
