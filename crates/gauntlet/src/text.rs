@@ -120,7 +120,12 @@ pub fn dual_summary(s: &DualSummary) -> String {
         s.wall_time_s
     );
     for (name, a) in [("arm a", &s.arm_a), ("arm b", &s.arm_b)] {
-        let holds: Vec<String> = a.holds.iter().map(|(k, v)| format!("{k} {v}")).collect();
+        let holds: Vec<String> = a
+            .holds
+            .iter()
+            .filter(|(_, v)| **v > 0)
+            .map(|(k, v)| format!("{k} {v}"))
+            .collect();
         out!(
             t,
             "{name}               holds: {}; re-syncs: {} automatic, {} manual; {} re-couplings for a camera or scale change; {} steps holding; {} limiter clamps",

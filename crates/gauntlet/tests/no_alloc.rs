@@ -1,23 +1,39 @@
-//! The control step — glove polling, filter, normalisation, mapping, six fuzzy evaluations,
-//! supervisor, command — allocates nothing once warm (DESIGN.md: the loop never allocates).
+//! The control step of every scenario allocates nothing once warm (DESIGN.md: the loop never
+//! allocates): seed 000's glove polling, filter, normalisation, mapping, six fuzzy evaluations,
+//! guard, supervisor and command; seed 002's tracker polling, coupling, IK, guard — holds,
+//! refusals and re-synchronisations included — limiter and watchdog for both arms.
 #![allow(unsafe_code)] // one GlobalAlloc impl that forwards to the system allocator
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use gauntlet::config::Loaded;
+use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO, DualScenario};
 use gauntlet::scenarios::glove_fuzzy_ur3e::assemble;
 use gauntlet_core::NullTap;
 use gauntlet_mapping::Fuzzy;
+use gauntlet_runtime::Scenario;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Per thread: the tests run in parallel. A const-initialised `Cell` needs no allocation
+    // and no destructor, so the allocator may touch it.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+fn count() {
+    ALLOCATIONS.with(|c| c.set(c.get() + 1));
+}
 
 // SAFETY: forwards every call to `System` unchanged; only counts.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -26,7 +42,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.realloc(ptr, layout, new) }
     }
@@ -44,9 +60,9 @@ fn control_step_allocates_nothing() {
     for k in 0..6000 {
         let t = k as f64 * a.dt;
         a.world_step(t); // the simulated world may allocate; it is not the control loop
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         a.control_step(t, &mut NullTap).expect("arm accepts");
-        let after = ALLOCATIONS.load(Ordering::Relaxed);
+        let after = allocations();
         if k >= 500 {
             in_control += after - before;
         }
@@ -55,5 +71,31 @@ fn control_step_allocates_nothing() {
     assert_eq!(
         in_control, 0,
         "the control step allocated {in_control} times in 5500 steps"
+    );
+}
+
+#[test]
+fn the_dual_arm_control_step_allocates_nothing_through_holds_and_resyncs() {
+    let s = DualScenario::parse(DUAL_SCENARIO, "embedded").expect("parses");
+    let mut a = dual_arm::assemble(&s, 7).expect("assembles");
+    let dt = a.period_s();
+    let mut in_control = 0;
+    let mut k = 0u64;
+    while !a.finished() && k < 20_000 {
+        let t = gauntlet_core::clock::on_clock(k as f64 * dt);
+        a.world(t, &mut NullTap);
+        let before = allocations();
+        a.control(t, &mut NullTap).expect("arms accept");
+        in_control += allocations() - before;
+        a.physics(t, &mut NullTap);
+        k += 1;
+    }
+    assert!(a.finished(), "the run did not finish in {k} steps");
+    let c = a.servos[0].counts();
+    // The run went through what could allocate: holds, re-syncs, the clutch, view changes.
+    assert!(c.total_holds() >= 2 && c.automatic_resyncs >= 2 && c.manual_resyncs == 1);
+    assert_eq!(
+        in_control, 0,
+        "the dual-arm control step allocated {in_control} times in {k} steps"
     );
 }

@@ -81,9 +81,10 @@ impl ServoEvent {
 }
 
 /// What one arm's servo did.
-#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct ServoCounts {
-    /// Holds begun, by reason.
+    /// Holds begun, by reason (every reason present from the start, so that counting a hold in
+    /// the loop never allocates).
     pub holds: BTreeMap<&'static str, u64>,
     /// Automatic re-synchronisations (the command became valid again).
     pub automatic_resyncs: u64,
@@ -164,6 +165,29 @@ pub struct PoseServo<D> {
     counts: ServoCounts,
     dt: f64,
     trace: bool,
+}
+
+impl Default for ServoCounts {
+    fn default() -> Self {
+        Self {
+            holds: HoldReason::ALL.iter().map(|r| (r.name(), 0)).collect(),
+            automatic_resyncs: 0,
+            manual_resyncs: 0,
+            view_recouplings: 0,
+            steps_holding: 0,
+            invalid_configurations_sent: 0,
+            limiter_clamps: 0,
+            rejected_samples: 0,
+            slowdown_steps: 0,
+        }
+    }
+}
+
+impl ServoCounts {
+    /// Holds begun, all reasons together.
+    pub fn total_holds(&self) -> u64 {
+        self.holds.values().sum()
+    }
 }
 
 impl<D: ArmDriver<6>> PoseServo<D> {
@@ -502,7 +526,9 @@ impl<D: ArmDriver<6>> PoseServo<D> {
                                     self.arm.inner().last_command().as_slice()
                                 );
                             }
-                            *self.counts.holds.entry(refusal.reason.name()).or_default() += 1;
+                            if let Some(n) = self.counts.holds.get_mut(refusal.reason.name()) {
+                                *n += 1;
+                            }
                             self.state = ServoState::Holding(refusal.reason);
                             self.event(
                                 t,

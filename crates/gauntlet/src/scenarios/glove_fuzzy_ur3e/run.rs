@@ -190,6 +190,8 @@ pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut dyn Progress) -> Re
     let kind = opts.controller.unwrap_or(loaded.scenario.controller);
     let seed = opts.seed.unwrap_or(loaded.scenario.seed);
     let pacing = opts.pacing();
+    // Everything that can fail before the live view's server starts.
+    let info = recording_info(loaded, kind, seed)?;
     let (live, mirror) = match opts.live {
         Some(port) => {
             let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
@@ -209,7 +211,7 @@ pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut dyn Progress) -> Re
     let recording = if opts.record.is_some() || mirror.is_some() {
         Some(Recording {
             path: opts.record.clone(),
-            info: recording_info(loaded, kind, seed)?,
+            info,
             mirror,
         })
     } else {
