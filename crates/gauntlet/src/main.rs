@@ -13,8 +13,8 @@ use gauntlet::text;
 use gauntlet_runtime::{Progress, RecordingSummary};
 use indicatif::{ProgressBar, ProgressStyle};
 
-/// Teleoperate robot arms and hands from data gloves — filtered, mapped, fuzzy- or
-/// PID-controlled, supervised for safety, simulated or real.
+/// Teleoperate robot arms from data gloves and wrist trackers — filtered, mapped, fuzzy- or
+/// piecewise-controlled or servoed through IK, supervised for safety, recorded; in simulation.
 #[derive(Parser)]
 #[command(name = "gauntlet", version, about, long_about = None)]
 struct Cli {

@@ -313,3 +313,30 @@ fn kin_ik_takes_a_start_per_row_and_refuses_unknown_columns() {
     assert_eq!(code, 1);
     assert!(err.contains("1 of the 6"), "{err}");
 }
+
+#[test]
+fn run_lists_the_scenarios_and_refuses_what_a_scenario_cannot_use() {
+    let (code, out, err) = gauntlet(&["run", "--list"], "");
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 2, "{out}");
+    assert!(lines[0].starts_with("glove-fuzzy-ur3e ") && lines[1].starts_with("dual-arm "));
+    let (code, _, err) = gauntlet(
+        &["run", "dual-arm", "--controller", "fuzzy", "--no-record"],
+        "",
+    );
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("--controller") && err.contains("dual-arm"),
+        "{err}"
+    );
+    let (code, _, err) = gauntlet(&["run", "tripple-arm"], "");
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("tripple-arm") && err.contains("--list"),
+        "{err}"
+    );
+    let (code, out, _) = gauntlet(&["run", "dual-arm", "--show-default-config"], "");
+    assert_eq!(code, 0);
+    assert!(out.contains("name = \"dual-arm\""), "{out:.200}");
+}

@@ -193,6 +193,22 @@ fn every_stream_kind_decodes_to_what_was_tapped() {
     let mut seen = 0;
     let c = walk(&file, |m| {
         seen += 1;
+        // Every cut of every message is an error for every decoder, never a panic or a value.
+        for cut in 0..m.data.len() {
+            let d = &m.data[..cut];
+            assert!(PoseMsg::decode(d).is_err() || m.channel.topic != "/a/tracker/raw");
+            assert!(ButtonsMsg::decode(d).is_err() || m.channel.topic != "/a/tracker/buttons");
+            assert!(VerdictMsg::decode(d).is_err() || m.channel.topic != "/a/guard");
+            assert!(EventMsg::decode(d).is_err() || m.channel.topic != "/a/events");
+            // Decoding as the wrong type must not panic either.
+            let _ = (
+                PoseMsg::decode(d),
+                ButtonsMsg::decode(d),
+                VerdictMsg::decode(d),
+                EventMsg::decode(d),
+                JointStateMsg::decode(d),
+            );
+        }
         match m.channel.topic.as_str() {
             "/a/tracker/raw" => {
                 let p = PoseMsg::decode(m.data).expect("pose");
