@@ -122,6 +122,10 @@ pub fn walk(file: &[u8], mut visit: impl FnMut(Message<'_>)) -> Result<Contents,
             return Ok(c);
         }
         let body = &rest[9..9 + len as usize];
+        if let Err(what) = lengths_fit(op, body) {
+            c.damage = damage(at, format!("record (opcode {op:#04x}): {what}"));
+            return Ok(c);
+        }
         let record = match mcap::read::parse_record(op, body) {
             Ok(r) => r,
             Err(e) => {
@@ -132,25 +136,15 @@ pub fn walk(file: &[u8], mut visit: impl FnMut(Message<'_>)) -> Result<Contents,
         let next = at + 9 + len as usize;
         match record {
             Record::Chunk { header, data } => {
-                // Decode the whole chunk (its CRC is checked at its end) before delivering any
-                // of it: a damaged chunk delivers nothing.
-                let mut inner = Vec::new();
-                let reader = match mcap::read::ChunkReader::new(header, &data) {
+                // Decode the whole chunk (its CRC checked) before delivering any of it: a
+                // damaged chunk delivers nothing.
+                let inner = match chunk_records(&header, &data) {
                     Ok(r) => r,
-                    Err(e) => {
-                        c.damage = damage(at, format!("chunk: {e}"));
+                    Err(what) => {
+                        c.damage = damage(at, format!("chunk: {what}"));
                         return Ok(c);
                     }
                 };
-                for r in reader {
-                    match r {
-                        Ok(r) => inner.push(r),
-                        Err(e) => {
-                            c.damage = damage(at, format!("chunk does not decode: {e}"));
-                            return Ok(c);
-                        }
-                    }
-                }
                 for r in inner {
                     if let Err(what) = take(r, &mut schemas, &mut c, &mut visit) {
                         c.damage = damage(at, what);
@@ -181,6 +175,192 @@ pub fn walk(file: &[u8], mut visit: impl FnMut(Message<'_>)) -> Result<Contents,
         "file ends without a footer: the recording was cut short".into(),
     );
     Ok(c)
+}
+
+/// Largest chunk Gauntlet decompresses, bytes (its writer closes chunks at 1 MiB).
+const MAX_CHUNK: u64 = 1 << 30;
+
+/// A chunk's records, decompressed and CRC-checked, each record's lengths checked before it is
+/// parsed. Reading the chunk here, not through the `mcap` crate's streaming chunk reader, lets
+/// every length in it be checked against the bytes that are really there: a corrupted length
+/// must be an error, not an allocation of gigabytes (found by the `recording` fuzz target).
+fn chunk_records(
+    header: &mcap::records::ChunkHeader,
+    data: &[u8],
+) -> Result<Vec<Record<'static>>, String> {
+    let size = header.uncompressed_size;
+    let plain: std::borrow::Cow<'_, [u8]> = match header.compression.as_str() {
+        "" => std::borrow::Cow::Borrowed(data),
+        "lz4" => {
+            // LZ4 expands at most about 255-fold; a larger claim is damage.
+            if size > MAX_CHUNK || size > (data.len() as u64 + 64) * 255 {
+                return Err(format!(
+                    "claims {size} uncompressed bytes from {} compressed",
+                    data.len()
+                ));
+            }
+            let mut out = Vec::with_capacity(size as usize);
+            let decoder = lz4::Decoder::new(data).map_err(|e| format!("lz4: {e}"))?;
+            std::io::Read::read_to_end(&mut std::io::Read::take(decoder, size + 1), &mut out)
+                .map_err(|e| format!("lz4: {e}"))?;
+            std::borrow::Cow::Owned(out)
+        }
+        other => return Err(format!("unsupported compression `{other}`")),
+    };
+    if plain.len() as u64 != size {
+        return Err(format!(
+            "{} bytes decompressed, the header says {size}",
+            plain.len()
+        ));
+    }
+    if header.uncompressed_crc != 0 && crc32fast::hash(&plain) != header.uncompressed_crc {
+        return Err("CRC mismatch".into());
+    }
+    let mut records = Vec::new();
+    let mut at = 0usize;
+    while at < plain.len() {
+        let rest = &plain[at..];
+        if rest.len() < 9 {
+            return Err(format!("a record header is cut at byte {at} of the chunk"));
+        }
+        let op = rest[0];
+        let mut len = [0u8; 8];
+        len.copy_from_slice(&rest[1..9]);
+        let len = u64::from_le_bytes(len);
+        if len > (rest.len() - 9) as u64 {
+            return Err(format!(
+                "record (opcode {op:#04x}) at byte {at} claims {len} bytes, {} are left",
+                rest.len() - 9
+            ));
+        }
+        let body = &rest[9..9 + len as usize];
+        lengths_fit(op, body)
+            .map_err(|e| format!("record (opcode {op:#04x}) at byte {at}: {e}"))?;
+        let record = mcap::read::parse_record(op, body)
+            .map_err(|e| format!("record (opcode {op:#04x}) at byte {at}: {e}"))?;
+        records.push(record.into_owned());
+        at += 9 + len as usize;
+    }
+    Ok(records)
+}
+
+/// Checks that every length prefix inside a record's body fits in the body (MCAP's record
+/// layouts), so that parsing it never reserves memory for bytes that are not there.
+fn lengths_fit(op: u8, body: &[u8]) -> Result<(), String> {
+    struct Fields<'a> {
+        b: &'a [u8],
+        at: usize,
+    }
+    impl Fields<'_> {
+        fn skip(&mut self, n: u64, what: &str) -> Result<(), String> {
+            let left = (self.b.len() - self.at) as u64;
+            if n > left {
+                return Err(format!("{what} of {n} bytes, {left} are left"));
+            }
+            self.at += n as usize;
+            Ok(())
+        }
+        fn uint(&mut self, n: usize, what: &str) -> Result<u64, String> {
+            let at = self.at;
+            self.skip(n as u64, what)?;
+            let mut v = [0u8; 8];
+            v[..n].copy_from_slice(&self.b[at..at + n]);
+            Ok(u64::from_le_bytes(v))
+        }
+        /// A `u32`-prefixed string or byte array.
+        fn bytes32(&mut self, what: &str) -> Result<(), String> {
+            let n = self.uint(4, what)?;
+            self.skip(n, what)
+        }
+        /// A `u64`-prefixed byte array.
+        fn bytes64(&mut self, what: &str) -> Result<(), String> {
+            let n = self.uint(8, what)?;
+            self.skip(n, what)
+        }
+        /// A map of strings to strings: a `u32` byte length, then the entries.
+        fn string_map(&mut self, what: &str) -> Result<(), String> {
+            let n = self.uint(4, what)?;
+            let end = self.at as u64 + n;
+            self.skip(n, what)?;
+            let mut inner = Fields {
+                b: &self.b[..end as usize],
+                at: end as usize - n as usize,
+            };
+            while inner.at < inner.b.len() {
+                inner.bytes32(what)?;
+                inner.bytes32(what)?;
+            }
+            Ok(())
+        }
+    }
+    let mut f = Fields { b: body, at: 0 };
+    match op {
+        0x01 => {
+            f.bytes32("header profile")?;
+            f.bytes32("header library")?;
+        }
+        0x03 => {
+            f.uint(2, "schema id")?;
+            f.bytes32("schema name")?;
+            f.bytes32("schema encoding")?;
+            f.bytes32("schema data")?;
+        }
+        0x04 => {
+            f.uint(4, "channel ids")?;
+            f.bytes32("channel topic")?;
+            f.bytes32("channel encoding")?;
+            f.string_map("channel metadata")?;
+        }
+        0x06 => {
+            f.uint(8, "chunk start")?;
+            f.uint(8, "chunk end")?;
+            f.uint(8, "chunk size")?;
+            f.uint(4, "chunk crc")?;
+            f.bytes32("chunk compression")?;
+            f.bytes64("chunk records")?;
+        }
+        0x07 => {
+            f.uint(2, "message index channel")?;
+            f.bytes32("message index entries")?;
+        }
+        0x08 => {
+            for _ in 0..4 {
+                f.uint(8, "chunk index")?;
+            }
+            f.bytes32("chunk index offsets")?;
+            f.uint(8, "chunk index length")?;
+            f.bytes32("chunk index compression")?;
+        }
+        0x09 => {
+            f.uint(8, "attachment log time")?;
+            f.uint(8, "attachment create time")?;
+            f.bytes32("attachment name")?;
+            f.bytes32("attachment media type")?;
+            f.bytes64("attachment data")?;
+        }
+        0x0A => {
+            for _ in 0..5 {
+                f.uint(8, "attachment index")?;
+            }
+            f.bytes32("attachment index name")?;
+            f.bytes32("attachment index media type")?;
+        }
+        0x0B => {
+            f.skip(8 + 2 + 4 * 4 + 8 + 8, "statistics")?;
+            f.bytes32("statistics channel counts")?;
+        }
+        0x0C => {
+            f.bytes32("metadata name")?;
+            f.string_map("metadata")?;
+        }
+        0x0D => {
+            f.uint(8, "metadata index offset")?;
+            f.uint(8, "metadata index length")?;
+            f.bytes32("metadata index name")?;
+        }
+        _ => {}
+    }
+    Ok(())
 }
 
 fn take(

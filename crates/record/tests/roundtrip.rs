@@ -276,3 +276,41 @@ fn the_shipped_ros2_interface_package_matches_the_recorded_schemas() {
         );
     }
 }
+
+#[test]
+fn a_length_that_claims_more_than_the_file_is_damage_not_an_allocation() {
+    // A header record whose profile string claims 2 GiB (what the `recording` fuzz target
+    // found: the MCAP parser reserved the memory before reading).
+    let mut file = b"\x89MCAP0\r\n".to_vec();
+    file.push(0x01);
+    file.extend_from_slice(&8u64.to_le_bytes());
+    file.extend_from_slice(&0x8000_0000u32.to_le_bytes());
+    file.extend_from_slice(&0u32.to_le_bytes());
+    let c = walk(&file, |_| {}).expect("is MCAP");
+    let d = c.damage.expect("damage");
+    assert_eq!(d.offset, 8, "{d}");
+    assert!(d.what.contains("header profile"), "{d}");
+    // The same inside a chunk: a channel whose topic claims 4 GiB.
+    let mut inner = vec![0x04u8];
+    let mut body = Vec::new();
+    body.extend_from_slice(&1u16.to_le_bytes());
+    body.extend_from_slice(&0u16.to_le_bytes());
+    body.extend_from_slice(&u32::MAX.to_le_bytes());
+    inner.extend_from_slice(&(body.len() as u64).to_le_bytes());
+    inner.extend_from_slice(&body);
+    let mut chunk = Vec::new();
+    chunk.extend_from_slice(&0u64.to_le_bytes());
+    chunk.extend_from_slice(&0u64.to_le_bytes());
+    chunk.extend_from_slice(&(inner.len() as u64).to_le_bytes());
+    chunk.extend_from_slice(&0u32.to_le_bytes());
+    chunk.extend_from_slice(&0u32.to_le_bytes()); // no compression
+    chunk.extend_from_slice(&(inner.len() as u64).to_le_bytes());
+    chunk.extend_from_slice(&inner);
+    let mut file = b"\x89MCAP0\r\n".to_vec();
+    file.push(0x06);
+    file.extend_from_slice(&(chunk.len() as u64).to_le_bytes());
+    file.extend_from_slice(&chunk);
+    let c = walk(&file, |_| {}).expect("is MCAP");
+    let d = c.damage.expect("damage");
+    assert!(d.what.contains("channel topic"), "{d}");
+}
