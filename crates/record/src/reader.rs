@@ -122,6 +122,14 @@ pub fn walk(file: &[u8], mut visit: impl FnMut(Message<'_>)) -> Result<Contents,
             return Ok(c);
         }
         let body = &rest[9..9 + len as usize];
+        let next = at + 9 + len as usize;
+        if !READ.contains(&op) {
+            // Indexes, statistics, attachments: nothing a walk needs, and not parsed (less of
+            // the parser exposed to damaged bytes; the `recording` fuzz target found a panic in
+            // the attachment parser).
+            at = next;
+            continue;
+        }
         if let Err(what) = lengths_fit(op, body) {
             c.damage = damage(at, format!("record (opcode {op:#04x}): {what}"));
             return Ok(c);
@@ -133,7 +141,6 @@ pub fn walk(file: &[u8], mut visit: impl FnMut(Message<'_>)) -> Result<Contents,
                 return Ok(c);
             }
         };
-        let next = at + 9 + len as usize;
         match record {
             Record::Chunk { header, data } => {
                 // Decode the whole chunk (its CRC checked) before delivering any of it: a
@@ -176,6 +183,9 @@ pub fn walk(file: &[u8], mut visit: impl FnMut(Message<'_>)) -> Result<Contents,
     );
     Ok(c)
 }
+
+/// The records a walk reads: header, footer, schema, channel, message, chunk, metadata.
+const READ: [u8; 7] = [0x01, 0x02, 0x03, 0x04, 0x05, 0x06, 0x0C];
 
 /// Largest chunk Gauntlet decompresses, bytes (its writer closes chunks at 1 MiB).
 const MAX_CHUNK: u64 = 1 << 30;
@@ -234,6 +244,11 @@ fn chunk_records(
             ));
         }
         let body = &rest[9..9 + len as usize];
+        // A chunk holds schemas, channels and messages; anything else in one is skipped.
+        if !matches!(op, 0x03..=0x05) {
+            at += 9 + len as usize;
+            continue;
+        }
         lengths_fit(op, body)
             .map_err(|e| format!("record (opcode {op:#04x}) at byte {at}: {e}"))?;
         let record = mcap::read::parse_record(op, body)
@@ -337,6 +352,7 @@ fn lengths_fit(op: u8, body: &[u8]) -> Result<(), String> {
             f.bytes32("attachment name")?;
             f.bytes32("attachment media type")?;
             f.bytes64("attachment data")?;
+            f.uint(4, "attachment crc")?;
         }
         0x0A => {
             for _ in 0..5 {

@@ -314,3 +314,15 @@ fn a_length_that_claims_more_than_the_file_is_damage_not_an_allocation() {
     let d = c.damage.expect("damage");
     assert!(d.what.contains("channel topic"), "{d}");
 }
+
+#[test]
+fn the_inputs_the_fuzzer_found_are_damage_not_a_panic() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzzed");
+    for name in ["attachment-panic.mcap", "header-2gib.mcap"] {
+        let bytes = std::fs::read(dir.join(name)).expect("fixture");
+        // Either not MCAP at all, or read up to a named damage: never a panic or an abort.
+        if let Ok(c) = walk(&bytes, |_| {}) {
+            assert!(c.damage.is_some() || c.complete, "{name}");
+        }
+    }
+}
