@@ -101,6 +101,25 @@ fn the_same_seed_records_the_same_run_and_it_replays_bit_for_bit() {
         "holds, re-syncs, clutch, views"
     );
     assert!(i.peak_joint_speed_deg_s.contains_key("/b/joint_states"));
+    // The hands and wrists are frames on /tf, for viewers.
+    let tf: Vec<Vec<u8>> = ma
+        .iter()
+        .filter(|(t, _, _)| t == "/tf")
+        .map(|(_, _, d)| d.clone())
+        .collect();
+    for frame in [
+        "a/hand",
+        "b/hand",
+        "a/wrist",
+        "a/base_link",
+        "b/wrist_3_link",
+    ] {
+        assert!(
+            tf.iter()
+                .any(|d| d.windows(frame.len()).any(|w| w == frame.as_bytes())),
+            "no {frame} on /tf"
+        );
+    }
     assert!(i.summary.is_some());
     std::fs::remove_dir_all(&dir).ok();
 }

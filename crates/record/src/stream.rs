@@ -49,10 +49,13 @@ pub enum StreamKind {
         /// Joint names.
         names: Vec<String>,
     },
-    /// `geometry_msgs/msg/PoseStamped` from `x y z qx qy qz qw`.
+    /// `geometry_msgs/msg/PoseStamped` from `x y z qx qy qz qw`; with `child_frame`, the pose
+    /// is also a frame of that name on `/tf` (child of `frame_id`), so viewers draw it.
     Pose {
         /// The frame the pose is in.
         frame_id: String,
+        /// The frame it also is on `/tf`, if any.
+        child_frame: Option<String>,
     },
     /// `sensor_msgs/msg/Joy` with the values as buttons (no axes).
     Buttons,

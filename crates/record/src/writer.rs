@@ -422,9 +422,12 @@ impl Output {
         for spec in info.streams {
             let channel = ch.get(&spec.topic, spec.kind.schema(), false)?;
             let tf = match &spec.kind {
-                StreamKind::Joints { links: Some(_), .. } | StreamKind::Point { .. } => {
-                    Some(ch.get(topic::TF, schema::TF_MESSAGE, false)?)
-                }
+                StreamKind::Joints { links: Some(_), .. }
+                | StreamKind::Point { .. }
+                | StreamKind::Pose {
+                    child_frame: Some(_),
+                    ..
+                } => Some(ch.get(topic::TF, schema::TF_MESSAGE, false)?),
                 _ => None,
             };
             streams.push(Stream {
@@ -558,6 +561,7 @@ impl Output {
         let at = |i: usize| v.get(i).copied().unwrap_or(f64::NAN);
         // Which channel gets the encoded message; joint streams with links add `/tf` after.
         let mut links_at = None;
+        let mut pose_frame = false;
         let target = match &s.kind {
             StreamKind::Joints {
                 names,
@@ -584,11 +588,15 @@ impl Output {
                     .u8s(&flags);
                 Some(channel)
             }
-            StreamKind::Pose { frame_id } => {
+            StreamKind::Pose {
+                frame_id,
+                child_frame,
+            } => {
                 c.start().stamp(ns).string(frame_id);
                 for i in 0..7 {
                     c.f64(at(i));
                 }
+                pose_frame = child_frame.is_some();
                 Some(channel)
             }
             StreamKind::Buttons => {
@@ -637,6 +645,25 @@ impl Output {
         };
         if let Some(target) = target {
             self.emit(target, ns)?;
+        }
+        if pose_frame
+            && let Some(tf) = tf
+            && let StreamKind::Pose {
+                frame_id,
+                child_frame: Some(child),
+            } = &self.streams[code].kind
+        {
+            let at = |i: usize| v.get(i).copied().unwrap_or(f64::NAN);
+            self.cdr.start().u32(1);
+            Self::transform(
+                &mut self.cdr,
+                ns,
+                frame_id,
+                child,
+                [at(0), at(1), at(2)],
+                [at(3), at(4), at(5), at(6)],
+            );
+            self.emit(tf, ns)?;
         }
         if let (Some(n), Some(tf)) = (links_at, tf)
             && let StreamKind::Joints {

@@ -150,6 +150,7 @@ fn every_stream_kind_decodes_to_what_was_tapped() {
                 "/a/tracker/raw",
                 StreamKind::Pose {
                     frame_id: "tracker".into(),
+                    child_frame: Some("wrist".into()),
                 },
             ),
             StreamSpec::new(
@@ -242,11 +243,16 @@ fn every_stream_kind_decodes_to_what_was_tapped() {
                 assert_eq!((e.camera_yaw_deg, e.scale), (90.0, 0.5));
             }
             "/robot_description" => assert_eq!(m.log_time, 0),
+            "/tf" => {
+                // The pose as a frame: one transform tracker → wrist.
+                assert_eq!(m.log_time, 1_500_000_000);
+                assert!(m.data.windows(5).any(|w| w == b"wrist"));
+            }
             other => panic!("unexpected topic {other}"),
         }
     })
     .expect("reads");
-    assert_eq!(seen, 6);
+    assert_eq!(seen, 7);
     assert!(c.complete);
     std::fs::remove_dir_all(&dir).ok();
 }

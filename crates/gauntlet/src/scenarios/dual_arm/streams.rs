@@ -38,12 +38,15 @@ pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
             field,
             links: None,
         };
-        let pose = |frame: String| StreamKind::Pose { frame_id: frame };
+        let pose = |frame: String, child: Option<String>| StreamKind::Pose {
+            frame_id: frame,
+            child_frame: child,
+        };
         out.extend([
             StreamSpec::new(
                 Stage::TrackerRaw(i),
                 format!("/{p}/tracker/raw"),
-                pose(format!("{p}/tracker")),
+                pose(format!("{p}/tracker"), None),
             ),
             StreamSpec::new(
                 Stage::TrackerButtons(i),
@@ -53,12 +56,14 @@ pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
             StreamSpec::new(
                 Stage::TrackerFiltered(i),
                 format!("/{p}/tracker/filtered"),
-                pose(format!("{p}/tracker")),
+                // The wrist as a frame of the tracker's own workspace.
+                pose(format!("{p}/tracker"), Some(format!("{p}/wrist"))),
             ),
             StreamSpec::new(
                 Stage::PoseTarget(i),
                 format!("/{p}/target"),
-                pose(format!("{p}/base_link")),
+                // The operator's hand as the robot sees it: where the coupling puts the TCP.
+                pose(format!("{p}/base_link"), Some(format!("{p}/hand"))),
             ),
             StreamSpec::new(
                 Stage::IkSolution(i),
@@ -181,6 +186,17 @@ pub fn live_scene(s: &DualScenario) -> crate::live::Scene {
             },
         })
         .collect();
+    // The operators' hands where the coupling puts them (the `{arm}/hand` frames on `/tf`).
+    for p in ARMS {
+        boxes.push(ViewBox {
+            id: format!("{p}/hand"),
+            frame: format!("{p}/hand"),
+            locked: true,
+            center: [0.0; 3],
+            size: [0.025; 3],
+            rgba: [0.2, 0.7, 0.9, 0.7],
+        });
+    }
     boxes.push(ViewBox {
         id: "prism".into(),
         frame: "prism".into(),
