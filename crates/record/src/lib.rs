@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod cdr;
+mod output;
 pub mod reader;
 pub mod schema;
 pub mod stream;
