@@ -240,14 +240,12 @@ fn tick<S: Scenario>(
     let mut tap = RecorderTap(recorder);
     let capacity = steps_max.min(1 << 22) as usize;
     let mut step_us = Vec::with_capacity(capacity);
-    let mut step_at = Vec::with_capacity(capacity);
     let mut latency_ms = Vec::with_capacity(capacity);
     let mut handoff_us = Vec::with_capacity(if tap.0.is_some() { capacity } else { 0 });
     let mut failure = None;
     let mut misses = 0;
     progress.start(plan.len());
     let mut shown = usize::MAX;
-    let mut steps = 0;
     let mut t = 0.0;
     let wall = Instant::now();
     for k in 0..steps_max {
@@ -261,7 +259,6 @@ fn tick<S: Scenario>(
             break;
         }
         step_us.push(elapsed * 1e6);
-        step_at.push(t);
         if let Some(age) = s.input_age(t) {
             latency_ms.push((age + elapsed) * 1e3);
         }
@@ -272,7 +269,6 @@ fn tick<S: Scenario>(
             r.publish();
             handoff_us.push(started.elapsed().as_secs_f64() * 1e6);
         }
-        steps += 1;
         let index = s.plan_step();
         if index != shown {
             shown = index;
@@ -292,10 +288,11 @@ fn tick<S: Scenario>(
             }
         }
     }
-    let control_step_us = Percentiles::with_worst(&step_us, &step_at);
+    // Step k ran at k·dt on the scenario clock: the worst step's time is its index's.
+    let control_step_us = Percentiles::with_worst(&step_us, |k| on_clock(k as f64 * dt));
     RunStats {
         pacing,
-        steps,
+        steps: step_us.len() as u64,
         end_s: t,
         wall_time_s: wall.elapsed().as_secs_f64(),
         control_step_us,

@@ -40,13 +40,9 @@ impl Percentiles {
         }
     }
 
-    /// Percentiles of `v`, with the time stamp (from `at`, one per value) of the largest.
-    pub fn with_worst(v: &[f64], at: &[f64]) -> Self {
-        let worst = v
-            .iter()
-            .zip(at)
-            .max_by(|a, b| a.0.total_cmp(b.0))
-            .map(|(_, t)| *t);
+    /// Percentiles of `v`, with the time stamp `at(k)` of the largest, `v[k]`.
+    pub fn with_worst(v: &[f64], at: impl Fn(usize) -> f64) -> Self {
+        let worst = (0..v.len()).max_by(|a, b| v[*a].total_cmp(&v[*b])).map(at);
         let mut sorted = v.to_vec();
         Self {
             worst_at_s: worst,
@@ -62,8 +58,7 @@ mod tests {
     #[test]
     fn percentiles_of_a_known_distribution() {
         let mut v: Vec<f64> = (0..=1000).rev().map(f64::from).collect();
-        let at: Vec<f64> = (0..=1000).map(|k| f64::from(k) * 0.002).collect();
-        let p = Percentiles::with_worst(&v, &at);
+        let p = Percentiles::with_worst(&v, |k| k as f64 * 0.002);
         assert_eq!(
             (p.p50, p.p99, p.p99_9, p.max),
             (500.0, 990.0, 999.0, 1000.0)
