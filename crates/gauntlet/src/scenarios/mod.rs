@@ -6,9 +6,13 @@ pub mod glove_fuzzy_ur3e;
 
 use std::path::PathBuf;
 
-use gauntlet_runtime::Pacing;
+use anyhow::Result;
+use gauntlet_record::RecordingInfo;
+use gauntlet_runtime::{Outcome, Pacing, Progress, Recording, RunStats, Scenario};
+use serde::Serialize;
 
 use crate::config::ControllerKind;
+use crate::live::Scene;
 
 /// Name of seed 000's scenario.
 pub const GLOVE_FUZZY_UR3E: &str = "glove-fuzzy-ur3e";
@@ -53,4 +57,36 @@ impl RunOptions {
             Pacing::Simulated
         }
     }
+}
+
+/// Run `scenario` on the runtime as `opts` say, the same way for every scenario: the live view
+/// (if asked for) drawing `scene()`, the recording of `info` (to the file and/or the live view),
+/// the loop, and the server stopped afterwards whatever happened.
+pub(crate) fn run_on_runtime<S: Scenario, T: Serialize>(
+    scenario: &mut S,
+    opts: &RunOptions,
+    info: RecordingInfo,
+    scene: impl FnOnce() -> Result<Scene>,
+    progress: &mut dyn Progress,
+    summarise: impl FnOnce(&S, &RunStats) -> T,
+) -> Result<Outcome<T>> {
+    let (live, mirror) = match opts.live {
+        Some(port) => {
+            let (view, mirror) = crate::live::start("127.0.0.1", port, scene()?)?;
+            progress.note(&view.banner());
+            (Some(view), Some(mirror))
+        }
+        None => (None, None),
+    };
+    let recording = (opts.record.is_some() || mirror.is_some()).then(|| Recording {
+        path: opts.record.clone(),
+        info,
+        mirror,
+    });
+    // The runtime's errors name the recording's file themselves.
+    let out = gauntlet_runtime::run(scenario, opts.pacing(), recording, progress, summarise);
+    if let Some(view) = live {
+        view.stop();
+    }
+    Ok(out?)
 }

@@ -12,7 +12,7 @@ mod streams;
 use anyhow::{Context, Result, bail};
 use gauntlet_core::{ArmDriver, Stage, Tap};
 use gauntlet_kinematics::Chain;
-use gauntlet_runtime::{Percentiles, Progress, Recording, RecordingSummary, RunStats};
+use gauntlet_runtime::{Percentiles, Progress, RecordingSummary, RunStats};
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
 use gauntlet_safety::{ArmLimits, Supervisor};
@@ -26,7 +26,7 @@ pub use config::{DUAL_SCENARIO, DualScenario};
 pub use replay::replay;
 pub use streams::{live_scene, recording_info, streams};
 
-use super::RunOptions;
+use super::{RunOptions, run_on_runtime};
 use config::{SceneConfig, tracker_model};
 use operator::HandOperator;
 
@@ -326,31 +326,15 @@ pub fn run(
     let s = DualScenario::parse(text, origin)?;
     let seed = opts.seed.unwrap_or(s.seed);
     let mut a = assemble(&s, seed)?;
-    let (live, mirror) = match opts.live {
-        Some(port) => {
-            let (view, mirror) = crate::live::start("127.0.0.1", port, live_scene(&s))?;
-            progress.note(&view.banner());
-            (Some(view), Some(mirror))
-        }
-        None => (None, None),
-    };
-    let recording = (opts.record.is_some() || mirror.is_some()).then(|| Recording {
-        path: opts.record.clone(),
-        info: recording_info(&a, text, origin, &s.name, seed),
-        mirror,
-    });
-    let path = opts.record.clone();
-    let out = gauntlet_runtime::run(&mut a, opts.pacing(), recording, progress, |a, run| {
-        summarise(&s, a, seed, run)
-    })
-    .with_context(|| match &path {
-        Some(p) => format!("recording {}", p.display()),
-        None => "running the scenario".to_owned(),
-    });
-    if let Some(view) = live {
-        view.stop();
-    }
-    let out = out?;
+    let info = recording_info(&a, text, origin, &s.name, seed);
+    let out = run_on_runtime(
+        &mut a,
+        &opts,
+        info,
+        || Ok(live_scene(&s)),
+        progress,
+        |a, run| summarise(&s, a, seed, run),
+    )?;
     Ok(DualSummary {
         recording: out.recording,
         ..out.summary

@@ -5,7 +5,7 @@ use gauntlet_core::{GLOVE_CHANNELS, Hand, Stage, channel_name};
 use gauntlet_kinematics::Chain;
 use gauntlet_mapping::{Fuzzy, JointVelocityController, Piecewise};
 use gauntlet_record::{JointField, Links, RecordingInfo, StreamKind, StreamSpec, topic};
-use gauntlet_runtime::{Pacing, Percentiles, Progress, Recording, RecordingSummary, RunStats};
+use gauntlet_runtime::{Percentiles, Progress, RecordingSummary, RunStats};
 use gauntlet_safety::SupervisorStats;
 use gauntlet_servo::GuardCounts;
 use nalgebra::Point3;
@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use super::{Assembly, assemble, deg};
 use crate::config::{ControllerKind, Loaded};
-use crate::scenarios::RunOptions;
+use crate::scenarios::{RunOptions, run_on_runtime};
 
 /// What a run measured.
 #[derive(Debug, Clone, Serialize)]
@@ -188,65 +188,40 @@ pub fn recording_info(loaded: &Loaded, kind: ControllerKind, seed: u64) -> Resul
 /// Run the scenario to completion and summarise.
 pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut dyn Progress) -> Result<Summary> {
     let kind = opts.controller.unwrap_or(loaded.scenario.controller);
-    let seed = opts.seed.unwrap_or(loaded.scenario.seed);
-    let pacing = opts.pacing();
-    // Everything that can fail before the live view's server starts.
-    let info = recording_info(loaded, kind, seed)?;
-    let (live, mirror) = match opts.live {
-        Some(port) => {
-            let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
-                .with_context(|| format!("robot description {}", loaded.urdf.1))?;
-            let at = |pose: [f64; 6]| {
-                Point3::from(chain.forward(deg(pose).as_slice()).translation.vector)
-            };
-            let t = &loaded.scenario.task;
-            let scene =
-                crate::live::Scene::single(&loaded.urdf.0, at(t.grasp_deg), at(t.place_deg));
-            let (view, mirror) = crate::live::start("127.0.0.1", port, scene)?;
-            progress.note(&view.banner());
-            (Some(view), Some(mirror))
-        }
-        None => (None, None),
-    };
-    let recording = if opts.record.is_some() || mirror.is_some() {
-        Some(Recording {
-            path: opts.record.clone(),
-            info,
-            mirror,
-        })
-    } else {
-        None
-    };
-    let summary = match kind {
+    match kind {
         ControllerKind::Fuzzy => {
             let c = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1)?;
-            run_with(loaded, c, seed, pacing, recording, progress)
+            run_with(loaded, kind, c, &opts, progress)
         }
-        ControllerKind::Piecewise => run_with(loaded, Piecewise, seed, pacing, recording, progress),
-    };
-    if let Some(view) = live {
-        view.stop();
+        ControllerKind::Piecewise => run_with(loaded, kind, Piecewise, &opts, progress),
     }
-    summary
 }
 
 fn run_with<C: JointVelocityController>(
     loaded: &Loaded,
+    kind: ControllerKind,
     controller: C,
-    seed: u64,
-    pacing: Pacing,
-    recording: Option<Recording>,
+    opts: &RunOptions,
     progress: &mut dyn Progress,
 ) -> Result<Summary> {
     let name = controller.name();
+    let seed = opts.seed.unwrap_or(loaded.scenario.seed);
     let mut a = assemble(loaded, controller, seed)?;
-    let path = recording.as_ref().and_then(|r| r.path.clone());
-    let out = gauntlet_runtime::run(&mut a, pacing, recording, progress, |a, run| {
+    let scene = || {
+        let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
+            .with_context(|| format!("robot description {}", loaded.urdf.1))?;
+        let at =
+            |pose: [f64; 6]| Point3::from(chain.forward(deg(pose).as_slice()).translation.vector);
+        let t = &loaded.scenario.task;
+        Ok(crate::live::Scene::single(
+            &loaded.urdf.0,
+            at(t.grasp_deg),
+            at(t.place_deg),
+        ))
+    };
+    let info = recording_info(loaded, kind, seed)?;
+    let out = run_on_runtime(&mut a, opts, info, scene, progress, |a, run| {
         summarise(loaded, a, name, seed, run)
-    })
-    .with_context(|| match &path {
-        Some(p) => format!("recording {}", p.display()),
-        None => "running the scenario".to_owned(),
     })?;
     Ok(Summary {
         recording: out.recording,
