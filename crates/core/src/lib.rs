@@ -12,4 +12,4 @@ pub use glove::{
 };
 pub use robot::{ArmDriver, DriverError, JointState, JointVelocityCommand};
 pub use tap::{NullTap, Stage, Tap};
-pub use tracker::{TrackerSample, TrackerSource};
+pub use tracker::{TrackerSample, TrackerSource, pose_from_values, pose_values};

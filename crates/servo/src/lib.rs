@@ -4,4 +4,4 @@ pub mod joint;
 pub mod pose;
 
 pub use joint::{GuardCounts, GuardedJoints, send_audited};
-pub use pose::{PoseServo, PoseServoConfig, ServoCounts, ServoEvent, ServoState, pose_values};
+pub use pose::{PoseServo, PoseServoConfig, ServoCounts, ServoEvent, ServoState};

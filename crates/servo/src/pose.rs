@@ -6,7 +6,9 @@
 
 use std::collections::BTreeMap;
 
-use gauntlet_core::{ArmDriver, DriverError, JointVelocityCommand, Stage, Tap, TrackerSample};
+use gauntlet_core::{
+    ArmDriver, DriverError, JointVelocityCommand, Stage, Tap, TrackerSample, pose_values,
+};
 use gauntlet_kinematics::{Chain, DlsIk};
 use gauntlet_mapping::Coupling;
 use gauntlet_safety::Supervisor;
@@ -620,10 +622,4 @@ impl<D: ArmDriver<6>> PoseServo<D> {
             );
         }
     }
-}
-
-/// A pose as `x y z qx qy qz qw`.
-pub fn pose_values(p: &Isometry3<f64>) -> [f64; 7] {
-    let (t, q) = (p.translation.vector, p.rotation.coords);
-    [t.x, t.y, t.z, q.x, q.y, q.z, q.w]
 }

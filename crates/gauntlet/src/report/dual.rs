@@ -4,9 +4,10 @@
 
 use anyhow::{Result, anyhow};
 use gauntlet_core::clock::seconds;
+use gauntlet_core::pose_from_values;
 use gauntlet_kinematics::Chain;
 use gauntlet_record::{EventMsg, JointStateMsg, PoseMsg, VerdictMsg};
-use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Point3};
 use plotters::prelude::*;
 
 use super::{Figures, MAX_POINTS, Mark, Series, tcp_views};
@@ -54,13 +55,6 @@ fn collect(rec: &Recording) -> Result<[Arm; 2]> {
         Some(e) => Err(anyhow!("{}: {e}", rec.origin)),
         None => Ok(arms),
     }
-}
-
-fn iso(p: &[f64; 7]) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::new(p[0], p[1], p[2]),
-        UnitQuaternion::from_quaternion(Quaternion::new(p[6], p[3], p[4], p[5])),
-    )
 }
 
 fn mm(p: Point3<f64>) -> [f64; 3] {
@@ -113,7 +107,11 @@ pub fn figures(rec: &Recording) -> Result<Figures> {
         .target
         .iter()
         .step_by(kt)
-        .map(|(_, p)| mm(Point3::from((bases[0] * iso(p)).translation.vector)))
+        .map(|(_, p)| {
+            mm(Point3::from(
+                (bases[0] * pose_from_values(p)).translation.vector,
+            ))
+        })
         .collect();
     let q_at = |t: f64| {
         let i =

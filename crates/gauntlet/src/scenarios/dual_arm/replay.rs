@@ -4,9 +4,8 @@
 
 use anyhow::{Context, Result, bail};
 use gauntlet_core::clock::seconds;
-use gauntlet_core::{NullTap, TrackerSample};
+use gauntlet_core::{NullTap, TrackerSample, pose_from_values};
 use gauntlet_record::{ButtonsMsg, EventMsg, JointStateMsg, PoseMsg};
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 
 use super::{ARMS, DualScenario, arm_topic, build};
 use crate::replay::{Recording, ReplayReport};
@@ -17,14 +16,6 @@ enum Event {
     Clutch(usize, bool),
     View(usize, f64, f64, f64),
     Command(usize, f64, Vec<f64>),
-}
-
-/// A recorded pose, exactly as it was (the quaternion is not renormalised).
-fn pose(v: &[f64; 7]) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::new(v[0], v[1], v[2]),
-        UnitQuaternion::new_unchecked(Quaternion::new(v[6], v[3], v[4], v[5])),
-    )
 }
 
 /// Replay `rec`, a recording of the dual-arm scenario.
@@ -49,7 +40,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
                     k,
                     TrackerSample {
                         t: seconds(p.stamp),
-                        pose: pose(&p.pose),
+                        pose: pose_from_values(&p.pose),
                         clutch: false,
                     },
                 ))
