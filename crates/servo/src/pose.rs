@@ -408,6 +408,43 @@ impl<D: ArmDriver<6>> PoseServo<D> {
         guard.assess(self.index, r, &step, &Vector6::zeros(), &stop) == Verdict::Valid
     }
 
+    /// The TCP pose the coupling asks for with the reading `s` (recorded).
+    fn target(
+        &self,
+        t: f64,
+        coupling: &Coupling,
+        s: &TrackerSample,
+        tap: &mut impl Tap,
+    ) -> Isometry3<f64> {
+        let target = coupling.target(&s.pose);
+        tap.record(
+            Stage::PoseTarget(self.index as u8),
+            t,
+            &pose_values(&target),
+        );
+        target
+    }
+
+    /// The next step toward `target` from `r` and the guard's verdict on it (recorded), with
+    /// the condition number at `r` and the speed factor it allowed: near a singularity the
+    /// allowed joint step shrinks, never to zero, so motion that leaves the singularity is
+    /// always possible.
+    fn assessed(
+        &mut self,
+        t: f64,
+        r: &SVector<f64, 6>,
+        target: &Isometry3<f64>,
+        guard: &mut ConfigurationGuard<6>,
+        tap: &mut impl Tap,
+    ) -> (Proposal, Verdict, f64, f64) {
+        let condition = guard.condition(self.index, r);
+        let scale = guard.speed_scale_for(condition).max(MIN_SPEED_SCALE);
+        let p = self.propose(t, r, target, scale, tap);
+        let verdict = guard.assess(self.index, r, &p.next, &p.error, &p.stop);
+        self.verdict(t, &verdict, condition, tap);
+        (p, verdict, condition, scale)
+    }
+
     /// Record the guard's verdict on a step.
     fn verdict(&self, t: f64, verdict: &Verdict, condition: f64, tap: &mut impl Tap) {
         let (code, a, b, d) = match verdict {
@@ -493,15 +530,8 @@ impl<D: ArmDriver<6>> PoseServo<D> {
                     self.try_resume(t, reason, &s, &coupling, &r, guard, tap);
                 }
                 (ServoState::Following, false) => {
-                    let target = coupling.target(&s.pose);
-                    tap.record(Stage::PoseTarget(k), t, &pose_values(&target));
-                    // Near a singularity the allowed joint step shrinks (never to zero, so
-                    // motion that leaves the singularity is always possible).
-                    let condition = guard.condition(self.index, &r);
-                    let scale = guard.speed_scale_for(condition).max(MIN_SPEED_SCALE);
-                    let p = self.propose(t, &r, &target, scale, tap);
-                    let verdict = guard.assess(self.index, &r, &p.next, &p.error, &p.stop);
-                    self.verdict(t, &verdict, condition, tap);
+                    let target = self.target(t, &coupling, &s, tap);
+                    let (p, verdict, condition, scale) = self.assessed(t, &r, &target, guard, tap);
                     match verdict {
                         Verdict::Valid => {
                             velocity = p.velocity;
@@ -584,23 +614,13 @@ impl<D: ArmDriver<6>> PoseServo<D> {
         guard: &mut ConfigurationGuard<6>,
         tap: &mut impl Tap,
     ) {
-        let target = coupling.target(&s.pose);
-        tap.record(
-            Stage::PoseTarget(self.index as u8),
-            t,
-            &pose_values(&target),
-        );
+        let target = self.target(t, coupling, s, tap);
         let sol = self.ik.solve(&self.chain, &target, r);
         let resume = sol.converged && guard.may_resume(self.index, r, &sol.q) && {
             // ...and so is the first step toward it, braking point included (from that
             // solution: the servo's IK starts where this one ended).
             self.goal = Some(sol.q);
-            let condition = guard.condition(self.index, r);
-            let scale = guard.speed_scale_for(condition).max(MIN_SPEED_SCALE);
-            let p = self.propose(t, r, &target, scale, tap);
-            let verdict = guard.assess(self.index, r, &p.next, &p.error, &p.stop);
-            self.verdict(t, &verdict, condition, tap);
-            verdict == Verdict::Valid
+            self.assessed(t, r, &target, guard, tap).1 == Verdict::Valid
         };
         if resume {
             // Automatic re-synchronisation. After a collision or workspace hold the coupling
