@@ -7,13 +7,13 @@ use gauntlet_core::clock::seconds;
 use gauntlet_core::pose_from_values;
 use gauntlet_kinematics::Chain;
 use gauntlet_record::{EventMsg, JointStateMsg, PoseMsg, VerdictMsg};
-use nalgebra::{Isometry3, Point3};
+use nalgebra::Point3;
 use plotters::prelude::*;
 
 use super::{Figures, MAX_POINTS, Mark, Series, tcp_views};
 use crate::plot::{LEGEND_W, Line, chart_on, color, legend, lines, svg};
 use crate::replay::Recording;
-use crate::scenarios::dual_arm::{ARMS, DualScenario, arm_topic, build};
+use crate::scenarios::dual_arm::{ARMS, DualScenario, arm_topic, base_in_world, guard};
 
 /// What one arm's streams hold.
 #[derive(Default)]
@@ -87,10 +87,10 @@ fn timeline(events: &[(f64, String, String)], end: f64) -> Vec<(f64, f64, String
 pub fn figures(rec: &Recording) -> Result<Figures> {
     rec.check_format()?;
     let s = DualScenario::parse(rec.get("scenario_toml")?, &rec.origin)?;
-    let (mut guard, servos, _) = build(&s, rec.seed()?)?;
+    let mut guard = guard(&s)?;
     let chain = Chain::from_urdf(rec.get("urdf")?, "base_link", "tcp")?;
     let arms = collect(rec)?;
-    let bases: Vec<Isometry3<f64>> = servos.iter().map(|s| *s.base_in_world()).collect();
+    let bases = [base_in_world(&s.arm_a), base_in_world(&s.arm_b)];
     let mut figures = Vec::new();
 
     // Fig. 5: arm A's hand (through the coupling) against its TCP, holds and re-syncs marked.

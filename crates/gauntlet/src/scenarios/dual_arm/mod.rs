@@ -27,7 +27,7 @@ pub use replay::replay;
 pub use streams::{live_scene, recording_info, streams};
 
 use super::{RunOptions, run_on_runtime};
-use config::{SceneConfig, tracker_model};
+use config::{ArmConfig, SceneConfig, tracker_model};
 use operator::HandOperator;
 
 /// The robot both arms are (UR3e with a parallel gripper).
@@ -66,28 +66,14 @@ pub struct DualArm {
     pairs: usize,
 }
 
-/// The guard over both arms, the arms' servos at home and their trackers.
-pub fn build(
-    s: &DualScenario,
-    seed: u64,
-) -> Result<(
-    ConfigurationGuard<6>,
-    Vec<PoseServo<SimArm>>,
-    Vec<SimTracker>,
-)> {
-    let dt = 1.0 / s.control.rate_hz;
+/// The configuration guard over both arms (at home), the table and the box.
+pub fn guard(s: &DualScenario) -> Result<ConfigurationGuard<6>> {
     let g = &s.guard;
     let mut checker = CollisionChecker::new(g.collision_margin_m);
     let arms_cfg = [&s.arm_a, &s.arm_b];
     for (k, a) in arms_cfg.iter().enumerate() {
         checker
-            .add_robot(
-                ARMS[k],
-                URDF,
-                "base_link",
-                "tcp",
-                Isometry3::translation(a.base[0], a.base[1], a.base[2]),
-            )
+            .add_robot(ARMS[k], URDF, "base_link", "tcp", base_in_world(a))
             .context("robot model")?;
     }
     for b in scene_boxes(&s.scene) {
@@ -107,10 +93,10 @@ pub fn build(
             max: a.workspace_max,
         })
         .collect();
-    let guard = ConfigurationGuard::new(
+    Ok(ConfigurationGuard::new(
         checker,
         workspaces,
-        start.clone(),
+        start,
         GuardConfig {
             slow_condition: g.slow_condition,
             stop_condition: g.stop_condition,
@@ -119,7 +105,26 @@ pub fn build(
             characteristic_length_m: g.characteristic_length_m,
             ..GuardConfig::default()
         },
-    );
+    ))
+}
+
+/// Where an arm's base stands in the world.
+pub fn base_in_world(a: &ArmConfig) -> Isometry3<f64> {
+    Isometry3::translation(a.base[0], a.base[1], a.base[2])
+}
+
+/// The guard over both arms, the arms' servos at home and their trackers.
+pub fn build(
+    s: &DualScenario,
+    seed: u64,
+) -> Result<(
+    ConfigurationGuard<6>,
+    Vec<PoseServo<SimArm>>,
+    Vec<SimTracker>,
+)> {
+    let dt = 1.0 / s.control.rate_hz;
+    let arms_cfg = [&s.arm_a, &s.arm_b];
+    let guard = guard(s)?;
     let chain = Chain::from_urdf(URDF, "base_link", "tcp")?;
     let lim = chain.limits().to_vec();
     let filter = Butterworth::lowpass(
@@ -141,7 +146,7 @@ pub fn build(
         let home = deg6(a.home_deg);
         let arm = Supervisor::new(SimArm::ur3e(home), limits, dt, s.control.watchdog_s)?;
         let config = PoseServoConfig {
-            base_in_world: Isometry3::translation(a.base[0], a.base[1], a.base[2]),
+            base_in_world: base_in_world(a),
             camera_yaw_deg: s.coupling.camera_yaw_deg,
             scale: s.coupling.scale,
             speed_rad_s: a.speed_deg_s.to_radians(),
