@@ -5,13 +5,15 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use gauntlet::inspect::inspect;
 use gauntlet::replay::{Recording, replay};
 use gauntlet::scenarios::RunOptions;
 use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO, DualSummary};
 use gauntlet_record::JointStateMsg;
+
+mod common;
+use common::{python, tool};
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gauntlet-dual-{}-{name}", std::process::id()));
@@ -124,36 +126,6 @@ fn the_same_seed_records_the_same_run_and_it_replays_bit_for_bit() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-fn python() -> Option<PathBuf> {
-    let Some(python) = std::env::var_os("GAUNTLET_REFERENCE_PYTHON") else {
-        eprintln!("GAUNTLET_REFERENCE_PYTHON not set: reference reader checks skipped");
-        return None;
-    };
-    // A relative path is relative to the workspace root (where `.ci/run` sets it).
-    Some(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../..")
-            .join(python),
-    )
-}
-
-fn tool(python: &Path, script: &str, file: &Path) -> serde_json::Value {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tools")
-        .join(script);
-    let out = Command::new(python)
-        .arg(script)
-        .arg(file)
-        .output()
-        .expect("python runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON")
-}
-
 fn same_commands(theirs: &serde_json::Value, ours: &BTreeMap<String, Vec<Vec<f64>>>, who: &str) {
     for (topic, ours) in ours {
         let theirs = theirs[topic].as_array().expect("commands");
@@ -182,7 +154,9 @@ fn same_commands(theirs: &serde_json::Value, ours: &BTreeMap<String, Vec<Vec<f64
 
 #[test]
 fn two_independent_readers_decode_a_dual_arm_recording() {
-    let Some(python) = python() else { return };
+    let Some(python) = python("reference reader checks") else {
+        return;
+    };
     let dir = temp("readers");
     let path = dir.join("run.mcap");
     record(&path, 7);
@@ -238,6 +212,12 @@ fn dual_arm_runs_in_real_time_with_its_deadlines_counted() {
     // Paced to the wall clock: 500 steps of 2 ms take about a second, not 25 ms.
     assert!(s.wall_time_s >= 0.95, "{} s", s.wall_time_s);
     assert!(s.deadline_misses <= s.steps);
-    assert!(s.control_step_us.p99_9 >= s.control_step_us.p99);
-    assert!(s.control_step_us.worst_at_s.is_some());
+    // The worst step is named by its time on the scenario clock, within the run.
+    let worst = s.control_step_us.worst_at_s.expect("a worst step");
+    assert!((0.0..1.0).contains(&worst), "{worst}");
+    assert_eq!(
+        worst,
+        gauntlet_core::clock::on_clock(worst),
+        "on the ns grid"
+    );
 }

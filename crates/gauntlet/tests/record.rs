@@ -10,6 +10,8 @@ use gauntlet::replay::{Recording, replay};
 use gauntlet::scenarios::RunOptions;
 use gauntlet::scenarios::glove_fuzzy_ur3e::run;
 
+mod common;
+
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gauntlet-record-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
@@ -83,29 +85,13 @@ fn a_recorded_run_replays_bit_for_bit_and_a_changed_pipeline_does_not() {
 
 #[test]
 fn the_reference_mcap_reader_decodes_the_recording() {
-    let Some(python) = std::env::var_os("GAUNTLET_REFERENCE_PYTHON") else {
-        eprintln!("GAUNTLET_REFERENCE_PYTHON not set: reference MCAP check skipped");
+    let Some(python) = common::python("reference MCAP check") else {
         return;
     };
-    // A relative path is relative to the workspace root (where `.ci/run` sets it).
-    let python = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(python);
     let dir = temp("reference");
     let path = dir.join("run.mcap");
     record(&short(3.0), &path);
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tools/check_mcap.py");
-    let out = Command::new(python)
-        .arg(script)
-        .arg(&path)
-        .output()
-        .expect("python runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let j = common::tool(&python, "check_mcap.py", &path);
     // Our reader and the reference agree on every command, to the last bit.
     let rec = Recording::open(&path).expect("opens");
     let mut ours = Vec::new();
