@@ -1,6 +1,6 @@
 //! Any bytes given to the recording reader: a list of what was readable and, at worst, a named
 //! damage offset — never a panic; and every message it delivers decodes or fails cleanly as
-//! each of Gauntlet's message types.
+//! each of Gauntlet's message types; `inspect` summarises it or names what is missing.
 #![no_main]
 
 use gauntlet_record::{
@@ -17,4 +17,8 @@ fuzz_target!(|data: &[u8]| {
         let _ = EventMsg::decode(m.data);
         let _ = VerdictMsg::decode(m.data);
     });
+    // What `gauntlet inspect` makes of it: a summary or an error, never a panic.
+    if let Ok(rec) = gauntlet::replay::Recording::from_bytes(data.to_vec(), "fuzz.mcap".into()) {
+        let _ = gauntlet::inspect::inspect(&rec);
+    }
 });

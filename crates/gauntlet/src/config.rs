@@ -187,6 +187,64 @@ pub(crate) fn positive(key: &str, v: f64) -> Result<()> {
     Ok(())
 }
 
+/// Control-loop rates a scenario may ask for, Hz: below 10 Hz is no teleoperation loop, and
+/// above 10 kHz nothing the loop reads or drives (gloves at 90 Hz, trackers at 144 Hz, RTDE
+/// at 500 Hz, CAN drives at 1 kHz) changes that often.
+pub const LOOP_RATE_HZ: (f64, f64) = (10.0, 10_000.0);
+
+/// Device sample rates a scenario may give, Hz.
+pub const DEVICE_RATE_HZ: (f64, f64) = (1.0, 10_000.0);
+
+/// The longest simulated run, s (a day).
+pub const MAX_TIME_LIMIT_S: f64 = 86_400.0;
+
+/// `v` must lie in `range` (inclusive).
+pub(crate) fn within(key: &str, v: f64, range: (f64, f64), unit: &str) -> Result<()> {
+    if !(v >= range.0 && v <= range.1) {
+        bail!(
+            "`{key}` = {v}: must be from {} to {} {unit}",
+            range.0,
+            range.1
+        );
+    }
+    Ok(())
+}
+
+/// A scenario's name becomes part of its recording's file name (`runs/<name>-<time>.mcap`):
+/// letters, digits, `-`, `_` and `.`, not starting with `.`, at most 64 characters.
+pub(crate) fn scenario_name(name: &str) -> Result<()> {
+    let ok = !name.is_empty()
+        && name.len() <= 64
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+    if !ok {
+        bail!(
+            "`name` = {name:?}: must be 1 to 64 letters, digits, `-`, `_` or `.`, not starting with `.` (it names the recording file)"
+        );
+    }
+    Ok(())
+}
+
+/// The checks every scenario's loop shares: name, time limit, loop rate, watchdog.
+pub(crate) fn check_loop(
+    name: &str,
+    time_limit_s: f64,
+    rate_hz: f64,
+    watchdog_s: f64,
+) -> Result<()> {
+    scenario_name(name)?;
+    positive("time_limit_s", time_limit_s)?;
+    within("time_limit_s", time_limit_s, (0.0, MAX_TIME_LIMIT_S), "s")?;
+    within("loop.rate_hz", rate_hz, LOOP_RATE_HZ, "Hz")?;
+    positive("loop.watchdog_s", watchdog_s)?;
+    if watchdog_s < 1.0 / rate_hz {
+        bail!("`loop.watchdog_s` = {watchdog_s}: shorter than one control period (1/{rate_hz} Hz)");
+    }
+    within("loop.watchdog_s", watchdog_s, (0.0, 10.0), "s")
+}
+
 pub(crate) fn non_negative(key: &str, v: f64) -> Result<()> {
     if !(v.is_finite() && v >= 0.0) {
         bail!("`{key}` = {v}: must be a finite number, 0 or more");
@@ -205,9 +263,13 @@ impl Scenario {
 
     /// Range checks that serde cannot express.
     fn check(&self) -> Result<()> {
-        positive("time_limit_s", self.time_limit_s)?;
-        positive("loop.rate_hz", self.control.rate_hz)?;
-        positive("loop.watchdog_s", self.control.watchdog_s)?;
+        check_loop(
+            &self.name,
+            self.time_limit_s,
+            self.control.rate_hz,
+            self.control.watchdog_s,
+        )?;
+        within("glove.rate_hz", self.glove.rate_hz, DEVICE_RATE_HZ, "Hz")?;
         if self.control.watchdog_s < 1.0 / self.glove.rate_hz {
             bail!(
                 "`loop.watchdog_s` = {}: shorter than one glove period (1/{} Hz), every command would be stale",
@@ -215,7 +277,6 @@ impl Scenario {
                 self.glove.rate_hz
             );
         }
-        positive("glove.rate_hz", self.glove.rate_hz)?;
         non_negative("glove.noise_counts", self.glove.noise_counts)?;
         non_negative(
             "glove.drift_counts_per_min",
@@ -390,6 +451,27 @@ mod tests {
             .collect();
         let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
         assert!(e.contains("acceleration_limit_deg_s2"), "{e}");
+    }
+
+    #[test]
+    fn rates_names_and_limits_out_of_range_are_refused_by_name() {
+        for (from, to, key) in [
+            ("rate_hz = 500.0", "rate_hz = 1e300", "loop.rate_hz"),
+            ("rate_hz = 500.0", "rate_hz = 1e-3", "loop.rate_hz"),
+            ("rate_hz = 90.0", "rate_hz = 0.0", "glove.rate_hz"),
+            ("name = \"glove-fuzzy-ur3e\"", "name = \"../x\"", "name"),
+            ("name = \"glove-fuzzy-ur3e\"", "name = \"a/b\"", "name"),
+            (
+                "time_limit_s = 300.0",
+                "time_limit_s = 1e12",
+                "time_limit_s",
+            ),
+        ] {
+            assert!(DEFAULT_SCENARIO.contains(from), "{from}");
+            let text = DEFAULT_SCENARIO.replacen(from, to, 1);
+            let e = format!("{:#}", Scenario::parse(&text, "x.toml").expect_err(to));
+            assert!(e.contains(&format!("`{key}`")), "{to}: {e}");
+        }
     }
 
     #[test]

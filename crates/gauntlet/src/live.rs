@@ -247,7 +247,7 @@ impl Scene {
 
 /// A robot's links as scene entities, from the URDF's visual shapes (collision shapes where a
 /// link has no visual), each locked to its link's frame (`prefix` + link name).
-fn robot_entities(urdf: &str, prefix: &str) -> Result<Vec<SceneEntity>> {
+pub fn robot_entities(urdf: &str, prefix: &str) -> Result<Vec<SceneEntity>> {
     let robot = urdf_rs::read_from_string(urdf).context("robot description for the live view")?;
     let mut entities = Vec::new();
     for link in &robot.links {

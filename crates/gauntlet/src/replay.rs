@@ -30,6 +30,11 @@ impl Recording {
     pub fn open(path: &Path) -> Result<Self> {
         let origin = path.display().to_string();
         let bytes = std::fs::read(path).with_context(|| format!("reading {origin}"))?;
+        Self::from_bytes(bytes, origin)
+    }
+
+    /// A recording already in memory; `origin` names it in messages.
+    pub fn from_bytes(bytes: Vec<u8>, origin: String) -> Result<Self> {
         let contents = gauntlet_record::walk(&bytes, |_| {}).with_context(|| origin.clone())?;
         Ok(Self {
             bytes,
@@ -60,6 +65,14 @@ impl Recording {
             .get(key)
             .map(String::as_str)
             .with_context(|| format!("{}: the `gauntlet` metadata has no `{key}`", self.origin))
+    }
+
+    /// When the recorded run began to brake its arms to rest (it was stopped early), from its
+    /// summary: the replay brakes from there too.
+    pub fn halt_started_s(&self) -> Option<f64> {
+        let json = self.contents.metadata.get("summary")?.get("json")?;
+        let v: serde_json::Value = serde_json::from_str(json).ok()?;
+        v.get("halt_started_s")?.as_f64()
     }
 
     /// Which scenario made the recording (recordings from before there was more than one say
@@ -243,9 +256,16 @@ fn replay_gloves(rec: &Recording) -> Result<ReplayReport> {
     match kind {
         ControllerKind::Fuzzy => {
             let c = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1)?;
-            drive(&loaded, c, seed, &events, &mut report)?;
+            drive(&loaded, c, seed, &events, rec.halt_started_s(), &mut report)?;
         }
-        ControllerKind::Piecewise => drive(&loaded, Piecewise, seed, &events, &mut report)?,
+        ControllerKind::Piecewise => drive(
+            &loaded,
+            Piecewise,
+            seed,
+            &events,
+            rec.halt_started_s(),
+            &mut report,
+        )?,
     }
     Ok(report)
 }
@@ -255,9 +275,11 @@ fn drive<C: JointVelocityController>(
     controller: C,
     seed: u64,
     events: &[Event],
+    halt_started_s: Option<f64>,
     report: &mut ReplayReport,
 ) -> Result<()> {
     let mut a = assemble(loaded, controller, seed)?;
+    let halt = halt_started_s.unwrap_or(f64::INFINITY);
     for e in events {
         match e {
             Event::Sample(s) => {
@@ -267,9 +289,15 @@ fn drive<C: JointVelocityController>(
             }
             Event::Command(ns, recorded) => {
                 let t = seconds(*ns);
-                let command = a.pipeline.command(t, &mut NullTap);
-                a.send(command, &mut NullTap)
-                    .with_context(|| format!("replayed command at t = {t} s"))?;
+                if t >= halt {
+                    a.joints
+                        .brake(t, &mut a.guard, &mut NullTap)
+                        .with_context(|| format!("replayed braking at t = {t} s"))?;
+                } else {
+                    let command = a.pipeline.command(t, &mut NullTap);
+                    a.send(command, &mut NullTap)
+                        .with_context(|| format!("replayed command at t = {t} s"))?;
+                }
                 let replayed = a.joints.arm().inner().last_command();
                 report.compare("/arm/command", t, recorded, replayed.as_slice());
             }

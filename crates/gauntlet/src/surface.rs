@@ -45,10 +45,17 @@ fn index(engine: &Engine, name: &str) -> Result<usize> {
         })
 }
 
-/// Sample the surface.
+/// Most grid points per axis: 1001 × 1001 is a million evaluations, far finer than any plot
+/// shows (a larger grid would run for minutes and write hundreds of MB of CSV).
+pub const MAX_POINTS: usize = 1001;
+
+/// Sample the surface (a grid over 10⁵ points reports its progress on stderr).
 pub fn sample(engine: &mut Engine, spec: &SurfaceSpec) -> Result<Surface> {
-    if spec.points < 2 {
-        bail!("--points {}: at least 2", spec.points);
+    if !(2..=MAX_POINTS).contains(&spec.points) {
+        bail!(
+            "--points {}: must be from 2 to {MAX_POINTS} per axis",
+            spec.points
+        );
     }
     let ni = engine.inputs.len();
     if ni == 0 {
@@ -93,7 +100,17 @@ pub fn sample(engine: &mut Engine, spec: &SurfaceSpec) -> Result<Surface> {
     let ys = yi.map(axis);
     let mut out = vec![0.0; engine.outputs.len()];
     let mut z = Vec::new();
-    for yv in ys.clone().unwrap_or_else(|| vec![f64::NAN]) {
+    let rows = ys.as_ref().map_or(1, Vec::len);
+    let report = rows * xs.len() > 100_000;
+    for (r, yv) in ys
+        .clone()
+        .unwrap_or_else(|| vec![f64::NAN])
+        .into_iter()
+        .enumerate()
+    {
+        if report && r % (rows / 10).max(1) == 0 {
+            eprintln!("surface: row {} of {rows}", r + 1);
+        }
         let mut row = Vec::with_capacity(xs.len());
         for &xv in &xs {
             let mut x = base.clone();

@@ -47,10 +47,7 @@ pub fn glove_summary(s: &Summary) -> String {
         s.controller,
         s.seed
     );
-    match &s.failure {
-        None => out!(t, "task                success"),
-        Some(why) => out!(t, "task                FAILED: {why}"),
-    }
+    task_line(t, &s.failure, s.interrupted, s.halted_in_s);
     out!(t, "placement error     {:.1} mm", s.placement_error_mm);
     out!(
         t,
@@ -98,15 +95,28 @@ pub fn glove_summary(s: &Summary) -> String {
     text
 }
 
+/// The task's line of a summary, and how the arms were stopped if the run ended early.
+fn task_line(t: &mut String, failure: &Option<String>, interrupted: bool, halted: Option<f64>) {
+    match (failure, interrupted) {
+        (None, _) => out!(t, "task                success"),
+        (Some(why), true) => out!(t, "task                STOPPED: {why}"),
+        (Some(why), false) => out!(t, "task                FAILED: {why}"),
+    }
+    if let Some(h) = halted {
+        out!(
+            t,
+            "stopping            arms braked to rest in {:.3} s (coordinated, within the acceleration limits)",
+            h
+        );
+    }
+}
+
 /// The summary of a `dual-arm` run, as printed.
 pub fn dual_summary(s: &DualSummary) -> String {
     let mut text = String::new();
     let t = &mut text;
     out!(t, "scenario            {} (seed {})", s.scenario, s.seed);
-    match &s.failure {
-        None => out!(t, "task                success"),
-        Some(why) => out!(t, "task                FAILED: {why}"),
-    }
+    task_line(t, &s.failure, s.interrupted, s.halted_in_s);
     out!(
         t,
         "placement error     {:.1} mm from the box centre",
@@ -215,10 +225,11 @@ pub fn replay(file: &Path, r: &ReplayReport) -> String {
     out!(
         s,
         "result              {}",
-        if r.reproduced() {
-            "reproduced bit for bit"
-        } else {
-            "NOT reproduced"
+        match (r.reproduced(), &r.damage) {
+            (true, None) => "reproduced bit for bit",
+            (true, Some(_)) =>
+                "PARTIAL: reproduced bit for bit up to the damage; the rest could not be read",
+            (false, _) => "NOT reproduced",
         }
     );
     s

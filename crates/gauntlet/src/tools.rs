@@ -79,7 +79,7 @@ pub fn convert(from: &std::path::Path, to: &std::path::Path) -> Result<()> {
     } else {
         engine.to_fll()
     };
-    std::fs::write(to, text).with_context(|| format!("writing {}", to.display()))
+    crate::exit::write_file(to, text)
 }
 
 /// `gauntlet fuzzy eval`: inputs CSV → inputs and outputs CSV.
@@ -90,8 +90,26 @@ pub fn fuzzy_eval(
     input: impl Read,
     output: impl Write,
 ) -> Result<u64> {
-    let mut engine = load_engine(path)?;
-    let fll_path = path.display();
+    let engine = load_engine(path)?;
+    fuzzy_eval_engine(
+        engine,
+        &path.display().to_string(),
+        resolution,
+        exact,
+        input,
+        output,
+    )
+}
+
+/// [`fuzzy_eval`] of an engine already loaded from `fll_path`.
+pub fn fuzzy_eval_engine(
+    mut engine: Engine,
+    fll_path: &str,
+    resolution: Option<usize>,
+    exact: bool,
+    input: impl Read,
+    output: impl Write,
+) -> Result<u64> {
     if let Some(r) = resolution {
         if !(1..=MAX_RESOLUTION).contains(&r) {
             bail!("--resolution {r}: must be from 1 to {MAX_RESOLUTION}");
@@ -106,8 +124,13 @@ pub fn fuzzy_eval(
     let missing: Vec<&String> = names.iter().filter(|n| !header.contains(n)).collect();
     if !missing.is_empty() {
         bail!(
-            "stdin: CSV header `{}` lacks input column(s) {missing:?} of {fll_path}",
-            header.join(",")
+            "stdin: CSV header `{}` lacks input column(s) `{}` of {fll_path}",
+            header.join(","),
+            missing
+                .iter()
+                .map(|m| m.as_str())
+                .collect::<Vec<_>>()
+                .join("`, `")
         );
     }
     if let Some(extra) = header.iter().find(|h| !names.contains(h)) {
@@ -229,9 +252,26 @@ pub fn kin_fk(
     let mut out = csv::Writer::from_writer(output);
     out.write_record(POSE_COLUMNS)?;
     let mut q = vec![0.0; cols.len()];
+    let names = chain.joint_names();
+    let limits = chain.limits();
+    let mut line = 1u64;
     rows(&mut reader, &header, |v| {
+        line += 1;
         for (k, c) in cols.iter().enumerate() {
             q[k] = v[*c];
+            let l = &limits[k];
+            if !q[k].is_finite() {
+                bail!("stdin line {line}: `{}` is {}", names[k], q[k]);
+            }
+            if !(q[k] >= l.lower && q[k] <= l.upper) {
+                bail!(
+                    "stdin line {line}: `{}` = {} is outside its limits [{}, {}]",
+                    names[k],
+                    q[k],
+                    format_number(l.lower),
+                    format_number(l.upper)
+                );
+            }
         }
         out.write_record(pose_row(&chain.forward(&q)))?;
         Ok(())
@@ -303,6 +343,9 @@ fn kin_ik_n<const N: usize>(
     rows(&mut reader, &header, |v| {
         line += 1;
         let p = |i: usize| v[cols[i]];
+        if let Some(i) = (0..7).find(|i| !p(*i).is_finite()) {
+            bail!("stdin line {line}: `{}` is {}", POSE_COLUMNS[i], p(i));
+        }
         let quat = nalgebra::Quaternion::new(p(6), p(3), p(4), p(5));
         if !(quat.norm() > 1e-9) {
             bail!(

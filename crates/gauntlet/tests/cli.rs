@@ -232,11 +232,37 @@ fn kin_fk_and_ik_round_trip_through_the_binary() {
         }
     }
     let (code, _, err) = gauntlet(&["kin", "ik", "--urdf", urdf], "x,y,z\n1,2,3\n");
-    assert_eq!(code, 1);
+    assert_eq!(code, 4, "bad input");
     assert!(err.contains("`qx`"), "{err}");
     let (code, _, err) = gauntlet(&["kin", "fk", "--urdf", urdf, "--tip", "nope"], "a\n1\n");
-    assert_eq!(code, 1);
+    assert_eq!(code, 4, "bad input");
     assert!(err.contains("nope"), "{err}");
+    // Non-finite and out-of-range values are refused, naming the line and the column.
+    let (code, _, err) = gauntlet(
+        &["kin", "ik", "--urdf", urdf],
+        "x,y,z,qx,qy,qz,qw\n0.2,0.1,0.3,0,1,0,0\nnan,0.1,0.3,0,1,0,0\n",
+    );
+    assert_eq!(code, 4, "bad input: {err}");
+    assert!(
+        err.contains("line 3") && err.contains("`x` is NaN"),
+        "{err}"
+    );
+    let names = joints.lines().next().expect("header");
+    let (code, _, err) = gauntlet(
+        &["kin", "fk", "--urdf", urdf],
+        &format!("{names}\n0,0,100,0,0,0\n"),
+    );
+    assert_eq!(code, 4, "bad input: {err}");
+    assert!(
+        err.contains("`elbow_joint` = 100") && err.contains("limits"),
+        "{err}"
+    );
+    let (code, _, err) = gauntlet(
+        &["kin", "fk", "--urdf", urdf],
+        &format!("{names}\n0,nan,0,0,0,0\n"),
+    );
+    assert_eq!(code, 4, "bad input: {err}");
+    assert!(err.contains("`shoulder_lift_joint` is NaN"), "{err}");
 }
 
 #[test]
@@ -303,14 +329,14 @@ fn kin_ik_takes_a_start_per_row_and_refuses_unknown_columns() {
         &["kin", "ik", "--urdf", urdf],
         &format!("x,y,z,qx,qy,qz,qw,strat_elbow_joint\n{pose},1.0\n"),
     );
-    assert_eq!(code, 1);
+    assert_eq!(code, 4, "bad input");
     assert!(err.contains("strat_elbow_joint"), "{err}");
     // Starts for some joints but not all are refused too.
     let (code, _, err) = gauntlet(
         &["kin", "ik", "--urdf", urdf],
         &format!("x,y,z,qx,qy,qz,qw,start_elbow_joint\n{pose},1.0\n"),
     );
-    assert_eq!(code, 1);
+    assert_eq!(code, 4, "bad input");
     assert!(err.contains("1 of the 6"), "{err}");
 }
 
@@ -325,13 +351,13 @@ fn run_lists_the_scenarios_and_refuses_what_a_scenario_cannot_use() {
         &["run", "dual-arm", "--controller", "fuzzy", "--no-record"],
         "",
     );
-    assert_eq!(code, 1);
+    assert_eq!(code, 4, "bad input");
     assert!(
         err.contains("--controller") && err.contains("dual-arm"),
         "{err}"
     );
     let (code, _, err) = gauntlet(&["run", "tripple-arm"], "");
-    assert_eq!(code, 1);
+    assert_eq!(code, 4, "bad input");
     assert!(
         err.contains("tripple-arm") && err.contains("--list"),
         "{err}"

@@ -167,15 +167,15 @@ fn a_killed_run_leaves_a_readable_recording_up_to_its_last_chunk() {
     child.wait().expect("reaped");
 
     let (code, out, err) = gauntlet(&["inspect".as_ref(), path.as_os_str()]);
-    assert_eq!(code, 0, "{err}");
+    assert_eq!(code, 3, "partial: {err}");
     assert!(
         out.contains("DAMAGED at byte") && out.contains("did not finish"),
         "{out}"
     );
     let (code, out, err) = gauntlet(&["replay".as_ref(), path.as_os_str()]);
-    assert_eq!(code, 0, "{out}{err}");
+    assert_eq!(code, 3, "partial: {out}{err}");
     assert!(
-        out.contains("reproduced bit for bit") && out.contains("damage"),
+        out.contains("reproduced bit for bit up to the damage") && out.contains("damage"),
         "{out}"
     );
     let commands: u64 = out
@@ -190,12 +190,50 @@ fn a_killed_run_leaves_a_readable_recording_up_to_its_last_chunk() {
 }
 
 #[test]
+fn ctrl_c_brings_the_arm_to_rest_closes_the_recording_and_prints_the_summary() {
+    let dir = temp("interrupted");
+    let path = dir.join("interrupted.mcap");
+    let child = Command::new(env!("CARGO_BIN_EXE_gauntlet"))
+        .args(["run", "dual-arm", "--realtime", "--json", "--record"])
+        .arg(&path)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    // SIGINT, as Ctrl-C sends it.
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(killed.success());
+    let out = child.wait_with_output().expect("finishes");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(130), "{stdout}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).expect("a JSON summary");
+    assert_eq!(summary["interrupted"], true);
+    assert!(summary["halted_in_s"].as_f64().is_some(), "{summary}");
+    // The file is closed properly, with the summary in it, and replays whole.
+    let (code, out, err) = gauntlet(&["inspect".as_ref(), path.as_os_str()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("state           complete"), "{out}");
+    assert!(out.contains("stopped on request"), "{out}");
+    let (code, out, err) = gauntlet(&["replay".as_ref(), path.as_os_str()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("result              reproduced bit for bit"),
+        "{out}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn a_foreign_or_cut_file_gets_a_clear_error() {
     let dir = temp("bad");
     let foreign = dir.join("foreign.mcap");
     std::fs::write(&foreign, b"%PDF-1.7 not a recording").expect("write");
     let (code, _, err) = gauntlet(&["replay".as_ref(), foreign.as_os_str()]);
-    assert_eq!(code, 1);
+    assert_eq!(code, 4, "bad input");
     assert!(
         err.contains("foreign.mcap") && err.contains("not an MCAP file"),
         "{err}"
@@ -207,11 +245,15 @@ fn a_foreign_or_cut_file_gets_a_clear_error() {
     let cut = dir.join("cut.mcap");
     std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).expect("write");
     let (code, out, _) = gauntlet(&["inspect".as_ref(), cut.as_os_str()]);
-    assert_eq!(code, 0);
+    assert_eq!(code, 3, "partial");
     assert!(out.contains("DAMAGED at byte"), "{out}");
+    // A replay of the part before the cut reproduces, but says (and exits) partial.
+    let (code, out, _) = gauntlet(&["replay".as_ref(), cut.as_os_str()]);
+    assert_eq!(code, 3, "partial: {out}");
+    assert!(out.contains("PARTIAL"), "{out}");
     let missing = dir.join("missing.mcap");
     let (code, _, err) = gauntlet(&["inspect".as_ref(), missing.as_os_str()]);
-    assert_eq!(code, 1);
+    assert_eq!(code, 4, "bad input");
     assert!(err.contains("missing.mcap"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }

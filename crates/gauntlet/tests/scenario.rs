@@ -13,6 +13,7 @@ fn opts(controller: ControllerKind, seed: u64) -> RunOptions {
         realtime: false,
         record: None,
         live: None,
+        ..Default::default()
     }
 }
 

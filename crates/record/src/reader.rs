@@ -187,8 +187,10 @@ pub fn walk(file: &[u8], mut visit: impl FnMut(Message<'_>)) -> Result<Contents,
 /// The records a walk reads: header, footer, schema, channel, message, chunk, metadata.
 const READ: [u8; 7] = [0x01, 0x02, 0x03, 0x04, 0x05, 0x06, 0x0C];
 
-/// Largest chunk Gauntlet decompresses, bytes (its writer closes chunks at 1 MiB).
-const MAX_CHUNK: u64 = 1 << 30;
+/// Largest chunk Gauntlet decompresses, bytes: 64 MiB (its writer closes chunks at 1 MiB, the
+/// `mcap` libraries' writers by default at 1–4 MiB). A larger claim is refused as damage, so a
+/// corrupted size or a compression bomb cannot make the reader allocate more.
+const MAX_CHUNK: u64 = 64 << 20;
 
 /// A chunk's records, decompressed and CRC-checked, each record's lengths checked before it is
 /// parsed. Reading the chunk here, not through the `mcap` crate's streaming chunk reader, lets
@@ -215,7 +217,27 @@ fn chunk_records(
                 .map_err(|e| format!("lz4: {e}"))?;
             std::borrow::Cow::Owned(out)
         }
-        other => return Err(format!("unsupported compression `{other}`")),
+        "zstd" => {
+            // Zstandard (the Python and C++ writers' default). Its ratio has no useful bound,
+            // so the output is not reserved up front: it grows as it decodes, up to the
+            // claimed size (itself at most MAX_CHUNK).
+            if size > MAX_CHUNK {
+                return Err(format!(
+                    "claims {size} uncompressed bytes, more than the {MAX_CHUNK} Gauntlet reads"
+                ));
+            }
+            let decoder =
+                ruzstd::decoding::StreamingDecoder::new(data).map_err(|e| format!("zstd: {e}"))?;
+            let mut out = Vec::new();
+            std::io::Read::read_to_end(&mut std::io::Read::take(decoder, size + 1), &mut out)
+                .map_err(|e| format!("zstd: {e}"))?;
+            std::borrow::Cow::Owned(out)
+        }
+        other => {
+            return Err(format!(
+                "compressed with `{other}`, which Gauntlet does not read (it reads lz4, zstd and uncompressed chunks)"
+            ));
+        }
     };
     if plain.len() as u64 != size {
         return Err(format!(

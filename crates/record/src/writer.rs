@@ -255,6 +255,13 @@ impl Recorder {
         }
     }
 
+    /// Whether the writer thread has stopped before being told to: it failed (a full disk, a
+    /// file that cannot be written; [`Recorder::finish`] returns the error) and every record
+    /// published from now on is dropped.
+    pub fn writer_stopped(&self) -> bool {
+        self.thread.is_finished()
+    }
+
     /// Where the recording goes.
     pub fn path(&self) -> &Path {
         &self.path

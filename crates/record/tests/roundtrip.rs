@@ -332,3 +332,70 @@ fn the_inputs_the_fuzzer_found_are_damage_not_a_panic() {
         }
     }
 }
+
+#[test]
+fn every_flipped_byte_and_every_cut_is_damage_or_a_whole_file_never_a_panic() {
+    let dir = std::env::temp_dir().join(format!("gauntlet-flip-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("r.mcap");
+    let sent = record(&path, 40);
+    let bytes = std::fs::read(&path).expect("read");
+    let mut damaged = 0;
+    for at in 0..bytes.len() {
+        let mut b = bytes.clone();
+        b[at] ^= 0xFF;
+        let Ok((got, c)) = std::panic::catch_unwind(|| {
+            let mut got = Vec::new();
+            let c = walk(&b, |m| {
+                if m.channel.topic == "/arm/command" {
+                    got.push(JointStateMsg::decode(m.data).map(|j| j.velocity));
+                }
+            });
+            (got, c)
+        }) else {
+            panic!("flipping byte {at} panics the reader");
+        };
+        let Ok(c) = c else { continue };
+        damaged += usize::from(c.damage.is_some());
+        // Whatever is delivered is what was sent: a chunk is used only if its CRC matches.
+        for (k, j) in got.iter().enumerate() {
+            if let Ok(v) = j {
+                assert_eq!(v.as_slice(), &sent[k][..], "byte {at}, command {k}");
+            }
+        }
+    }
+    assert!(
+        damaged > bytes.len() / 2,
+        "{damaged} of {} flips seen",
+        bytes.len()
+    );
+    for cut in 0..bytes.len() {
+        let c = walk(&bytes[..cut], |_| {});
+        if let Ok(c) = c {
+            assert!(c.damage.is_some(), "a cut at {cut} is not whole");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_zstd_file_from_the_reference_writer_reads_whole() {
+    // Written by the Python `mcap` writer (tools/gen_zstd_fixture.py), zstd chunks.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/python-zstd.mcap"
+    );
+    let bytes = std::fs::read(path).expect("fixture");
+    let mut got = Vec::new();
+    let c = walk(&bytes, |m| {
+        got.push(String::from_utf8_lossy(m.data).into_owned())
+    })
+    .expect("MCAP");
+    assert!(c.complete && c.damage.is_none(), "{:?}", c.damage);
+    let want: Vec<String> = (0..100).map(|k| format!("message {k}")).collect();
+    assert_eq!(got, want);
+    assert_eq!(
+        c.metadata["written_by"]["tool"],
+        "tools/gen_zstd_fixture.py"
+    );
+}

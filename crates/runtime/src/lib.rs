@@ -6,6 +6,7 @@ mod stats;
 
 pub use device::{Device, DeviceThread, ThreadedGlove, ThreadedTracker};
 pub use run::{
-    Outcome, Pacing, Progress, Recording, RecordingSummary, RunStats, RuntimeError, Scenario, run,
+    HALT_LIMIT_S, Outcome, Pacing, Progress, Recording, RecordingSummary, RunStats, RuntimeError,
+    Scenario, Stop, run,
 };
-pub use stats::Percentiles;
+pub use stats::{Distribution, Percentiles};

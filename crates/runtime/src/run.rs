@@ -1,6 +1,8 @@
 //! The loop: one tick per control period on the scenario clock, the same for every scenario.
 
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use gauntlet_core::clock::on_clock;
@@ -8,7 +10,10 @@ use gauntlet_core::{Stage, Tap};
 use gauntlet_record::{Mirror, Overflow, RecordError, Recorder, RecordingInfo, RecordingStats};
 use serde::Serialize;
 
-use crate::stats::Percentiles;
+use crate::stats::{Distribution, Percentiles};
+
+/// Longest a stopping run keeps commanding its robots toward rest, s of scenario time.
+pub const HALT_LIMIT_S: f64 = 10.0;
 
 /// A scenario: its world, its operator, its pipeline and the streams it records. It writes no
 /// loop; [`run`] calls these once per control period, in this order.
@@ -32,6 +37,15 @@ pub trait Scenario {
     fn input_age(&self, _t: f64) -> Option<f64> {
         None
     }
+    /// Bring every robot to rest, in place of [`Scenario::control`]: the run is stopping early
+    /// (a stop request such as Ctrl-C, a failed control step, a recorder that failed). Called
+    /// once per tick — `world` and `physics` go on around it — until it returns `Ok(true)`
+    /// (every robot commanded to rest and still) or an error (a driver that can no longer be
+    /// commanded: the run ends at once), for at most [`HALT_LIMIT_S`]. Commands go through the
+    /// supervisor as always. Default: there is no robot to stop.
+    fn halt(&mut self, _t: f64, _tap: &mut impl Tap) -> Result<bool, String> {
+        Ok(true)
+    }
     /// Which plan step the operator is at (an index into [`Scenario::plan`]).
     fn plan_step(&self) -> usize;
     /// Whether the task is over (the run stops after this tick).
@@ -47,6 +61,33 @@ pub enum Pacing {
     /// Each tick starts at its time on the wall clock; a tick that ends after the next one was
     /// due is a deadline miss. The recorder never makes the loop wait.
     RealTime,
+}
+
+/// A request to stop a run early, from a signal handler (Ctrl-C) or another thread: the run
+/// brings its robots to rest, closes its recording and returns its summary.
+#[derive(Debug, Clone, Default)]
+pub struct Stop(Arc<AtomicBool>);
+
+impl Stop {
+    /// No stop requested yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Ask the run to stop.
+    pub fn request(&self) {
+        self.0.store(true, Ordering::SeqCst);
+    }
+
+    /// Whether a stop was requested.
+    pub fn is_requested(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+
+    /// The flag itself, for `signal_hook::flag::register`.
+    pub fn flag(&self) -> Arc<AtomicBool> {
+        Arc::clone(&self.0)
+    }
 }
 
 /// Progress callbacks (the CLI draws a bar with them).
@@ -121,8 +162,17 @@ pub struct RunStats {
     /// Wall-clock time of handing one iteration's records to the recorder thread, µs (after
     /// the commands have been sent; recorded runs only).
     pub recording_handoff_us: Option<Percentiles>,
-    /// Why the run stopped early, if a control step failed.
+    /// Why the run stopped early: a failed control step, a recorder that stopped, or robots
+    /// that could not be brought to rest.
     pub failure: Option<String>,
+    /// The run was stopped on request (Ctrl-C).
+    pub interrupted: bool,
+    /// A run that stopped early: when the robots began to be brought to rest (the first tick
+    /// of `halt`), s of scenario time.
+    pub halt_started_s: Option<f64>,
+    /// A run that stopped early: how long the robots took to come to rest from the stop, s of
+    /// scenario time (none if the run ended normally or a robot could not be commanded).
+    pub halted_in_s: Option<f64>,
 }
 
 /// Errors of the runtime itself (a scenario's own failures are in [`RunStats::failure`]).
@@ -154,6 +204,9 @@ pub struct Outcome<T> {
     pub run: RunStats,
     /// The recording, if there was a file.
     pub recording: Option<RecordingSummary>,
+    /// The recording could not be completed (a full disk, a writer that failed): why. What
+    /// was written before is in the file, readable up to its last complete chunk.
+    pub recording_error: Option<String>,
 }
 
 /// The loop's tap: the recorder's staging buffer, if recording.
@@ -168,14 +221,17 @@ impl Tap for RecorderTap<'_> {
     }
 }
 
-/// Run `scenario` to its end (finished, a failed control step, or the time limit), recording
-/// it as `recording` says, and summarise it with `summarise` — whose result is also stored in
-/// the recording. A failed run still closes its recording: nothing recorded is lost.
+/// Run `scenario` to its end (finished, the time limit, or stopped early: `stop` requested, a
+/// failed control step, a recorder that failed — then the robots are brought to rest first),
+/// recording it as `recording` says, and summarise it with `summarise` — whose result is also
+/// stored in the recording. A failed or stopped run still closes its recording: nothing
+/// recorded is lost.
 pub fn run<S: Scenario, T: Serialize>(
     scenario: &mut S,
     pacing: Pacing,
     recording: Option<Recording>,
     progress: &mut dyn Progress,
+    stop: &Stop,
     summarise: impl FnOnce(&S, &RunStats) -> T,
 ) -> Result<Outcome<T>, RuntimeError> {
     let mut recorder = match recording {
@@ -208,23 +264,28 @@ pub fn run<S: Scenario, T: Serialize>(
         pacing,
         recorder.as_mut().map(|(r, _)| r),
         progress,
+        stop,
     );
     let summary = summarise(scenario, &stats);
-    let recording = match recorder {
-        Some((r, Some(path))) => {
-            let stats = r.finish(Some(serde_json::to_string(&summary)?))?;
-            Some(RecordingSummary::new(path, stats))
+    let (recording, recording_error) = match recorder {
+        Some((r, path)) => {
+            let text = path
+                .is_some()
+                .then(|| serde_json::to_string(&summary))
+                .transpose()?;
+            match (r.finish(text), path) {
+                (Ok(stats), Some(path)) => (Some(RecordingSummary::new(path, stats)), None),
+                (Ok(_), None) => (None, None),
+                (Err(e), _) => (None, Some(e.to_string())),
+            }
         }
-        Some((r, None)) => {
-            r.finish(None)?;
-            None
-        }
-        None => None,
+        None => (None, None),
     };
     Ok(Outcome {
         summary,
         run: stats,
         recording,
+        recording_error,
     })
 }
 
@@ -233,49 +294,97 @@ fn tick<S: Scenario>(
     pacing: Pacing,
     recorder: Option<&mut Recorder>,
     progress: &mut dyn Progress,
+    stop: &Stop,
 ) -> RunStats {
     let dt = s.period_s();
     let steps_max = (s.time_limit_s() / dt).ceil().max(0.0) as u64;
     let plan = s.plan();
     let mut tap = RecorderTap(recorder);
-    let capacity = steps_max.min(1 << 22) as usize;
-    let mut step_us = Vec::with_capacity(capacity);
-    let mut latency_ms = Vec::with_capacity(capacity);
-    let mut handoff_us = Vec::with_capacity(if tap.0.is_some() { capacity } else { 0 });
-    let mut failure = None;
+    let mut step_us = Distribution::new();
+    let mut latency_ms = Distribution::new();
+    let mut handoff_us = Distribution::new();
+    let mut failure: Option<String> = None;
+    let mut interrupted = false;
+    // When the robots began to be brought to rest, and when they were.
+    let mut halt_from: Option<f64> = None;
+    let mut halted_in_s = None;
     let mut misses = 0;
     progress.start(plan.len());
     let mut shown = usize::MAX;
     let mut t = 0.0;
     let wall = Instant::now();
-    for k in 0..steps_max {
+    let mut k = 0u64;
+    while k < steps_max || halt_from.is_some() {
         t = on_clock(k as f64 * dt);
+        if halt_from.is_none() {
+            if stop.is_requested() {
+                interrupted = true;
+                halt_from = Some(t);
+            } else if tap.0.as_ref().is_some_and(|r| r.writer_stopped()) {
+                failure = Some(format!(
+                    "t = {t:.3} s: the recording stopped (its error follows); the run was stopped too, so that nothing goes unrecorded"
+                ));
+                halt_from = Some(t);
+            }
+        }
         s.world(t, &mut tap);
         let started = Instant::now();
-        let result = s.control(t, &mut tap);
-        let elapsed = started.elapsed().as_secs_f64();
-        if let Err(e) = result {
+        let mut result = match halt_from {
+            None => s.control(t, &mut tap).map(|()| false),
+            Some(_) => s.halt(t, &mut tap),
+        };
+        if halt_from.is_none()
+            && let Err(e) = &result
+        {
+            // A failed step: bring the robots to rest, from this tick on.
             failure = Some(format!("t = {t:.3} s: {e}"));
-            break;
+            halt_from = Some(t);
+            result = s.halt(t, &mut tap);
         }
-        step_us.push(elapsed * 1e6);
+        let elapsed = started.elapsed().as_secs_f64();
+        let at_rest = match result {
+            Ok(at_rest) => at_rest,
+            Err(e) => {
+                let why = format!("t = {t:.3} s: the robots could not be brought to rest: {e}");
+                failure = Some(match failure {
+                    Some(f) => format!("{f}; {why}"),
+                    None => why,
+                });
+                break;
+            }
+        };
+        step_us.add(elapsed * 1e6, t);
         if let Some(age) = s.input_age(t) {
-            latency_ms.push((age + elapsed) * 1e3);
+            latency_ms.add((age + elapsed) * 1e3, t);
         }
         s.physics(t, &mut tap);
         if let Some(r) = &mut tap.0 {
             // After the commands have left: the hand-over to the writer thread never delays them.
             let started = Instant::now();
             r.publish();
-            handoff_us.push(started.elapsed().as_secs_f64() * 1e6);
+            handoff_us.add(started.elapsed().as_secs_f64() * 1e6, t);
         }
         let index = s.plan_step();
         if index != shown {
             shown = index;
             progress.update(index, plan.get(index).copied().unwrap_or("done"), t);
         }
-        if s.finished() {
-            break;
+        match halt_from {
+            Some(t0) if at_rest => {
+                halted_in_s = Some(t - t0);
+                break;
+            }
+            Some(t0) if t - t0 >= HALT_LIMIT_S => {
+                let why = format!("the robots were not at rest {HALT_LIMIT_S} s after the stop");
+                failure = Some(match failure {
+                    Some(f) => format!("{f}; {why}"),
+                    None => why,
+                });
+                break;
+            }
+            Some(_) => {}
+            None if s.finished() => break,
+            None => {}
         }
         if pacing == Pacing::RealTime {
             // The next tick is due at its time on the wall clock.
@@ -287,19 +396,20 @@ fn tick<S: Scenario>(
                 misses += 1;
             }
         }
+        k += 1;
     }
-    // Step k ran at k·dt on the scenario clock: the worst step's time is its index's.
-    let control_step_us = Percentiles::with_worst(&step_us, |k| on_clock(k as f64 * dt));
     RunStats {
         pacing,
-        steps: step_us.len() as u64,
+        steps: step_us.len(),
         end_s: t,
         wall_time_s: wall.elapsed().as_secs_f64(),
-        control_step_us,
-        sample_to_command_latency_ms: (!latency_ms.is_empty())
-            .then(|| Percentiles::of(&mut latency_ms)),
+        control_step_us: step_us.percentiles(),
+        sample_to_command_latency_ms: (!latency_ms.is_empty()).then(|| latency_ms.percentiles()),
         deadline_misses: misses,
-        recording_handoff_us: (!handoff_us.is_empty()).then(|| Percentiles::of(&mut handoff_us)),
+        recording_handoff_us: (!handoff_us.is_empty()).then(|| handoff_us.percentiles()),
         failure,
+        interrupted,
+        halt_started_s: halt_from,
+        halted_in_s,
     }
 }

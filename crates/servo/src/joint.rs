@@ -47,6 +47,34 @@ pub fn send_audited<D: ArmDriver<N>, const N: usize>(
     })
 }
 
+/// One step of bringing robot `index` to rest (a stopping run: Ctrl-C, a vanished device):
+/// coordinated braking from the last command (every joint slowed by the same fraction, within
+/// the acceleration limits `acceleration`, along the path the guard last validated), sent and
+/// audited like any command. Returns whether the command sent is zero (the arm is commanded
+/// to rest) and whether an invalid configuration was sent.
+pub fn brake_to_rest<D: ArmDriver<N>, const N: usize>(
+    arm: &mut Supervisor<D, N>,
+    guard: &mut ConfigurationGuard<N>,
+    index: usize,
+    acceleration: &SVector<f64, N>,
+    dt: f64,
+    t: f64,
+    tap: &mut impl Tap,
+) -> Result<(bool, bool), DriverError> {
+    let velocity = coordinated_brake(arm.inner().last_command(), acceleration, dt);
+    // A stopping command is never stale: it is the stop the watchdog would ask for.
+    let command = JointVelocityCommand {
+        t,
+        input_t: t,
+        velocity,
+    };
+    let invalid = send_audited(arm, guard, index, &command, None, tap)?;
+    Ok((
+        arm.inner().last_command().iter().all(|v| *v == 0.0),
+        invalid,
+    ))
+}
+
 /// A joint-velocity teleoperated arm behind the configuration guard and the supervisor.
 pub struct GuardedJoints<D, const N: usize> {
     arm: Supervisor<D, N>,
@@ -87,6 +115,27 @@ impl<D: ArmDriver<N>, const N: usize> GuardedJoints<D, N> {
     /// What the guard did so far.
     pub fn counts(&self) -> GuardCounts {
         self.counts
+    }
+
+    /// One step of bringing the arm to rest ([`brake_to_rest`]); `true` once it is commanded
+    /// to rest.
+    pub fn brake(
+        &mut self,
+        t: f64,
+        guard: &mut ConfigurationGuard<N>,
+        tap: &mut impl Tap,
+    ) -> Result<bool, DriverError> {
+        let (rest, invalid) = brake_to_rest(
+            &mut self.arm,
+            guard,
+            self.index,
+            &self.acceleration,
+            self.dt,
+            t,
+            tap,
+        )?;
+        self.counts.invalid_configurations_sent += u64::from(invalid);
+        Ok(rest)
     }
 
     /// Send `command` (recorded as `Command(index)` and `SupervisorDecision(index)`): where the

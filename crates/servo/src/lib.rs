@@ -3,5 +3,5 @@
 pub mod joint;
 pub mod pose;
 
-pub use joint::{GuardCounts, GuardedJoints, send_audited};
+pub use joint::{GuardCounts, GuardedJoints, brake_to_rest, send_audited};
 pub use pose::{PoseServo, PoseServoConfig, ServoCounts, ServoEvent, ServoState};

@@ -19,7 +19,7 @@ use gauntlet_signal::{Butterworth, LowPass};
 use nalgebra::{Isometry3, Quaternion, SVector, Translation3, UnitQuaternion, Vector4, Vector6};
 use serde::Serialize;
 
-use crate::joint::send_audited;
+use crate::joint::{brake_to_rest, send_audited};
 
 /// Gain of the joint servo toward the IK solution, 1/s.
 const SERVO_GAIN: f64 = 15.0;
@@ -464,6 +464,27 @@ impl<D: ArmDriver<6>> PoseServo<D> {
         );
     }
 
+    /// One step of bringing the arm to rest ([`brake_to_rest`]); `true` once it is commanded
+    /// to rest.
+    pub fn brake(
+        &mut self,
+        t: f64,
+        guard: &mut ConfigurationGuard<6>,
+        tap: &mut impl Tap,
+    ) -> Result<bool, DriverError> {
+        let (rest, invalid) = brake_to_rest(
+            &mut self.arm,
+            guard,
+            self.index,
+            &self.acceleration,
+            self.dt,
+            t,
+            tap,
+        )?;
+        self.counts.invalid_configurations_sent += u64::from(invalid);
+        Ok(rest)
+    }
+
     /// One control step at `t` with the tracker's new reading, if one arrived.
     pub fn step(
         &mut self,
@@ -483,7 +504,10 @@ impl<D: ArmDriver<6>> PoseServo<D> {
                 s.t,
                 &[f64::from(u8::from(s.clutch))],
             );
-            if s.is_finite() {
+            // A reading no newer than the last one (a link that duplicates or reorders) would
+            // move the arm back along the operator's path: refused like a non-finite one.
+            let newer = self.raw.is_none_or(|r| s.t > r.t);
+            if s.is_finite() && newer {
                 self.raw = Some(s);
             } else {
                 // Refused before it touches the filter; the watchdog stops the arm if no

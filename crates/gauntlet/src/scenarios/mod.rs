@@ -45,6 +45,8 @@ pub struct RunOptions {
     pub seed: Option<u64>,
     /// Pace simulated time to the wall clock.
     pub realtime: bool,
+    /// Set to stop the run early (Ctrl-C): the arms are brought to rest, the recording closed.
+    pub stop: gauntlet_runtime::Stop,
 }
 
 impl RunOptions {
@@ -84,7 +86,14 @@ pub(crate) fn run_on_runtime<S: Scenario, T: Serialize>(
         mirror,
     });
     // The runtime's errors name the recording's file themselves.
-    let out = gauntlet_runtime::run(scenario, opts.pacing(), recording, progress, summarise);
+    let out = gauntlet_runtime::run(
+        scenario,
+        opts.pacing(),
+        recording,
+        progress,
+        &opts.stop,
+        summarise,
+    );
     if let Some(view) = live {
         view.stop();
     }

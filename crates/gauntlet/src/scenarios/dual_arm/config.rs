@@ -5,7 +5,7 @@ use anyhow::{Context, Result, bail};
 use gauntlet_sim::{FASTRAK, FLOCK_OF_BIRDS, TrackerModel};
 use serde::Deserialize;
 
-use crate::config::{Loop, non_negative, positive};
+use crate::config::{Loop, check_loop, non_negative, positive};
 
 /// The embedded dual-arm scenario.
 pub const DUAL_SCENARIO: &str = include_str!("../../../../../assets/scenarios/dual-arm.toml");
@@ -143,9 +143,12 @@ impl DualScenario {
     }
 
     fn check(&self) -> Result<()> {
-        positive("time_limit_s", self.time_limit_s)?;
-        positive("loop.rate_hz", self.control.rate_hz)?;
-        positive("loop.watchdog_s", self.control.watchdog_s)?;
+        check_loop(
+            &self.name,
+            self.time_limit_s,
+            self.control.rate_hz,
+            self.control.watchdog_s,
+        )?;
         positive("coupling.scale", self.coupling.scale)?;
         positive("tracker.cutoff_hz", self.tracker.cutoff_hz)?;
         let g = &self.guard;

@@ -220,6 +220,16 @@ impl gauntlet_runtime::Scenario for DualArm {
         Ok(())
     }
 
+    fn halt(&mut self, t: f64, tap: &mut impl Tap) -> Result<bool, String> {
+        let mut rest = true;
+        for (k, servo) in self.servos.iter_mut().enumerate() {
+            rest &= servo
+                .brake(t, &mut self.guard, tap)
+                .map_err(|e| format!("arm {} refused a command: {e}", ARMS[k]))?;
+        }
+        Ok(rest)
+    }
+
     fn physics(&mut self, t: f64, tap: &mut impl Tap) {
         for (k, servo) in self.servos.iter_mut().enumerate() {
             servo.arm_mut().inner_mut().inner_mut().advance(self.dt);
@@ -261,6 +271,13 @@ pub struct DualSummary {
     pub task_success: bool,
     /// Why not, if not.
     pub failure: Option<String>,
+    /// The run was stopped on request (Ctrl-C); the arms were brought to rest first.
+    pub interrupted: bool,
+    /// A run stopped early: when the arms began to be braked to rest, s (replay brakes there
+    /// too).
+    pub halt_started_s: Option<f64>,
+    /// A run stopped early: how long the arms took to come to rest, s.
+    pub halted_in_s: Option<f64>,
     /// Distance from the prism to the box's centre line, mm.
     pub placement_error_mm: f64,
     /// Simulated time until both operators finished, s.
@@ -289,6 +306,9 @@ pub struct DualSummary {
     pub recording_handoff_us: Option<Percentiles>,
     /// The recording, if the run was recorded.
     pub recording: Option<RecordingSummary>,
+    /// The recording could not be completed (a full disk): why. What was written before is
+    /// readable.
+    pub recording_error: Option<String>,
 }
 
 pub(super) fn scene_boxes(sc: &SceneConfig) -> Vec<SceneBox> {
@@ -342,6 +362,7 @@ pub fn run(
     )?;
     Ok(DualSummary {
         recording: out.recording,
+        recording_error: out.recording_error,
         ..out.summary
     })
 }
@@ -366,6 +387,8 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
     let finished = ops.iter().all(|o| o.finished_at.is_some());
     let failure = if let Some(f) = &run.failure {
         Some(f.clone())
+    } else if run.interrupted {
+        Some(format!("stopped on request at t = {:.3} s", run.end_s))
     } else if !finished {
         Some(format!(
             "time limit {} s reached at `{}`",
@@ -389,6 +412,9 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
         seed,
         task_success: failure.is_none(),
         failure,
+        interrupted: run.interrupted,
+        halt_started_s: run.halt_started_s,
+        halted_in_s: run.halted_in_s,
         placement_error_mm,
         task_time_s: ops
             .iter()
@@ -406,6 +432,7 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
         deadline_misses: run.deadline_misses,
         recording_handoff_us: run.recording_handoff_us,
         recording: None,
+        recording_error: None,
     }
 }
 

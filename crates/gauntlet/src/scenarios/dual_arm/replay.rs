@@ -67,6 +67,8 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     let dt = 1.0 / s.control.rate_hz;
     let mut pending: [Option<TrackerSample>; 2] = [None, None];
     let mut report = ReplayReport::new(rec)?;
+    // A run stopped early braked its arms from here on.
+    let halt = rec.halt_started_s().unwrap_or(f64::INFINITY);
     for e in events {
         match e {
             Event::Reading(k, sample) => {
@@ -81,9 +83,12 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
             Event::View(k, t, yaw, scale) => servos[k].set_view(t, yaw, scale, &mut NullTap),
             Event::Command(k, t, recorded) => {
                 let servo = &mut servos[k];
-                servo
-                    .step(t, pending[k].take(), &mut guard, &mut NullTap)
-                    .with_context(|| format!("replayed command of arm {} at t = {t} s", ARMS[k]))?;
+                if t >= halt {
+                    servo.brake(t, &mut guard, &mut NullTap).map(drop)
+                } else {
+                    servo.step(t, pending[k].take(), &mut guard, &mut NullTap)
+                }
+                .with_context(|| format!("replayed command of arm {} at t = {t} s", ARMS[k]))?;
                 let replayed = servo.arm().inner().last_command();
                 report.compare(
                     &format!("/{}/command", ARMS[k]),

@@ -355,6 +355,12 @@ impl<C: JointVelocityController> gauntlet_runtime::Scenario for Assembly<C> {
         Ok(())
     }
 
+    fn halt(&mut self, t: f64, tap: &mut impl Tap) -> Result<bool, String> {
+        self.joints
+            .brake(t, &mut self.guard, tap)
+            .map_err(|e| format!("arm refused a command: {e}"))
+    }
+
     fn physics(&mut self, t: f64, tap: &mut impl Tap) {
         self.physics_step(t, tap);
     }

@@ -28,6 +28,13 @@ pub struct Summary {
     pub task_success: bool,
     /// Why the task failed, if it did.
     pub failure: Option<String>,
+    /// The run was stopped on request (Ctrl-C); the arms were brought to rest first.
+    pub interrupted: bool,
+    /// A run stopped early: when the arms began to be braked to rest, s (replay brakes there
+    /// too).
+    pub halt_started_s: Option<f64>,
+    /// A run stopped early: how long the arms took to come to rest, s.
+    pub halted_in_s: Option<f64>,
     /// Distance from the object's final position to the target, mm.
     pub placement_error_mm: f64,
     /// Simulated time from start to the operator finishing the plan (or the time limit), s.
@@ -60,6 +67,9 @@ pub struct Summary {
     pub recording_handoff_us: Option<Percentiles>,
     /// The recording, if the run was recorded.
     pub recording: Option<RecordingSummary>,
+    /// The recording could not be completed (a full disk): why. What was written before is
+    /// readable.
+    pub recording_error: Option<String>,
 }
 
 /// Supervisor counters in the summary.
@@ -225,6 +235,7 @@ fn run_with<C: JointVelocityController>(
     })?;
     Ok(Summary {
         recording: out.recording,
+        recording_error: out.recording_error,
         ..out.summary
     })
 }
@@ -242,11 +253,16 @@ fn summarise<C: JointVelocityController>(
     let finished = a.operator.finished_at().is_some();
     let failure = if let Some(f) = &run.failure {
         Some(f.clone())
+    } else if run.interrupted {
+        Some(format!("stopped on request at t = {:.3} s", run.end_s))
     } else if !finished {
         Some(format!(
-            "time limit {} s reached at plan step {:?}",
+            "time limit {} s reached at plan step `{}`",
             s.time_limit_s,
-            a.plan_names.get(a.operator.step_index())
+            a.plan_names
+                .get(a.operator.step_index())
+                .copied()
+                .unwrap_or("done")
         ))
     } else if w.dropped {
         Some("the object was dropped".into())
@@ -268,6 +284,9 @@ fn summarise<C: JointVelocityController>(
         seed,
         task_success: failure.is_none(),
         failure,
+        interrupted: run.interrupted,
+        halt_started_s: run.halt_started_s,
+        halted_in_s: run.halted_in_s,
         placement_error_mm,
         task_time_s: a.operator.finished_at().unwrap_or(run.end_s),
         peak_joint_velocity_deg_s: m.peak.map(f64::to_degrees),
@@ -285,5 +304,6 @@ fn summarise<C: JointVelocityController>(
         deadline_misses: run.deadline_misses,
         recording_handoff_us: run.recording_handoff_us,
         recording: None,
+        recording_error: None,
     }
 }

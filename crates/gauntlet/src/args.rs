@@ -1,0 +1,235 @@
+//! The command line: every command, option and its help.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+use gauntlet::config::ControllerKind;
+use gauntlet::scenarios::GLOVE_FUZZY_UR3E;
+
+/// Teleoperate robot arms from data gloves and wrist trackers — filtered, mapped, fuzzy- or
+/// piecewise-controlled or servoed through IK, supervised for safety, recorded; in simulation.
+#[derive(Parser)]
+#[command(name = "gauntlet", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Run a scenario (default: the embedded `glove-fuzzy-ur3e`, seed 000's grasp experiment
+    /// in simulation), record it, and print a summary.
+    Run {
+        /// Scenario: `glove-fuzzy-ur3e` (seed 000) or `dual-arm` (seed 002); `--list` names
+        /// them all.
+        #[arg(default_value = GLOVE_FUZZY_UR3E)]
+        scenario: String,
+        /// List the scenarios, one line each, and exit.
+        #[arg(long)]
+        list: bool,
+        /// Run a scenario from this TOML file instead of the embedded one.
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Print the embedded scenario file and exit.
+        #[arg(long)]
+        show_default_config: bool,
+        /// Joint-velocity controller: Table 2 (fuzzy) or Eq. (4) (piecewise); `glove-fuzzy-ur3e`
+        /// only.
+        #[arg(long, value_enum)]
+        controller: Option<ControllerKind>,
+        /// Simulation seed (same seed, same run).
+        #[arg(long, value_name = "N")]
+        seed: Option<u64>,
+        /// Pace simulated time to the wall clock (default: as fast as the machine allows).
+        #[arg(long)]
+        realtime: bool,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Record every stream to this MCAP file (default: `runs/<scenario>-<UTC time>.mcap`).
+        #[arg(long, value_name = "FILE.mcap", conflicts_with = "no_record")]
+        record: Option<PathBuf>,
+        /// Do not record.
+        #[arg(long)]
+        no_record: bool,
+        /// Serve a live 3-D view for the Foxglove app on ws://127.0.0.1:PORT while the run goes
+        /// on (implies --realtime).
+        #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "8765")]
+        live: Option<u16>,
+    },
+    /// Re-drive the pipeline from a recording's glove samples and check that every command
+    /// reproduces bit for bit (exit status 0 if so, 2 if not).
+    Replay {
+        /// The recording.
+        file: PathBuf,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Summarise a recording: metadata, channels, rates, gaps, damage and the run's figures.
+    Inspect {
+        /// The recording.
+        file: PathBuf,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write an HTML report of a recording (inline SVG, no network): seed 000's figures for
+    /// that run and its latency histogram.
+    Report {
+        /// The recording.
+        file: PathBuf,
+        /// Where to write the page (default: the recording's name with `.html`).
+        #[arg(long, short, value_name = "FILE.html")]
+        out: Option<PathBuf>,
+    },
+    /// Fuzzy-logic tools.
+    Fuzzy {
+        #[command(subcommand)]
+        command: FuzzyCommand,
+    },
+    /// Kinematics tools: forward and inverse kinematics of a URDF chain, CSV in and out.
+    Kin {
+        #[command(subcommand)]
+        command: KinCommand,
+    },
+    /// Signal tools.
+    Signal {
+        #[command(subcommand)]
+        command: SignalCommand,
+    },
+}
+
+#[derive(Subcommand)]
+pub enum FuzzyCommand {
+    /// Evaluate an FLL (or `.fis`) engine on CSV from stdin (header = input names); write inputs and
+    /// outputs as CSV to stdout, like fuzzylite's batch mode.
+    Eval {
+        /// The FLL file.
+        file: PathBuf,
+        /// Samples of the integral defuzzifiers (default: the file's, else fuzzylite's 1000).
+        #[arg(long, value_name = "N")]
+        resolution: Option<usize>,
+        /// Compute the centroid analytically (piecewise-linear terms only).
+        #[arg(long, conflicts_with = "resolution")]
+        exact: bool,
+    },
+    /// Sample an engine's control surface over two inputs (the others held fixed): CSV, and
+    /// an SVG of the membership functions and the surface (seed 000 Figs. 8–10).
+    Surface {
+        /// The FLL file.
+        file: PathBuf,
+        /// Input along x (default: the first).
+        #[arg(long)]
+        x: Option<String>,
+        /// Input along y (default: the second).
+        #[arg(long)]
+        y: Option<String>,
+        /// Output to plot (default: the first).
+        #[arg(long)]
+        output: Option<String>,
+        /// Grid points per axis.
+        #[arg(long, default_value_t = 41)]
+        points: usize,
+        /// Hold another input at a value: `--at name=value` (default: its range's middle).
+        #[arg(long, value_name = "NAME=VALUE")]
+        at: Vec<String>,
+        /// Write the CSV here (default: stdout).
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Write the SVG here.
+        #[arg(long, value_name = "FILE")]
+        svg: Option<PathBuf>,
+    },
+    /// Convert between FLL and MATLAB FIS (by the files' extensions).
+    Convert {
+        /// Engine to read (`.fll` or `.fis`).
+        from: PathBuf,
+        /// Engine to write (`.fll` or `.fis`).
+        to: PathBuf,
+    },
+    /// Compile an engine to a lookup table (multilinear interpolation), write it as CSV and
+    /// print its measured worst-case error.
+    Compile {
+        /// The FLL file.
+        file: PathBuf,
+        /// Grid points per input: one number for all, or one per input (`33,17`).
+        #[arg(long, default_value = "65")]
+        points: String,
+        /// Write the table here (default: stdout).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
+}
+
+#[derive(clap::Args)]
+pub struct ChainArgs {
+    /// The robot description.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: PathBuf,
+    /// First link of the chain.
+    #[arg(long, default_value = "base_link")]
+    pub base: String,
+    /// Last link of the chain.
+    #[arg(long, default_value = "tcp")]
+    pub tip: String,
+}
+
+#[derive(Subcommand)]
+pub enum KinCommand {
+    /// Joint values on stdin (CSV, one column per joint: named by the joints' names, or in
+    /// chain order), tip poses `x,y,z,qx,qy,qz,qw` on stdout (m, unit quaternion).
+    Fk {
+        #[command(flatten)]
+        chain: ChainArgs,
+    },
+    /// Tip poses on stdin (CSV `x,y,z,qx,qy,qz,qw`), joint values, `converged` (1/0),
+    /// `residual_m` and `residual_rad` on stdout. Damped least squares with adaptive damping.
+    ///
+    /// A row may give its own start in `start_<joint>` columns, one for every joint (e.g. the
+    /// robot's current configuration, as a teleoperation loop would); without them each row
+    /// starts from the previous row's solution (the first from the joints' mid-range). If that
+    /// start does not converge, five fallback shapes (mid-range, elbow up and down, shoulder
+    /// left and right) and then up to `--restarts` random configurations are tried; the first
+    /// that converges is returned, else the closest. Any other column is an error.
+    Ik {
+        #[command(flatten)]
+        chain: ChainArgs,
+        /// Iterations per start.
+        #[arg(long, default_value_t = 100)]
+        iterations: usize,
+        /// Position tolerance, m.
+        #[arg(long, default_value_t = 1e-5)]
+        tolerance_m: f64,
+        /// Orientation tolerance, rad.
+        #[arg(long, default_value_t = 1e-4)]
+        tolerance_rad: f64,
+        /// Random restarts after the given and fallback starts (deterministic: the same input
+        /// gives the same output).
+        #[arg(long, default_value_t = 32)]
+        restarts: usize,
+        /// Add a `solve_us` column: each row's solve time, µs.
+        #[arg(long)]
+        time: bool,
+    },
+}
+
+#[derive(Subcommand)]
+pub enum SignalCommand {
+    /// Butterworth low-pass every column of CSV from stdin (with a header) to stdout.
+    Lowpass {
+        /// Filter order.
+        #[arg(long, default_value_t = 2)]
+        order: usize,
+        /// Cut-off frequency, Hz.
+        #[arg(long, default_value_t = 5.0)]
+        cutoff: f64,
+        /// Sample rate, Hz.
+        #[arg(long, default_value_t = 90.0)]
+        rate: f64,
+        /// Start from steady state at the first row instead of from zero (scipy's sosfilt
+        /// starts from zero).
+        #[arg(long)]
+        prime: bool,
+    },
+}
