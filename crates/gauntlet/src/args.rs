@@ -56,6 +56,14 @@ pub enum Command {
         /// on (implies --realtime).
         #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "8765")]
         live: Option<u16>,
+        /// Inject a fault, to see what the arms and the recording do (repeatable):
+        /// `DEVICE:KIND[=VALUE]@FROM[-UNTIL]`, times in s. Devices: `left-glove`, `right-glove`,
+        /// `arm` (glove-fuzzy-ur3e); `a-tracker`, `b-tracker`, `a-arm`, `b-arm` (dual-arm);
+        /// `recording`. Kinds: vanish, silence (lose-lock), stutter=N, flood=N, nan, jump=S,
+        /// drop=N, delay=S, duplicate, reorder; disconnect, protective-stop (arms);
+        /// disk-full=BYTES (recording). E.g. `--fault right-glove:nan@10-10.5`.
+        #[arg(long, value_name = "SPEC")]
+        fault: Vec<String>,
     },
     /// Re-drive the pipeline from a recording's glove samples and check that every command
     /// reproduces bit for bit (exit status 0 if so, 2 if not).

@@ -155,6 +155,7 @@ fn run(cli: Cli) -> Result<Exit> {
             record,
             no_record,
             live,
+            fault,
         } => {
             if list {
                 let mut s = String::new();
@@ -178,6 +179,13 @@ fn run(cli: Cli) -> Result<Exit> {
                 })?;
                 return Ok(Exit::Success);
             }
+            let faults = gauntlet_runtime::Faults(
+                fault
+                    .iter()
+                    .map(|f| gauntlet_runtime::Fault::parse(f))
+                    .collect::<Result<_, _>>()
+                    .map_err(anyhow::Error::msg)?,
+            );
             let stop = gauntlet_runtime::Stop::new();
             stop_on_signals(&stop)?;
             let opts = |name: &str| RunOptions {
@@ -191,6 +199,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 seed,
                 realtime,
                 stop: stop.clone(),
+                faults: faults.clone(),
             };
             let mut bar = Bar(None);
             let (printed, recording, recording_error, status) = if scenario == DUAL_ARM {

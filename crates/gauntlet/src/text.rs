@@ -303,6 +303,12 @@ pub fn inspection(i: &Inspection) -> String {
                 f("task_time_s"),
                 f("steps")
             );
+            if let Some(why) = j.get("failure").and_then(|v| v.as_str()) {
+                out!(s, "run failure         {why}");
+            }
+            if let Some(faults) = i.metadata.get("faults") {
+                out!(s, "injected faults     {faults}");
+            }
         }
         None => {
             out!(s, "run summary         none (the run did not finish)");

@@ -70,17 +70,34 @@ fn a_vanished_glove_brings_the_arm_to_rest() {
         k += 1;
         assert!(t < 30.0, "the operator never got the arm moving");
     }
-    a.gloves[1].vanish_at(t);
-    let mut refused = 0;
+    a.gloves[1].inner_mut().vanish_at(t);
+    // The next step is an error naming the glove; then the runtime brakes the arm to rest.
+    k += 1;
+    t = k as f64 * a.dt;
+    a.world_step(t);
+    let e = a
+        .control_step(t, &mut NullTap)
+        .expect_err("the glove is gone");
+    assert!(e.to_string().contains("disconnected"), "{e}");
+    let mut at_rest = false;
     for _ in 0..1000 {
         k += 1;
         t = k as f64 * a.dt;
         a.world_step(t);
-        refused += a.control_step(t, &mut NullTap).expect("arm accepts");
+        at_rest = gauntlet_runtime::Scenario::halt(&mut a, t, &mut NullTap).expect("arm accepts");
+        a.physics_step(t, &mut NullTap);
+        if at_rest {
+            break;
+        }
+    }
+    assert!(at_rest, "not commanded to rest within 2 s");
+    // The arm's own joint loops settle on the zero command.
+    for _ in 0..500 {
+        k += 1;
+        t = k as f64 * a.dt;
+        gauntlet_runtime::Scenario::halt(&mut a, t, &mut NullTap).expect("arm accepts");
         a.physics_step(t, &mut NullTap);
     }
-    assert!(refused > 0);
-    assert!(a.joints.arm().stats().stale_commands > 0);
     assert!(
         a.joints.arm().state().velocity.amax() < 1e-3,
         "still moving: {}",

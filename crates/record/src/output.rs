@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Seek, SeekFrom, Write};
 
 use gauntlet_core::clock::nanos;
 use mcap::records::{MessageHeader, Metadata};
@@ -30,7 +30,55 @@ struct Stream {
     last_point: Option<([f64; 3], u64)>,
 }
 
-type McapOut = mcap::Writer<BufWriter<File>>;
+/// The recording's file, with an optional byte budget: past it every write fails as a full disk
+/// does (`ENOSPC`), so that what a full disk does to a run can be tested anywhere.
+pub(crate) struct Sink {
+    file: File,
+    budget: Option<u64>,
+    written: u64,
+}
+
+impl Sink {
+    pub(crate) fn new(file: File, budget: Option<u64>) -> Self {
+        Self {
+            file,
+            budget,
+            written: 0,
+        }
+    }
+}
+
+impl Write for Sink {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let room = self
+            .budget
+            .map_or(u64::MAX, |b| b.saturating_sub(self.written));
+        if room == 0 && !buf.is_empty() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::StorageFull,
+                format!(
+                    "no space left on device (a disk-full fault after {} bytes)",
+                    self.written
+                ),
+            ));
+        }
+        let n = self.file.write(&buf[..buf.len().min(room as usize)])?;
+        self.written += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+impl Seek for Sink {
+    fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
+        self.file.seek(pos)
+    }
+}
+
+type McapOut = mcap::Writer<BufWriter<Sink>>;
 
 /// The writing side, on the recorder thread: the MCAP file and the mirror.
 pub(crate) struct Output {
@@ -109,7 +157,7 @@ impl Channels<'_> {
 
 impl Output {
     pub(crate) fn start(
-        file: Option<BufWriter<File>>,
+        file: Option<BufWriter<Sink>>,
         info: RecordingInfo,
         mirror: Option<Box<dyn Mirror>>,
     ) -> Result<Self, mcap::McapError> {

@@ -145,13 +145,26 @@ impl Recorder {
         overflow: Overflow,
         mirror: Option<Box<dyn Mirror>>,
     ) -> Result<Self, RecordError> {
+        Self::start_with_budget(path, info, overflow, mirror, None)
+    }
+
+    /// [`Recorder::start`], the disk full after `budget` bytes (fault injection: every later
+    /// write fails as on a full disk, and the writer thread stops with that error).
+    pub fn start_with_budget(
+        path: Option<&Path>,
+        info: RecordingInfo,
+        overflow: Overflow,
+        mirror: Option<Box<dyn Mirror>>,
+        budget: Option<u64>,
+    ) -> Result<Self, RecordError> {
         let file = match path {
-            Some(p) => Some(BufWriter::new(File::create(p).map_err(|e| {
-                RecordError::Io {
+            Some(p) => Some(BufWriter::new(crate::output::Sink::new(
+                File::create(p).map_err(|e| RecordError::Io {
                     path: p.to_owned(),
                     source: e,
-                }
-            })?)),
+                })?,
+                budget,
+            ))),
             None => None,
         };
         let path = path.map(Path::to_owned).unwrap_or_default();

@@ -1,10 +1,12 @@
 #![doc = include_str!("../README.md")]
 
 mod device;
+pub mod fault;
 mod run;
 mod stats;
 
 pub use device::{Device, DeviceThread, ThreadedGlove, ThreadedTracker};
+pub use fault::{Fault, FaultKind, FaultPlan, Faults, FaultyArm, FaultyGlove};
 pub use run::{
     HALT_LIMIT_S, Outcome, Pacing, Progress, Recording, RecordingSummary, RunStats, RuntimeError,
     Scenario, Stop, run,

@@ -114,6 +114,8 @@ pub struct Recording {
     pub info: RecordingInfo,
     /// A second destination of every message (the live view).
     pub mirror: Option<Box<dyn Mirror>>,
+    /// Fault injection: the disk is full after this many bytes.
+    pub disk_budget: Option<u64>,
 }
 
 /// Where a run was recorded and what the file holds.
@@ -253,7 +255,13 @@ pub fn run<S: Scenario, T: Serialize>(
             };
             let path = r.path.clone();
             Some((
-                Recorder::start(r.path.as_deref(), r.info, overflow, r.mirror)?,
+                Recorder::start_with_budget(
+                    r.path.as_deref(),
+                    r.info,
+                    overflow,
+                    r.mirror,
+                    r.disk_budget,
+                )?,
                 path,
             ))
         }
@@ -276,7 +284,7 @@ pub fn run<S: Scenario, T: Serialize>(
             match (r.finish(text), path) {
                 (Ok(stats), Some(path)) => (Some(RecordingSummary::new(path, stats)), None),
                 (Ok(_), None) => (None, None),
-                (Err(e), _) => (None, Some(e.to_string())),
+                (Err(e), _) => (None, Some(error_chain(&e))),
             }
         }
         None => (None, None),
@@ -287,6 +295,22 @@ pub fn run<S: Scenario, T: Serialize>(
         recording,
         recording_error,
     })
+}
+
+/// An error and its sources, `: `-separated (the recorder's I/O errors say what failed only
+/// in their source: "no space left on device").
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut source = e.source();
+    while let Some(c) = source {
+        let text = c.to_string();
+        if !s.contains(&text) {
+            s.push_str(": ");
+            s.push_str(&text);
+        }
+        source = c.source();
+    }
+    s
 }
 
 fn tick<S: Scenario>(
@@ -329,26 +353,30 @@ fn tick<S: Scenario>(
         }
         s.world(t, &mut tap);
         let started = Instant::now();
-        let mut result = match halt_from {
+        let result = match halt_from {
             None => s.control(t, &mut tap).map(|()| false),
             Some(_) => s.halt(t, &mut tap),
         };
-        if halt_from.is_none()
-            && let Err(e) = &result
-        {
-            // A failed step: bring the robots to rest, from this tick on.
-            failure = Some(format!("t = {t:.3} s: {e}"));
-            halt_from = Some(t);
-            result = s.halt(t, &mut tap);
-        }
         let elapsed = started.elapsed().as_secs_f64();
         let at_rest = match result {
             Ok(at_rest) => at_rest,
+            Err(e) if halt_from.is_none() => {
+                // A failed step: bring the robots to rest from the next tick on (the commands
+                // this tick sent before it failed stand for one period, as any command does;
+                // a replay then sees whole ticks of one kind).
+                failure = Some(format!("t = {t:.3} s: {e}"));
+                halt_from = Some(on_clock((k + 1) as f64 * dt));
+                false
+            }
             Err(e) => {
-                let why = format!("t = {t:.3} s: the robots could not be brought to rest: {e}");
+                // The driver takes no command any more (disconnected, protectively stopped):
+                // what stops the robot now is its own controller.
                 failure = Some(match failure {
-                    Some(f) => format!("{f}; {why}"),
-                    None => why,
+                    Some(f) if f.ends_with(&e) => format!(
+                        "{f}; no command reaches the robot any more: its own controller must stop it"
+                    ),
+                    Some(f) => format!("{f}; braking to rest failed at t = {t:.3} s: {e}"),
+                    None => format!("t = {t:.3} s: braking to rest failed: {e}"),
                 });
                 break;
             }

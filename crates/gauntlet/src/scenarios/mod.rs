@@ -47,6 +47,8 @@ pub struct RunOptions {
     pub realtime: bool,
     /// Set to stop the run early (Ctrl-C): the arms are brought to rest, the recording closed.
     pub stop: gauntlet_runtime::Stop,
+    /// Faults to inject into the scenario's devices (`--fault`).
+    pub faults: gauntlet_runtime::Faults,
 }
 
 impl RunOptions {
@@ -80,10 +82,16 @@ pub(crate) fn run_on_runtime<S: Scenario, T: Serialize>(
         }
         None => (None, None),
     };
+    let mut info = info;
+    if !opts.faults.0.is_empty() {
+        let list: Vec<String> = opts.faults.0.iter().map(ToString::to_string).collect();
+        info.metadata.insert("faults".into(), list.join(" "));
+    }
     let recording = (opts.record.is_some() || mirror.is_some()).then(|| Recording {
         path: opts.record.clone(),
         info,
         mirror,
+        disk_budget: opts.faults.disk_budget(),
     });
     // The runtime's errors name the recording's file themselves.
     let out = gauntlet_runtime::run(

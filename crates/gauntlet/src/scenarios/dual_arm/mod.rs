@@ -12,7 +12,9 @@ mod streams;
 use anyhow::{Context, Result, bail};
 use gauntlet_core::{ArmDriver, Stage, Tap};
 use gauntlet_kinematics::Chain;
-use gauntlet_runtime::{Percentiles, Progress, RecordingSummary, RunStats};
+use gauntlet_runtime::{
+    FaultPlan, Faults, FaultyArm, Percentiles, Progress, RecordingSummary, RunStats,
+};
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
 use gauntlet_safety::{ArmLimits, Supervisor};
@@ -56,8 +58,10 @@ pub struct DualArm {
     /// The guard over both arms, the table and the box.
     pub guard: ConfigurationGuard<6>,
     /// The arms' servos, A then B.
-    pub servos: Vec<PoseServo<SimArm>>,
+    pub servos: Vec<Servo>,
     trackers: Vec<SimTracker>,
+    /// Each tracker's fault plan (none unless `--fault` names it).
+    tracker_faults: Vec<FaultPlan>,
     operators: [HandOperator; 2],
     workcell: Workcell,
     scene: SceneConfig,
@@ -113,15 +117,20 @@ pub fn base_in_world(a: &ArmConfig) -> Isometry3<f64> {
     Isometry3::translation(a.base[0], a.base[1], a.base[2])
 }
 
-/// The guard over both arms, the arms' servos at home and their trackers.
+/// One arm's servo: a simulated UR3e behind its fault plan.
+pub type Servo = PoseServo<FaultyArm<SimArm>>;
+
+/// The devices faults can be injected into (`--fault DEVICE:…`).
+pub const DEVICES: [&str; 4] = ["a-tracker", "b-tracker", "a-arm", "b-arm"];
+
+/// The guard over both arms, the arms' servos at home (their drivers failing as `faults` say)
+/// and their trackers.
 pub fn build(
     s: &DualScenario,
     seed: u64,
-) -> Result<(
-    ConfigurationGuard<6>,
-    Vec<PoseServo<SimArm>>,
-    Vec<SimTracker>,
-)> {
+    faults: &Faults,
+) -> Result<(ConfigurationGuard<6>, Vec<Servo>, Vec<SimTracker>)> {
+    faults.check(&DEVICES).map_err(anyhow::Error::msg)?;
     let dt = 1.0 / s.control.rate_hz;
     let arms_cfg = [&s.arm_a, &s.arm_b];
     let guard = guard(s)?;
@@ -144,7 +153,8 @@ pub fn build(
             deg6(a.acceleration_limit_deg_s2),
         )?;
         let home = deg6(a.home_deg);
-        let arm = Supervisor::new(SimArm::ur3e(home), limits, dt, s.control.watchdog_s)?;
+        let driver = FaultyArm::new(SimArm::ur3e(home), faults.plan(&format!("{}-arm", ARMS[k])));
+        let arm = Supervisor::new(driver, limits, dt, s.control.watchdog_s)?;
         let config = PoseServoConfig {
             base_in_world: base_in_world(a),
             camera_yaw_deg: s.coupling.camera_yaw_deg,
@@ -168,7 +178,16 @@ pub fn build(
 
 /// Assemble the scenario for `seed`.
 pub fn assemble(s: &DualScenario, seed: u64) -> Result<DualArm> {
-    let (guard, servos, trackers) = build(s, seed)?;
+    assemble_with_faults(s, seed, &Faults::default())
+}
+
+/// Assemble the scenario for `seed`, its devices failing as `faults` say.
+pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Result<DualArm> {
+    let (guard, servos, trackers) = build(s, seed, faults)?;
+    let tracker_faults = ARMS
+        .iter()
+        .map(|a| faults.plan(&format!("{a}-tracker")))
+        .collect();
     let chain = Chain::from_urdf(URDF, "base_link", "tcp")?;
     let b = &servos[1];
     let b_home = b.base_in_world() * b.tcp_in_base(b.reference());
@@ -179,6 +198,7 @@ pub fn assemble(s: &DualScenario, seed: u64) -> Result<DualArm> {
         guard,
         servos,
         trackers,
+        tracker_faults,
         operators,
         workcell,
         scene: s.scene.clone(),
@@ -212,7 +232,10 @@ impl gauntlet_runtime::Scenario for DualArm {
     fn control(&mut self, t: f64, tap: &mut impl Tap) -> Result<(), String> {
         for (k, servo) in self.servos.iter_mut().enumerate() {
             let op = &self.operators[k];
-            let sample = self.trackers[k].poll(t, &op.hand, op.clutch);
+            let polled = Ok(self.trackers[k].poll(t, &op.hand, op.clutch));
+            let sample = self.tracker_faults[k]
+                .apply(t, polled)
+                .map_err(|e| e.to_string())?;
             servo
                 .step(t, sample, &mut self.guard, tap)
                 .map_err(|e| format!("arm {} refused a command: {e}", ARMS[k]))?;
@@ -350,7 +373,7 @@ pub fn run(
 ) -> Result<DualSummary> {
     let s = DualScenario::parse(text, origin)?;
     let seed = opts.seed.unwrap_or(s.seed);
-    let mut a = assemble(&s, seed)?;
+    let mut a = assemble_with_faults(&s, seed, &opts.faults)?;
     let info = recording_info(&a, text, origin, &s.name, seed);
     let out = run_on_runtime(
         &mut a,

@@ -63,7 +63,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     if let Some(e) = bad {
         bail!("{}: {e}", rec.origin);
     }
-    let (mut guard, mut servos, _) = build(&s, seed)?;
+    let (mut guard, mut servos, _) = build(&s, seed, &Default::default())?;
     let dt = 1.0 / s.control.rate_hz;
     let mut pending: [Option<TrackerSample>; 2] = [None, None];
     let mut report = ReplayReport::new(rec)?;

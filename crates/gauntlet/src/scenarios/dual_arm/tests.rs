@@ -26,7 +26,7 @@ proptest! {
         seed in any::<u64>(),
     ) {
         let s = scenario();
-        let (mut guard, mut arms, mut trackers) = build(&s, seed).expect("builds");
+        let (mut guard, mut arms, mut trackers) = build(&s, seed, &Default::default()).expect("builds");
         let dt = 1.0 / s.control.rate_hz;
         let start = hand_start();
         let mut hand = start;

@@ -11,6 +11,7 @@ use gauntlet_core::{
 };
 use gauntlet_kinematics::Chain;
 use gauntlet_mapping::{ARM_JOINTS, Gripper, IntentMapper, JointVelocityController};
+use gauntlet_runtime::{Faults, FaultyArm, FaultyGlove};
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
 use gauntlet_safety::{ArmLimits, Supervisor};
@@ -31,9 +32,9 @@ pub struct Assembly<C> {
     /// Operator-side pipeline.
     pub pipeline: Pipeline<C>,
     /// The simulated arm behind the configuration guard and the supervisor.
-    pub joints: GuardedJoints<SimArm, 6>,
-    /// Gloves, left then right.
-    pub gloves: [SimGlove; 2],
+    pub joints: GuardedJoints<FaultyArm<SimArm>, 6>,
+    /// Gloves, left then right (behind their fault plans: none unless `--fault` names them).
+    pub gloves: [FaultyGlove<SimGlove>; 2],
     /// Gripper, object, table.
     pub workcell: Workcell,
     /// The simulated person.
@@ -54,12 +55,26 @@ pub struct Assembly<C> {
     pub(crate) metrics: Metrics,
 }
 
+/// The devices faults can be injected into (`--fault DEVICE:…`).
+pub const DEVICES: [&str; 3] = ["left-glove", "right-glove", "arm"];
+
 /// Build the scenario with controller `C`.
 pub fn assemble<C: JointVelocityController>(
     loaded: &Loaded,
-    mut controller: C,
+    controller: C,
     seed: u64,
 ) -> Result<Assembly<C>> {
+    assemble_with_faults(loaded, controller, seed, &Faults::default())
+}
+
+/// Build the scenario with controller `C`, its devices failing as `faults` say.
+pub fn assemble_with_faults<C: JointVelocityController>(
+    loaded: &Loaded,
+    mut controller: C,
+    seed: u64,
+    faults: &Faults,
+) -> Result<Assembly<C>> {
+    faults.check(&DEVICES).map_err(anyhow::Error::msg)?;
     let s = &loaded.scenario;
     let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
         .with_context(|| format!("robot description {}", loaded.urdf.1))?;
@@ -104,7 +119,12 @@ pub fn assemble<C: JointVelocityController>(
     )?;
     let dt = 1.0 / s.control.rate_hz;
     let home = deg(s.task.home_deg);
-    let arm = Supervisor::new(SimArm::ur3e(home), limits, dt, s.control.watchdog_s)?;
+    let arm = Supervisor::new(
+        FaultyArm::new(SimArm::ur3e(home), faults.plan("arm")),
+        limits,
+        dt,
+        s.control.watchdog_s,
+    )?;
     let joints = GuardedJoints::new(arm, 0, deg(s.robot.acceleration_limit_deg_s2), dt);
     let filter = Butterworth::lowpass(s.filter.order, s.filter.cutoff_hz, s.glove.rate_hz)
         .context("`[filter]`")?;
@@ -148,8 +168,14 @@ pub fn assemble<C: JointVelocityController>(
         )
     };
     let gloves = [
-        glove(Hand::Left, 11, &mut jitter),
-        glove(Hand::Right, 22, &mut jitter),
+        FaultyGlove::new(
+            glove(Hand::Left, 11, &mut jitter),
+            faults.plan("left-glove"),
+        ),
+        FaultyGlove::new(
+            glove(Hand::Right, 22, &mut jitter),
+            faults.plan("right-glove"),
+        ),
     ];
     let object = Point3::from(
         chain
@@ -273,14 +299,15 @@ impl<C: JointVelocityController> Assembly<C> {
         let q = self.joints.arm().state().position;
         self.operator.advance(t, self.dt, &q);
         for g in &mut self.gloves {
-            g.sense(self.operator.hand(g.hand()));
+            let hand = g.hand();
+            g.inner_mut().sense(self.operator.hand(hand));
         }
     }
 
     /// One control step: poll the gloves, run the pipeline, send the command through the
     /// guard and the supervisor. Returns how many samples were refused (non-finite, out of
-    /// order, or a glove that has vanished — then no fresh input arrives and the watchdog stops
-    /// the arm).
+    /// order, bad data). A glove that has vanished is an error: the run stops and brings the
+    /// arm to rest.
     pub fn control_step(
         &mut self,
         t: f64,
@@ -295,6 +322,7 @@ impl<C: JointVelocityController> Assembly<C> {
                     }
                 }
                 Ok(None) => {}
+                Err(e @ gauntlet_core::DriverError::Disconnected { .. }) => return Err(e),
                 Err(_) => rejected += 1,
             }
         }
@@ -349,16 +377,14 @@ impl<C: JointVelocityController> gauntlet_runtime::Scenario for Assembly<C> {
     }
 
     fn control(&mut self, t: f64, tap: &mut impl Tap) -> Result<(), String> {
-        self.rejected += self
-            .control_step(t, tap)
-            .map_err(|e| format!("arm refused a command: {e}"))?;
+        self.rejected += self.control_step(t, tap).map_err(|e| e.to_string())?;
         Ok(())
     }
 
     fn halt(&mut self, t: f64, tap: &mut impl Tap) -> Result<bool, String> {
         self.joints
             .brake(t, &mut self.guard, tap)
-            .map_err(|e| format!("arm refused a command: {e}"))
+            .map_err(|e| e.to_string())
     }
 
     fn physics(&mut self, t: f64, tap: &mut impl Tap) {

@@ -1,0 +1,660 @@
+//! Fault injection: a wrapper around any device, driver or link that makes it fail on a
+//! schedule — the simulated ones now, the real ones the same way — so that every fault a lab
+//! meets can be run, recorded and checked: a glove that stops, stutters, floods, sends NaN or
+//! jumps in time; a tracker that loses lock; a link that drops, delays, duplicates or reorders;
+//! an arm that disconnects or goes into a protective stop; a disk that fills up.
+//!
+//! Faults are written `DEVICE:KIND[=VALUE]@FROM[-UNTIL]` (times in s of the scenario clock;
+//! without `UNTIL`, to the end), e.g. `left-glove:nan@10-10.5`, `a-tracker:delay=0.2@3-5`,
+//! `arm:protective-stop@30`, `recording:disk-full=2000000`.
+
+use std::collections::VecDeque;
+
+use gauntlet_core::{
+    ArmDriver, DriverError, GloveSample, GloveSource, Hand, JointState, JointVelocityCommand,
+    TrackerSample,
+};
+
+/// What goes wrong.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FaultKind {
+    /// The device is gone (unplugged, powered off): every poll is an error.
+    Vanish,
+    /// The device is silent (a tracker out of range, a stalled link): no samples, no error.
+    Silence,
+    /// Only every `n`-th sample gets through.
+    Stutter(u32),
+    /// Every sample arrives `n` times.
+    Flood(u32),
+    /// Every value of every sample is NaN (a sensor glitch, a corrupted packet).
+    Nan,
+    /// Time stamps are shifted by this many seconds (a clock that jumped).
+    TimeJump(f64),
+    /// Every `n`-th sample is lost (a lossy link).
+    Drop(u32),
+    /// Samples arrive this many seconds late (a congested link).
+    Delay(f64),
+    /// Every sample arrives twice (a link that retransmits).
+    Duplicate,
+    /// Consecutive samples arrive swapped (a link that reorders).
+    Reorder,
+    /// The arm's connection is lost: every command is an error.
+    Disconnect,
+    /// The arm stops itself (a protective stop) and refuses commands until the run ends.
+    ProtectiveStop,
+    /// The recording's disk is full after this many bytes.
+    DiskFull(u64),
+}
+
+/// One fault: a device, what goes wrong and when.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fault {
+    /// The device it happens to (the scenario's names: `left-glove`, `a-tracker`, `arm`, …).
+    pub device: String,
+    /// What goes wrong.
+    pub kind: FaultKind,
+    /// From, s.
+    pub from_s: f64,
+    /// Until, s (exclusive; infinite: to the end).
+    pub until_s: f64,
+}
+
+impl Fault {
+    /// Parse `DEVICE:KIND[=VALUE]@FROM[-UNTIL]`; the error names what is wrong.
+    pub fn parse(spec: &str) -> Result<Self, String> {
+        let bad = |why: &str| {
+            format!(
+                "--fault `{spec}`: {why} (expected DEVICE:KIND[=VALUE]@FROM[-UNTIL], e.g. left-glove:nan@10-10.5)"
+            )
+        };
+        let (device, rest) = spec.split_once(':').ok_or_else(|| bad("no `:`"))?;
+        let (what, when) = match rest.split_once('@') {
+            Some((w, t)) => (w, Some(t)),
+            None => (rest, None),
+        };
+        let (kind, value) = match what.split_once('=') {
+            Some((k, v)) => (k, Some(v)),
+            None => (what, None),
+        };
+        let number = |v: Option<&str>| -> Result<f64, String> {
+            let v = v.ok_or_else(|| bad(&format!("`{kind}` needs a value (`{kind}=N`)")))?;
+            v.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| bad(&format!("`{v}` is not a number")))
+        };
+        let count = |v: Option<&str>| -> Result<u32, String> {
+            let n = number(v)?;
+            if (1.0..=1e6).contains(&n) && n.fract() == 0.0 {
+                Ok(n as u32)
+            } else {
+                Err(bad(&format!(
+                    "`{n}` must be a whole number from 1 to 1000000"
+                )))
+            }
+        };
+        let kind = match kind {
+            "vanish" => FaultKind::Vanish,
+            "silence" | "lose-lock" => FaultKind::Silence,
+            "stutter" => FaultKind::Stutter(count(value)?),
+            "flood" => FaultKind::Flood(count(value)?),
+            "nan" => FaultKind::Nan,
+            "jump" => FaultKind::TimeJump(number(value)?),
+            "drop" => FaultKind::Drop(count(value)?),
+            "delay" => {
+                let d = number(value)?;
+                if !(0.0..=10.0).contains(&d) {
+                    return Err(bad("a delay must be from 0 to 10 s"));
+                }
+                FaultKind::Delay(d)
+            }
+            "duplicate" => FaultKind::Duplicate,
+            "reorder" => FaultKind::Reorder,
+            "disconnect" => FaultKind::Disconnect,
+            "protective-stop" => FaultKind::ProtectiveStop,
+            "disk-full" => FaultKind::DiskFull(number(value)?.max(0.0) as u64),
+            other => {
+                return Err(bad(&format!(
+                    "unknown fault `{other}` (vanish, silence, lose-lock, stutter=N, flood=N, nan, jump=S, drop=N, delay=S, duplicate, reorder, disconnect, protective-stop, disk-full=BYTES)"
+                )));
+            }
+        };
+        let time = |t: &str| {
+            t.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite() && *x >= 0.0)
+                .ok_or_else(|| bad(&format!("`{t}` is not a time in s")))
+        };
+        let (from_s, until_s) = match when {
+            None => (0.0, f64::INFINITY),
+            Some(w) => match w.split_once('-') {
+                Some((a, b)) => (time(a)?, time(b)?),
+                None => (time(w)?, f64::INFINITY),
+            },
+        };
+        if !(until_s > from_s) {
+            return Err(bad("the fault must end after it starts"));
+        }
+        if device.is_empty() {
+            return Err(bad("no device"));
+        }
+        Ok(Self {
+            device: device.to_owned(),
+            kind,
+            from_s,
+            until_s,
+        })
+    }
+
+    fn active(&self, t: f64) -> bool {
+        t >= self.from_s && t < self.until_s
+    }
+}
+
+impl std::fmt::Display for Fault {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let kind = match self.kind {
+            FaultKind::Vanish => "vanish".to_owned(),
+            FaultKind::Silence => "silence".to_owned(),
+            FaultKind::Stutter(n) => format!("stutter={n}"),
+            FaultKind::Flood(n) => format!("flood={n}"),
+            FaultKind::Nan => "nan".to_owned(),
+            FaultKind::TimeJump(s) => format!("jump={s}"),
+            FaultKind::Drop(n) => format!("drop={n}"),
+            FaultKind::Delay(s) => format!("delay={s}"),
+            FaultKind::Duplicate => "duplicate".to_owned(),
+            FaultKind::Reorder => "reorder".to_owned(),
+            FaultKind::Disconnect => "disconnect".to_owned(),
+            FaultKind::ProtectiveStop => "protective-stop".to_owned(),
+            FaultKind::DiskFull(b) => format!("disk-full={b}"),
+        };
+        write!(f, "{}:{kind}@{}", self.device, self.from_s)?;
+        if self.until_s.is_finite() {
+            write!(f, "-{}", self.until_s)?;
+        }
+        Ok(())
+    }
+}
+
+/// Every fault of a run, checked against the devices the scenario has.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Faults(pub Vec<Fault>);
+
+impl Faults {
+    /// Refuse a fault on a device the scenario does not have, naming those it has.
+    pub fn check(&self, devices: &[&str]) -> Result<(), String> {
+        for f in &self.0 {
+            if !devices.contains(&f.device.as_str()) && f.device != "recording" {
+                return Err(format!(
+                    "--fault `{f}`: this scenario has no device `{}` (it has {}, recording)",
+                    f.device,
+                    devices.join(", ")
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The faults of `device`.
+    pub fn plan(&self, device: &str) -> FaultPlan {
+        FaultPlan {
+            device: device.to_owned(),
+            faults: self
+                .0
+                .iter()
+                .filter(|f| f.device == device)
+                .cloned()
+                .collect(),
+            queue: VecDeque::with_capacity(QUEUE),
+            seen: 0,
+            held: None,
+            overflowed: 0,
+        }
+    }
+
+    /// The byte budget of the recording's disk, if one fills up.
+    pub fn disk_budget(&self) -> Option<u64> {
+        self.0
+            .iter()
+            .find_map(|f| match (f.device.as_str(), f.kind) {
+                ("recording", FaultKind::DiskFull(b)) => Some(b),
+                _ => None,
+            })
+    }
+}
+
+/// Samples a plan holds back at most (delays, floods); more are dropped, oldest first.
+const QUEUE: usize = 256;
+
+/// What a fault plan can do to a sample.
+pub trait Sample: Copy {
+    /// Its time stamp, s.
+    fn time(&self) -> f64;
+    /// Shift its time stamp.
+    fn shift(&mut self, by: f64);
+    /// Make every value NaN.
+    fn poison(&mut self);
+}
+
+impl Sample for GloveSample {
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn shift(&mut self, by: f64) {
+        self.t += by;
+    }
+    fn poison(&mut self) {
+        self.raw = [f64::NAN; gauntlet_core::GLOVE_CHANNELS];
+    }
+}
+
+impl Sample for TrackerSample {
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn shift(&mut self, by: f64) {
+        self.t += by;
+    }
+    fn poison(&mut self) {
+        self.pose.translation.vector.fill(f64::NAN);
+    }
+}
+
+/// The faults of one device, applied to what it delivers (a sample stream) or to the commands
+/// it takes (an arm). With no faults it passes everything through unchanged and allocates
+/// nothing.
+#[derive(Debug, Clone)]
+pub struct FaultPlan {
+    device: String,
+    faults: Vec<Fault>,
+    /// Samples on their way: (when they are delivered, the sample).
+    queue: VecDeque<(f64, GloveOrTracker)>,
+    seen: u64,
+    /// A sample held back to be delivered after the next one (reordering).
+    held: Option<GloveOrTracker>,
+    overflowed: u64,
+}
+
+/// The queue holds either kind of sample without a type parameter on the plan.
+#[derive(Debug, Clone, Copy)]
+enum GloveOrTracker {
+    Glove(GloveSample),
+    Tracker(TrackerSample),
+}
+
+trait Queued: Sample {
+    fn wrap(self) -> GloveOrTracker;
+    fn unwrap(q: GloveOrTracker) -> Option<Self>;
+}
+
+impl Queued for GloveSample {
+    fn wrap(self) -> GloveOrTracker {
+        GloveOrTracker::Glove(self)
+    }
+    fn unwrap(q: GloveOrTracker) -> Option<Self> {
+        match q {
+            GloveOrTracker::Glove(s) => Some(s),
+            GloveOrTracker::Tracker(_) => None,
+        }
+    }
+}
+
+impl Queued for TrackerSample {
+    fn wrap(self) -> GloveOrTracker {
+        GloveOrTracker::Tracker(self)
+    }
+    fn unwrap(q: GloveOrTracker) -> Option<Self> {
+        match q {
+            GloveOrTracker::Tracker(s) => Some(s),
+            GloveOrTracker::Glove(_) => None,
+        }
+    }
+}
+
+impl FaultPlan {
+    /// A plan with no faults.
+    pub fn none(device: &str) -> Self {
+        Faults::default().plan(device)
+    }
+
+    /// Whether it has any fault.
+    pub fn is_empty(&self) -> bool {
+        self.faults.is_empty()
+    }
+
+    /// Samples dropped because too many were held back at once.
+    pub fn overflowed(&self) -> u64 {
+        self.overflowed
+    }
+
+    fn active(&self, t: f64) -> impl Iterator<Item = FaultKind> + '_ {
+        self.faults
+            .iter()
+            .filter(move |f| f.active(t))
+            .map(|f| f.kind)
+    }
+
+    /// What the device delivers at `now`, given what it would deliver without faults.
+    #[allow(private_bounds)]
+    pub fn apply<T: Queued>(
+        &mut self,
+        now: f64,
+        polled: Result<Option<T>, DriverError>,
+    ) -> Result<Option<T>, DriverError> {
+        if self.faults.is_empty() {
+            return polled;
+        }
+        if self.active(now).any(|k| k == FaultKind::Vanish) {
+            return Err(DriverError::Disconnected {
+                device: self.device.clone(),
+                reason: format!("injected fault at t = {now:.3} s"),
+            });
+        }
+        if let Some(mut s) = polled? {
+            self.seen += 1;
+            let mut copies = 1;
+            let mut delay = 0.0;
+            let mut keep = true;
+            for kind in self.active(now).collect::<smallvec::Kinds>() {
+                match kind {
+                    FaultKind::Silence => keep = false,
+                    FaultKind::Stutter(n) => keep &= self.seen.is_multiple_of(u64::from(n)),
+                    FaultKind::Drop(n) => keep &= !self.seen.is_multiple_of(u64::from(n)),
+                    FaultKind::Flood(n) => copies = n,
+                    FaultKind::Duplicate => copies = 2,
+                    FaultKind::Nan => s.poison(),
+                    FaultKind::TimeJump(by) => s.shift(by),
+                    FaultKind::Delay(d) => delay = d,
+                    _ => {}
+                }
+            }
+            if keep {
+                let reorder = self.active(now).any(|k| k == FaultKind::Reorder);
+                let mut push = |q: &mut VecDeque<(f64, GloveOrTracker)>, s: GloveOrTracker| {
+                    for _ in 0..copies {
+                        if q.len() == QUEUE {
+                            q.pop_front();
+                            self.overflowed += 1;
+                        }
+                        q.push_back((now + delay, s));
+                    }
+                };
+                match (reorder, self.held.take()) {
+                    (true, None) => self.held = Some(s.wrap()),
+                    (true, Some(h)) => {
+                        push(&mut self.queue, s.wrap());
+                        push(&mut self.queue, h);
+                    }
+                    (false, held) => {
+                        if let Some(h) = held {
+                            push(&mut self.queue, h);
+                        }
+                        push(&mut self.queue, s.wrap());
+                    }
+                }
+            }
+        }
+        // One sample per poll, the oldest that is due.
+        match self.queue.front() {
+            Some((due, _)) if *due <= now => {
+                Ok(self.queue.pop_front().and_then(|(_, s)| T::unwrap(s)))
+            }
+            _ => Ok(None),
+        }
+    }
+
+    /// Whether commands to the arm fail at `t`, and how.
+    pub fn arm_fault(&self, t: f64) -> Option<FaultKind> {
+        self.faults
+            .iter()
+            .find(|f| {
+                t >= f.from_s && matches!(f.kind, FaultKind::Disconnect | FaultKind::ProtectiveStop)
+            })
+            .map(|f| f.kind)
+    }
+}
+
+/// A few kinds at once, on the stack.
+mod smallvec {
+    use super::FaultKind;
+
+    /// Up to 8 simultaneous fault kinds (more are ignored).
+    pub(super) struct Kinds {
+        k: [Option<FaultKind>; 8],
+        n: usize,
+        at: usize,
+    }
+
+    impl FromIterator<FaultKind> for Kinds {
+        fn from_iter<I: IntoIterator<Item = FaultKind>>(it: I) -> Self {
+            let mut s = Kinds {
+                k: [None; 8],
+                n: 0,
+                at: 0,
+            };
+            for kind in it.into_iter().take(8) {
+                s.k[s.n] = Some(kind);
+                s.n += 1;
+            }
+            s
+        }
+    }
+
+    impl Iterator for Kinds {
+        type Item = FaultKind;
+        fn next(&mut self) -> Option<FaultKind> {
+            let k = self.k.get(self.at).copied().flatten();
+            self.at += 1;
+            k
+        }
+    }
+}
+
+/// A glove behind a fault plan.
+pub struct FaultyGlove<G> {
+    inner: G,
+    plan: FaultPlan,
+}
+
+impl<G> FaultyGlove<G> {
+    /// `inner`, failing as `plan` says.
+    pub fn new(inner: G, plan: FaultPlan) -> Self {
+        Self { inner, plan }
+    }
+
+    /// The glove itself (a simulated one senses the hand through it).
+    pub fn inner_mut(&mut self) -> &mut G {
+        &mut self.inner
+    }
+}
+
+impl<G: GloveSource> GloveSource for FaultyGlove<G> {
+    fn hand(&self) -> Hand {
+        self.inner.hand()
+    }
+
+    fn poll(&mut self, now: f64) -> Result<Option<GloveSample>, DriverError> {
+        let polled = self.inner.poll(now);
+        self.plan.apply(now, polled)
+    }
+}
+
+/// An arm driver behind a fault plan: from a `disconnect`, every command is an error; from a
+/// `protective-stop`, the arm brakes itself to rest (it is commanded zero velocity, which its
+/// own joint loops follow) and every command is refused.
+pub struct FaultyArm<D> {
+    inner: D,
+    plan: FaultPlan,
+}
+
+impl<D> FaultyArm<D> {
+    /// `inner`, failing as `plan` says.
+    pub fn new(inner: D, plan: FaultPlan) -> Self {
+        Self { inner, plan }
+    }
+}
+
+impl<D> std::ops::Deref for FaultyArm<D> {
+    type Target = D;
+    fn deref(&self) -> &D {
+        &self.inner
+    }
+}
+
+impl<D> std::ops::DerefMut for FaultyArm<D> {
+    fn deref_mut(&mut self) -> &mut D {
+        &mut self.inner
+    }
+}
+
+impl<D: ArmDriver<N>, const N: usize> ArmDriver<N> for FaultyArm<D> {
+    fn state(&self) -> JointState<N> {
+        self.inner.state()
+    }
+
+    fn command(&mut self, command: &JointVelocityCommand<N>) -> Result<(), DriverError> {
+        match self.plan.arm_fault(command.t) {
+            None => self.inner.command(command),
+            Some(FaultKind::ProtectiveStop) => {
+                let stop = JointVelocityCommand {
+                    velocity: nalgebra::SVector::zeros(),
+                    ..*command
+                };
+                self.inner.command(&stop)?;
+                Err(DriverError::Refused {
+                    device: self.plan.device.clone(),
+                    reason: "protective stop (injected fault): the arm stopped itself".into(),
+                })
+            }
+            Some(_) => Err(DriverError::Disconnected {
+                device: self.plan.device.clone(),
+                reason: "connection lost (injected fault)".into(),
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn faults(specs: &[&str]) -> Faults {
+        Faults(specs.iter().map(|s| Fault::parse(s).expect(s)).collect())
+    }
+
+    /// Poll a 100 Hz stream of gloves samples through `plan` at 500 Hz for `seconds`.
+    fn stream(plan: &mut FaultPlan, seconds: f64) -> Vec<Result<Option<GloveSample>, DriverError>> {
+        (0..(seconds * 500.0) as u64)
+            .map(|k| {
+                let now = k as f64 * 0.002;
+                let due = k % 5 == 0;
+                let s = due.then(|| GloveSample::new(Hand::Left, now, [k as f64; 20]));
+                plan.apply(now, Ok(s))
+            })
+            .collect()
+    }
+
+    fn samples(v: &[Result<Option<GloveSample>, DriverError>]) -> Vec<GloveSample> {
+        v.iter().filter_map(|r| r.clone().ok().flatten()).collect()
+    }
+
+    #[test]
+    fn specs_parse_print_back_and_refuse_nonsense_by_name() {
+        for s in [
+            "left-glove:nan@10-10.5",
+            "a-tracker:delay=0.2@3",
+            "arm:protective-stop@30",
+            "recording:disk-full=2000000@0",
+        ] {
+            assert_eq!(Fault::parse(s).expect(s).to_string(), s);
+        }
+        for (s, why) in [
+            ("left-glove", "no `:`"),
+            ("left-glove:melt@1", "unknown fault `melt`"),
+            ("left-glove:stutter@1", "needs a value"),
+            ("left-glove:stutter=0@1", "whole number"),
+            ("left-glove:nan@5-2", "end after it starts"),
+            ("left-glove:nan@x", "`x` is not a time"),
+            ("left-glove:delay=99@1", "from 0 to 10 s"),
+        ] {
+            let e = Fault::parse(s).expect_err(s);
+            assert!(e.contains(why) && e.contains(s), "{s}: {e}");
+        }
+        let e = faults(&["knee:nan@1"])
+            .check(&["left-glove", "arm"])
+            .expect_err("no knee");
+        assert!(
+            e.contains("no device `knee`") && e.contains("left-glove, arm"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn no_fault_passes_every_sample_unchanged() {
+        let mut plan = FaultPlan::none("left-glove");
+        let got = samples(&stream(&mut plan, 1.0));
+        assert_eq!(got.len(), 100);
+        assert!(
+            got.iter()
+                .enumerate()
+                .all(|(i, s)| s.raw[0] == (i * 5) as f64)
+        );
+    }
+
+    #[test]
+    fn each_fault_does_what_it_says_in_its_window_only() {
+        let window =
+            |kind: &str| faults(&[&format!("left-glove:{kind}@0.2-0.4")]).plan("left-glove");
+        let inside = |s: &GloveSample| s.t >= 0.2 && s.t < 0.4;
+        // Silence and drop and stutter: fewer samples inside, all outside.
+        let got = samples(&stream(&mut window("silence"), 1.0));
+        assert_eq!(
+            (got.len(), got.iter().filter(|s| inside(s)).count()),
+            (80, 0)
+        );
+        let got = samples(&stream(&mut window("stutter=4"), 1.0));
+        assert_eq!(got.iter().filter(|s| inside(s)).count(), 5);
+        let got = samples(&stream(&mut window("drop=2"), 1.0));
+        assert_eq!(got.iter().filter(|s| inside(s)).count(), 10);
+        // NaN: every value of the samples inside.
+        let got = samples(&stream(&mut window("nan"), 1.0));
+        assert_eq!(got.len(), 100);
+        assert!(got.iter().all(|s| inside(s) != s.is_finite()));
+        // A time jump: stamps inside are shifted.
+        let got = samples(&stream(&mut window("jump=-5"), 1.0));
+        assert_eq!(got.iter().filter(|s| s.t < 0.0).count(), 20);
+        // Duplicates and floods: copies, one per poll, in order.
+        let got = samples(&stream(&mut window("duplicate"), 1.0));
+        assert_eq!(got.len(), 120);
+        let got = samples(&stream(&mut window("flood=5"), 1.0));
+        assert_eq!(got.len(), 180);
+        assert!(got.windows(2).all(|w| w[1].t >= w[0].t));
+        // Reordering swaps neighbours: some stamp goes backwards.
+        let got = samples(&stream(&mut window("reorder"), 1.0));
+        assert_eq!(got.len(), 100);
+        assert!(got.windows(2).any(|w| w[1].t < w[0].t));
+        // A delay holds samples back: none of those sent inside arrives before it is due.
+        let mut plan = window("delay=0.1");
+        let mut late = 0;
+        for k in 0..500u64 {
+            let now = k as f64 * 0.002;
+            let s = (k % 5 == 0).then(|| GloveSample::new(Hand::Left, now, [0.0; 20]));
+            if let Ok(Some(s)) = plan.apply(now, Ok(s))
+                && inside(&s)
+            {
+                assert!(now - s.t >= 0.1 - 1e-9, "{} at {now}", s.t);
+                late += 1;
+            }
+        }
+        assert_eq!(late, 20);
+        // Vanish: an error naming the device on every poll inside.
+        let got = stream(&mut window("vanish"), 1.0);
+        let errors: Vec<_> = got.iter().filter_map(|r| r.as_ref().err()).collect();
+        assert_eq!(errors.len(), 100);
+        assert!(
+            errors[0].to_string().contains("left-glove"),
+            "{}",
+            errors[0]
+        );
+    }
+}
