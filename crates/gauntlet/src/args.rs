@@ -65,6 +65,37 @@ pub enum Command {
         #[arg(long, value_name = "SPEC")]
         fault: Vec<String>,
     },
+    /// Soak test: the busiest scenario (`dual-arm`) in real time at 1 kHz with recording and the
+    /// live view on, run after run for a bounded time. Prints deadline misses, control-step
+    /// percentiles to p99.99, memory (RSS) at the start, after the first run and at the end, and
+    /// recording drops; exit status 1 if a record was dropped, memory grew past the bound after
+    /// the first run, or an invalid configuration was sent.
+    Soak {
+        /// How long, minutes.
+        #[arg(long, default_value_t = 10.0, conflicts_with = "seconds")]
+        minutes: f64,
+        /// How long, seconds (instead of --minutes).
+        #[arg(long)]
+        seconds: Option<f64>,
+        /// Control rate, Hz.
+        #[arg(long, default_value_t = 1000.0)]
+        rate: f64,
+        /// Do not serve the live view.
+        #[arg(long)]
+        no_live: bool,
+        /// Where the recordings go (each is read back whole, then removed unless --keep).
+        #[arg(long, value_name = "DIR", default_value = "runs/soak")]
+        dir: PathBuf,
+        /// Keep every run's recording.
+        #[arg(long)]
+        keep: bool,
+        /// Largest memory growth after the first run that passes, MB.
+        #[arg(long, default_value_t = 32.0)]
+        max_growth_mb: f64,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Re-drive the pipeline from a recording's glove samples and check that every command
     /// reproduces bit for bit (exit status 0 if so, 2 if not).
     Replay {

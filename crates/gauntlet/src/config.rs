@@ -198,11 +198,16 @@ pub const DEVICE_RATE_HZ: (f64, f64) = (1.0, 10_000.0);
 /// The longest simulated run, s (a day).
 pub const MAX_TIME_LIMIT_S: f64 = 86_400.0;
 
-/// `v` must lie in `range` (inclusive).
+/// `v` must lie in `range` (inclusive); `key` names it in the error (a scenario key).
 pub(crate) fn within(key: &str, v: f64, range: (f64, f64), unit: &str) -> Result<()> {
+    within_range(&format!("`{key}`"), v, range, unit)
+}
+
+/// `v` must lie in `range` (inclusive); `what` names it in the error as it is.
+pub fn within_range(what: &str, v: f64, range: (f64, f64), unit: &str) -> Result<()> {
     if !(v >= range.0 && v <= range.1) {
         bail!(
-            "`{key}` = {v}: must be from {} to {} {unit}",
+            "{what} = {v}: must be from {} to {} {unit}",
             range.0,
             range.1
         );

@@ -13,6 +13,7 @@ pub mod plot;
 pub mod replay;
 pub mod report;
 pub mod scenarios;
+pub mod soak;
 pub mod surface;
 pub mod text;
 pub mod tools;

@@ -256,6 +256,46 @@ fn run(cli: Cli) -> Result<Exit> {
             }
             return Ok(status);
         }
+        Command::Soak {
+            minutes,
+            seconds,
+            rate,
+            no_live,
+            dir,
+            keep,
+            max_growth_mb,
+            json,
+        } => {
+            let secs = seconds.unwrap_or(minutes * 60.0);
+            if !(secs.is_finite() && secs > 0.0 && secs <= 7.0 * 86_400.0) {
+                anyhow::bail!("--minutes/--seconds: {secs} s must be above 0 and at most a week");
+            }
+            gauntlet::config::within_range("--rate", rate, gauntlet::config::LOOP_RATE_HZ, "Hz")?;
+            let stop = gauntlet_runtime::Stop::new();
+            stop_on_signals(&stop)?;
+            let o = gauntlet::soak::SoakOptions {
+                duration: std::time::Duration::from_secs_f64(secs),
+                rate_hz: rate,
+                live: !no_live,
+                dir,
+                keep,
+                stop,
+            };
+            let r = gauntlet::soak::soak(&o, &mut Bar(None))?;
+            emit(&if json {
+                serde_json::to_string_pretty(&r)? + "\n"
+            } else {
+                text::soak(&r, max_growth_mb)
+            })?;
+            let passed = r.dropped == 0
+                && r.invalid_configurations_sent == 0
+                && r.growth_mb() <= max_growth_mb;
+            return Ok(match (r.interrupted, passed) {
+                (true, _) => Exit::Interrupted,
+                (false, true) => Exit::Success,
+                (false, false) => Exit::Failed,
+            });
+        }
         Command::Replay { file, json } => {
             let rec = gauntlet::replay::Recording::open(&file)?;
             let r = gauntlet::replay::replay(&rec)?;

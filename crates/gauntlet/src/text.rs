@@ -316,3 +316,64 @@ pub fn inspection(i: &Inspection) -> String {
     }
     s
 }
+
+/// What `gauntlet soak` prints.
+pub fn soak(r: &crate::soak::SoakReport, max_growth_mb: f64) -> String {
+    let mut s = String::new();
+    let p = &r.control_step_us;
+    out!(
+        s,
+        "soak                {} at {} Hz in real time, recorded, {:.1} min wall",
+        r.scenario,
+        r.rate_hz,
+        r.wall_time_s / 60.0
+    );
+    out!(
+        s,
+        "runs                {} back to back ({} failed tasks), {} control steps{}",
+        r.runs,
+        r.failed_runs,
+        r.steps,
+        if r.interrupted {
+            "; STOPPED by Ctrl-C"
+        } else {
+            ""
+        }
+    );
+    out!(
+        s,
+        "deadline misses     {} ({:.4} % of steps)",
+        r.deadline_misses,
+        100.0 * r.deadline_misses as f64 / r.steps.max(1) as f64
+    );
+    out!(
+        s,
+        "control step        p50 {:.1} us   p99 {:.1} us   p99.9 {:.1} us   p99.99 {:.1} us   max {:.1} us",
+        p.p50,
+        p.p99,
+        p.p99_9,
+        p.p99_99,
+        p.max
+    );
+    out!(
+        s,
+        "memory (RSS)        start {:.1} MB, after the first run {:.1} MB, end {:.1} MB: growth {:+.1} MB (bound {max_growth_mb} MB)",
+        r.rss_start_mb,
+        r.rss_warm_mb,
+        r.rss_end_mb,
+        r.growth_mb()
+    );
+    out!(
+        s,
+        "recording           {} messages, {:.1} MB, {} dropped; every file read back whole",
+        r.messages,
+        r.bytes as f64 / 1e6,
+        r.dropped
+    );
+    out!(
+        s,
+        "invalid sent        {} configurations",
+        r.invalid_configurations_sent
+    );
+    s
+}

@@ -156,6 +156,9 @@ pub struct RunStats {
     pub wall_time_s: f64,
     /// Wall-clock time of one control step (device polling to the commands sent), µs.
     pub control_step_us: Percentiles,
+    /// The same, as the histogram itself (to merge runs: `gauntlet soak`).
+    #[serde(skip)]
+    pub control_step_distribution: Distribution,
     /// Age of the newest operator input when the commands leave, plus the step's compute time,
     /// ms (scenarios that know their input's age).
     pub sample_to_command_latency_ms: Option<Percentiles>,
@@ -432,6 +435,7 @@ fn tick<S: Scenario>(
         end_s: t,
         wall_time_s: wall.elapsed().as_secs_f64(),
         control_step_us: step_us.percentiles(),
+        control_step_distribution: step_us,
         sample_to_command_latency_ms: (!latency_ms.is_empty()).then(|| latency_ms.percentiles()),
         deadline_misses: misses,
         recording_handoff_us: (!handoff_us.is_empty()).then(|| handoff_us.percentiles()),

@@ -102,6 +102,16 @@ impl Distribution {
         }
     }
 
+    /// Add every value of `other` (its largest too, with its time).
+    pub fn merge(&mut self, other: &Distribution) {
+        // Both have the same fixed bounds, so adding cannot fail.
+        let _ = self.histogram.add(&other.histogram);
+        if other.max > self.max {
+            self.max = other.max;
+            self.worst_at = other.worst_at;
+        }
+    }
+
     /// The percentiles (NaN when empty).
     pub fn percentiles(&self) -> Percentiles {
         if self.is_empty() {

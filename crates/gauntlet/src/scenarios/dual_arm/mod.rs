@@ -314,6 +314,9 @@ pub struct DualSummary {
     /// Wall-clock time of one control step for both arms (tracker polling, coupling, IK,
     /// guard with collision checks, limiter, watchdog), µs.
     pub control_step_us: Percentiles,
+    /// The same as a histogram, to merge runs (`gauntlet soak`); not in the JSON.
+    #[serde(skip)]
+    pub control_step_distribution: gauntlet_runtime::Distribution,
     /// Age of the older arm's newest tracker reading when the commands leave, plus the step's
     /// compute time, ms.
     pub sample_to_command_latency_ms: Option<Percentiles>,
@@ -448,6 +451,7 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
         arm_b: a.servos[1].counts().clone(),
         invalid_configurations_sent: invalid,
         control_step_us: run.control_step_us,
+        control_step_distribution: run.control_step_distribution.clone(),
         sample_to_command_latency_ms: run.sample_to_command_latency_ms,
         collision_pairs: a.pairs,
         steps: run.steps,

@@ -1,0 +1,180 @@
+//! `gauntlet soak`: the busiest scenario, in real time at 1 kHz with recording and the live view
+//! on, back to back for a bounded time; deadline misses, step-time percentiles to p99.99,
+//! memory growth and recording drops.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use gauntlet_runtime::{Distribution, Percentiles, Progress, Stop};
+use serde::Serialize;
+
+use crate::scenarios::RunOptions;
+use crate::scenarios::dual_arm::{self, DUAL_SCENARIO};
+
+/// What a soak asks for.
+#[derive(Debug, Clone)]
+pub struct SoakOptions {
+    /// How long, wall clock.
+    pub duration: Duration,
+    /// Control rate, Hz.
+    pub rate_hz: f64,
+    /// Serve the live view (on a free port) during every run.
+    pub live: bool,
+    /// Where the runs' recordings go (each is checked and removed after its run unless kept).
+    pub dir: PathBuf,
+    /// Keep every recording.
+    pub keep: bool,
+    /// Stop early on this.
+    pub stop: Stop,
+}
+
+/// What a soak measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct SoakReport {
+    /// Scenario.
+    pub scenario: &'static str,
+    /// Control rate, Hz.
+    pub rate_hz: f64,
+    /// Wall-clock time, s.
+    pub wall_time_s: f64,
+    /// Runs made, back to back.
+    pub runs: u64,
+    /// Control steps, all runs.
+    pub steps: u64,
+    /// Ticks that ended after the next was due.
+    pub deadline_misses: u64,
+    /// Control step, µs, all runs.
+    pub control_step_us: Percentiles,
+    /// Resident memory when the soak started, MB.
+    pub rss_start_mb: f64,
+    /// Resident memory after the first run (everything warmed up), MB.
+    pub rss_warm_mb: f64,
+    /// Resident memory at the end, MB.
+    pub rss_end_mb: f64,
+    /// Messages recorded, all runs.
+    pub messages: u64,
+    /// Records dropped by the recorder, all runs (must be 0).
+    pub dropped: u64,
+    /// Bytes recorded, all runs.
+    pub bytes: u64,
+    /// Invalid configurations sent, all runs (must be 0).
+    pub invalid_configurations_sent: u64,
+    /// Runs whose task failed.
+    pub failed_runs: u64,
+    /// Stopped early (Ctrl-C).
+    pub interrupted: bool,
+}
+
+impl SoakReport {
+    /// Memory growth after warm-up, MB.
+    pub fn growth_mb(&self) -> f64 {
+        self.rss_end_mb - self.rss_warm_mb
+    }
+}
+
+/// Resident set size of this process, MB (Linux: /proc/self/status).
+pub fn rss_mb() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix("VmRSS:"))
+                .and_then(|v| v.split_whitespace().next()?.parse::<f64>().ok())
+        })
+        .map_or(f64::NAN, |kb| kb / 1024.0)
+}
+
+/// Run the soak.
+pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> {
+    std::fs::create_dir_all(&o.dir)
+        .map_err(|e| crate::exit::Internal(format!("creating {}: {e}", o.dir.display())))?;
+    let text = DUAL_SCENARIO.replacen("rate_hz = 500.0", &format!("rate_hz = {:?}", o.rate_hz), 1);
+    let mut r = SoakReport {
+        scenario: crate::scenarios::DUAL_ARM,
+        rate_hz: o.rate_hz,
+        wall_time_s: 0.0,
+        runs: 0,
+        steps: 0,
+        deadline_misses: 0,
+        control_step_us: Percentiles::of(&mut []),
+        rss_start_mb: rss_mb(),
+        rss_warm_mb: f64::NAN,
+        rss_end_mb: f64::NAN,
+        messages: 0,
+        dropped: 0,
+        bytes: 0,
+        invalid_configurations_sent: 0,
+        failed_runs: 0,
+        interrupted: false,
+    };
+    let mut steps = Distribution::new();
+    let started = Instant::now();
+    while started.elapsed() < o.duration && !o.stop.is_requested() {
+        let path = o.dir.join(format!("soak-{:04}.mcap", r.runs + 1));
+        // The last run is cut to what is left of the soak.
+        let left = (o.duration.saturating_sub(started.elapsed())).as_secs_f64();
+        let text = text.replacen(
+            "time_limit_s = 120.0",
+            &format!("time_limit_s = {:?}", left.clamp(0.1, 120.0)),
+            1,
+        );
+        let opts = RunOptions {
+            record: Some(path.clone()),
+            live: o.live.then_some(0),
+            realtime: true,
+            stop: o.stop.clone(),
+            ..RunOptions::default()
+        };
+        let s = dual_arm::run(&text, "soak (embedded dual-arm)", opts, &mut ())?;
+        r.runs += 1;
+        r.steps += s.steps;
+        r.deadline_misses += s.deadline_misses;
+        steps.merge(&s.control_step_distribution);
+        r.invalid_configurations_sent += s.invalid_configurations_sent;
+        r.failed_runs += u64::from(!s.task_success && !s.interrupted && left >= 120.0);
+        r.interrupted |= s.interrupted;
+        if let Some(e) = s.recording_error {
+            anyhow::bail!(crate::exit::Internal(format!("run {}: {e}", r.runs)));
+        }
+        if let Some(rec) = &s.recording {
+            r.messages += rec.messages;
+            r.dropped += rec.dropped;
+            r.bytes += rec.bytes;
+        }
+        check_and_remove(&path, o.keep)?;
+        if r.runs == 1 {
+            r.rss_warm_mb = rss_mb();
+        }
+        progress.update(
+            0,
+            &format!(
+                "run {}: {} steps, {} deadline misses so far, RSS {:.1} MB",
+                r.runs,
+                r.steps,
+                r.deadline_misses,
+                rss_mb()
+            ),
+            started.elapsed().as_secs_f64(),
+        );
+    }
+    r.wall_time_s = started.elapsed().as_secs_f64();
+    r.rss_end_mb = rss_mb();
+    r.control_step_us = steps.percentiles();
+    Ok(r)
+}
+
+/// A soak's recording must read whole; then it is removed unless kept.
+fn check_and_remove(path: &Path, keep: bool) -> Result<()> {
+    let rec = crate::replay::Recording::open(path)?;
+    if let Some(d) = &rec.contents.damage {
+        anyhow::bail!(crate::exit::Internal(format!(
+            "{}: the soak's recording is damaged {d}",
+            path.display()
+        )));
+    }
+    if !keep {
+        std::fs::remove_file(path).with_context(|| format!("removing {}", path.display()))?;
+    }
+    Ok(())
+}
