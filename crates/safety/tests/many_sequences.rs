@@ -206,7 +206,9 @@ fn guard_sequences(seed: u64, scenes: u64, per_scene: u64) -> (u64, Vec<String>)
                 ([c[0], c[1], c[2].abs()], s)
             })
             .collect();
-        let home = SVector::<f64, 6>::from([3.1416, -1.5708, 1.3963, -1.3963, -1.5708, 0.0]);
+        use std::f64::consts::{FRAC_PI_2, PI};
+        // The dual-arm scenario's home: [180, -90, 80, -80, -90, 0] degrees.
+        let home = SVector::<f64, 6>::from([PI, -FRAC_PI_2, 1.3963, -1.3963, -FRAC_PI_2, 0.0]);
         let mut g = ConfigurationGuard::new(
             world(&boxes),
             vec![Workspace {
