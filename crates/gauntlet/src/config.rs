@@ -343,7 +343,7 @@ impl Loaded {
 
     /// A scenario file and the files it names.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
+        let text = crate::exit::read_text(path)
             .with_context(|| format!("reading scenario {}", path.display()))?;
         Self::from_text(&text, &path.display().to_string(), path.parent())
     }
@@ -355,7 +355,7 @@ impl Loaded {
                 None => Ok((embedded.to_owned(), format!("embedded {what}"))),
                 Some(p) => {
                     let full = dir.map_or_else(|| p.clone(), |d| d.join(p));
-                    let text = std::fs::read_to_string(&full).with_context(|| {
+                    let text = crate::exit::read_text(&full).with_context(|| {
                         format!("{origin}: files.{what} = {}: cannot read", full.display())
                     })?;
                     Ok((text, full.display().to_string()))

@@ -80,6 +80,25 @@ pub fn status_of(e: &anyhow::Error) -> Exit {
     }
 }
 
+/// Largest text input Gauntlet reads (a scenario, calibration, rule base or URDF), bytes: the
+/// shipped ones are a few kB; a larger file is refused before it is read into memory.
+pub const MAX_TEXT_BYTES: u64 = 16 << 20;
+
+/// Read a text input, refusing one over [`MAX_TEXT_BYTES`] (bad input, naming the file).
+pub fn read_text(path: &std::path::Path) -> anyhow::Result<String> {
+    use anyhow::Context;
+    let size = std::fs::metadata(path)
+        .with_context(|| format!("reading {}", path.display()))?
+        .len();
+    if size > MAX_TEXT_BYTES {
+        anyhow::bail!(
+            "{}: {size} bytes; Gauntlet reads text inputs of at most {MAX_TEXT_BYTES} bytes",
+            path.display()
+        );
+    }
+    std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
+}
+
 /// Write `bytes` to `path`; a failure is [`Internal`] (the output, not the input, failed).
 pub fn write_file(path: &std::path::Path, bytes: impl AsRef<[u8]>) -> anyhow::Result<()> {
     std::fs::write(path, bytes)

@@ -210,8 +210,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 }
                 let (text_, origin) = match &config {
                     Some(p) => (
-                        std::fs::read_to_string(p)
-                            .with_context(|| format!("reading scenario {}", p.display()))?,
+                        gauntlet::exit::read_text(p).context("reading the scenario")?,
                         p.display().to_string(),
                     ),
                     None => (

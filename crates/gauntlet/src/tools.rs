@@ -11,12 +11,45 @@ fn parse_cell(cell: &str, line: u64, column: &str) -> Result<f64> {
         .with_context(|| format!("stdin line {line}, column `{column}`: `{cell}` is not a number"))
 }
 
+/// Longest CSV line the tools read, bytes: a line is held in memory whole, so an endless one
+/// (a binary file piped in by mistake) is refused instead of filling memory.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// A reader that fails once a line grows past [`MAX_LINE_BYTES`].
+struct LineCap<R> {
+    inner: R,
+    since_newline: usize,
+}
+
+impl<R: Read> Read for LineCap<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in &buf[..n] {
+            self.since_newline = if b == b'\n' {
+                0
+            } else {
+                self.since_newline + 1
+            };
+            if self.since_newline > MAX_LINE_BYTES {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!("a line longer than {MAX_LINE_BYTES} bytes"),
+                ));
+            }
+        }
+        Ok(n)
+    }
+}
+
 /// Read CSV with a header: column names and rows of numbers. Errors name line and column.
 fn read_table(input: impl Read) -> Result<(Vec<String>, csv::Reader<impl Read>)> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .flexible(true)
-        .from_reader(input);
+        .from_reader(LineCap {
+            inner: input,
+            since_newline: 0,
+        });
     let header: Vec<String> = reader
         .headers()
         .context("stdin: reading the CSV header")?
@@ -57,7 +90,7 @@ fn rows<R: Read>(
 /// Read an engine: MATLAB FIS for `.fis` files, FLL otherwise.
 pub fn load_engine(path: &std::path::Path) -> Result<Engine> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading {name}"))?;
+    let text = crate::exit::read_text(path)?;
     if path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("fis"))
@@ -207,7 +240,7 @@ pub fn load_chain(
     tip: &str,
 ) -> Result<gauntlet_kinematics::Chain> {
     let name = urdf.display().to_string();
-    let text = std::fs::read_to_string(urdf).with_context(|| format!("reading {name}"))?;
+    let text = crate::exit::read_text(urdf)?;
     gauntlet_kinematics::Chain::from_urdf(&text, base, tip)
         .with_context(|| format!("{name}: chain {base} → {tip}"))
 }

@@ -366,3 +366,49 @@ fn run_lists_the_scenarios_and_refuses_what_a_scenario_cannot_use() {
     assert_eq!(code, 0);
     assert!(out.contains("name = \"dual-arm\""), "{out:.200}");
 }
+
+#[test]
+fn exit_statuses_are_the_documented_ones() {
+    let dir = std::env::temp_dir().join(format!("gauntlet-exit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let rec = dir.join("r.mcap");
+    let rec = rec.to_str().expect("utf-8");
+    // 0: it did what it was asked.
+    assert_eq!(gauntlet(&["run", "--list"], "").0, 0);
+    // 1: the task failed (the arm's connection is lost at 1 s).
+    let (code, out, err) = gauntlet(&["run", "--fault", "arm:disconnect@1", "--record", rec], "");
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(
+        out.contains("FAILED: t = 1.000 s: arm: disconnected"),
+        "{out}"
+    );
+    // 0 again: that recording is whole and replays.
+    assert_eq!(gauntlet(&["replay", rec], "").0, 0);
+    // 2: the command line is wrong (clap).
+    assert_eq!(gauntlet(&["run", "--no-such-option"], "").0, 2);
+    assert_eq!(gauntlet(&["soak", "--rate"], "").0, 2);
+    // 4: bad input, naming it.
+    let (code, _, err) = gauntlet(&["run", "--fault", "arm:melt@1"], "");
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("unknown fault `melt`"), "{err}");
+    let (code, _, err) = gauntlet(&["run", "--fault", "knee:nan@1"], "");
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("no device `knee`"), "{err}");
+    let fll = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/fuzzy/seed000_joint_velocity.fll"
+    );
+    let (code, _, err) = gauntlet(&["fuzzy", "surface", fll, "--points", "100000"], "");
+    assert_eq!(code, 4, "{err}");
+    assert!(
+        err.contains("--points 100000") && err.contains("1001"),
+        "{err}"
+    );
+    let (code, _, err) = gauntlet(&["soak", "--seconds", "0"], "");
+    assert_eq!(code, 4, "{err}");
+    // 5: an output that cannot be written is Gauntlet's or the machine's failure, not the input's.
+    let (code, _, err) = gauntlet(&["report", rec, "--out", "/nonexistent-dir/r.html"], "");
+    assert_eq!(code, 5, "{err}");
+    assert!(err.contains("/nonexistent-dir/r.html"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -149,3 +149,16 @@ fn lowpass_refuses_bad_input() {
     assert!(e.contains("`x`"), "{e}");
     assert!(run("a,b\n1,2\n3,4\n", 5.0).is_ok());
 }
+
+#[test]
+fn an_endless_line_is_refused_not_held_in_memory() {
+    let long = format!(
+        "left_ring,right_x\n0.5,{}\n",
+        "1".repeat(gauntlet::tools::MAX_LINE_BYTES + 10)
+    );
+    let e = format!("{:#}", eval(&long, None, false).expect_err("refused"));
+    assert!(e.contains("longer than"), "{e}");
+    // A long line under the cap is read.
+    let ok = format!("left_ring,right_x\n0.5,0.{}\n", "1".repeat(1000));
+    assert!(eval(&ok, None, false).is_ok());
+}
