@@ -303,11 +303,16 @@ fn run(cli: Cli) -> Result<Exit> {
             } else {
                 emit(&text::replay(&file, &r))?;
             }
-            return Ok(if !r.reproduced() {
-                Exit::Failed
-            } else {
-                whole_or_partial(&rec)
-            });
+            // A difference fails; damage before any difference is partial, even with nothing
+            // before it to compare.
+            return Ok(
+                if r.first_mismatch.is_some() || (!r.reproduced() && rec.contents.damage.is_none())
+                {
+                    Exit::Failed
+                } else {
+                    whole_or_partial(&rec)
+                },
+            );
         }
         Command::Inspect { file, json } => {
             let rec = gauntlet::replay::Recording::open(&file)?;

@@ -225,11 +225,13 @@ pub fn replay(file: &Path, r: &ReplayReport) -> String {
     out!(
         s,
         "result              {}",
-        match (r.reproduced(), &r.damage) {
-            (true, None) => "reproduced bit for bit",
-            (true, Some(_)) =>
+        match (r.reproduced(), &r.damage, &r.first_mismatch) {
+            (true, None, _) => "reproduced bit for bit",
+            (true, Some(_), _) =>
                 "PARTIAL: reproduced bit for bit up to the damage; the rest could not be read",
-            (false, _) => "NOT reproduced",
+            (false, Some(_), None) =>
+                "PARTIAL: the damage comes before any command; nothing could be compared",
+            (false, _, _) => "NOT reproduced",
         }
     );
     s
