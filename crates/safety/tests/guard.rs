@@ -2,37 +2,12 @@
 //! never passes a configuration (or a braking point) the collision checker finds in contact,
 //! and at a singularity it passes only motion that leaves it.
 
-use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Verdict, Workspace};
-use nalgebra::{Isometry3, SVector, Vector6};
+use nalgebra::{SVector, Vector6};
 use proptest::prelude::*;
 
-const URDF: &str = include_str!("../../../assets/robots/ur3e_gripper.urdf");
-use std::f64::consts::{FRAC_PI_2, PI};
-
-/// The dual-arm scenario's home: [180, -90, 80, -80, -90, 0] degrees.
-const HOME: [f64; 6] = [PI, -FRAC_PI_2, 1.3963, -1.3963, -FRAC_PI_2, 0.0];
-
-fn world(boxes: &[([f64; 3], [f64; 3])]) -> CollisionChecker {
-    let mut c = CollisionChecker::new(0.005);
-    c.add_robot("a", URDF, "base_link", "tcp", Isometry3::identity())
-        .expect("robot");
-    c.add_box(SceneBox {
-        name: "table",
-        center: [0.0, 0.0, -0.02],
-        size: [2.0, 2.0, 0.04],
-    })
-    .expect("table");
-    for (center, size) in boxes {
-        c.add_box(SceneBox {
-            name: "obstacle",
-            center: *center,
-            size: *size,
-        })
-        .expect("box");
-    }
-    c
-}
+mod common;
+use common::{HOME, world};
 
 fn guard(boxes: &[([f64; 3], [f64; 3])]) -> ConfigurationGuard<6> {
     ConfigurationGuard::new(

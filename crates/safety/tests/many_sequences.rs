@@ -13,16 +13,17 @@
 //!   an independent collision checker of the same scene).
 
 use gauntlet_core::{ArmDriver, DriverError, JointState, JointVelocityCommand};
-use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Verdict, Workspace};
 use gauntlet_safety::{ArmLimits, Supervisor};
-use nalgebra::{Isometry3, SVector, Vector6};
+use nalgebra::{SVector, Vector6};
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
 const N: usize = 6;
 const DT: f64 = 0.002;
-const URDF: &str = include_str!("../../../assets/robots/ur3e_gripper.urdf");
+
+mod common;
+use common::{HOME, world};
 
 fn cases(default: u64) -> u64 {
     std::env::var("GAUNTLET_PROPERTY_CASES")
@@ -94,6 +95,21 @@ impl ArmDriver<N> for CheckingArm {
     }
 }
 
+impl CheckingArm {
+    fn new(limits: ArmLimits<N>, start: SVector<f64, N>) -> Self {
+        Self {
+            state: JointState::at_rest(0.0, start),
+            limits,
+            previous: SVector::zeros(),
+            stale_from: None,
+            sent: 0,
+            violation: None,
+            stale_prev: SVector::zeros(),
+            stale: false,
+        }
+    }
+}
+
 fn value(r: &mut SmallRng) -> f64 {
     match r.random_range(0..10) {
         0 => f64::NAN,
@@ -122,16 +138,7 @@ fn supervisor_sequence(seed: u64) -> Option<String> {
         start[j] = r.random_range(-half..half);
     }
     let limits = ArmLimits::new(lo, hi, vmax, amax).expect("valid by construction");
-    let arm = CheckingArm {
-        state: JointState::at_rest(0.0, start),
-        limits,
-        previous: SVector::zeros(),
-        stale_from: None,
-        sent: 0,
-        violation: None,
-        stale_prev: SVector::zeros(),
-        stale: false,
-    };
+    let arm = CheckingArm::new(limits, start);
     let mut sup = Supervisor::new(arm, limits, DT, 0.05).expect("valid supervisor");
     let mut k = 0u64;
     // A few held requests, then (half the time) input that stays stale for good.
@@ -172,27 +179,6 @@ fn supervisor_sequence(seed: u64) -> Option<String> {
     sup.into_inner().into_inner().violation
 }
 
-fn world(boxes: &[([f64; 3], [f64; 3])]) -> CollisionChecker {
-    let mut c = CollisionChecker::new(0.005);
-    c.add_robot("a", URDF, "base_link", "tcp", Isometry3::identity())
-        .expect("robot");
-    c.add_box(SceneBox {
-        name: "table",
-        center: [0.0, 0.0, -0.02],
-        size: [2.0, 2.0, 0.04],
-    })
-    .expect("table");
-    for (center, size) in boxes {
-        c.add_box(SceneBox {
-            name: "obstacle",
-            center: *center,
-            size: *size,
-        })
-        .expect("box");
-    }
-    c
-}
-
 /// `per_scene` random steps in each of `scenes` random scenes, from `seed`; the failures.
 fn guard_sequences(seed: u64, scenes: u64, per_scene: u64) -> (u64, Vec<String>) {
     let r = &mut SmallRng::seed_from_u64(seed);
@@ -206,9 +192,7 @@ fn guard_sequences(seed: u64, scenes: u64, per_scene: u64) -> (u64, Vec<String>)
                 ([c[0], c[1], c[2].abs()], s)
             })
             .collect();
-        use std::f64::consts::{FRAC_PI_2, PI};
-        // The dual-arm scenario's home: [180, -90, 80, -80, -90, 0] degrees.
-        let home = SVector::<f64, 6>::from([PI, -FRAC_PI_2, 1.3963, -1.3963, -FRAC_PI_2, 0.0]);
+        let home = SVector::<f64, 6>::from(HOME);
         let mut g = ConfigurationGuard::new(
             world(&boxes),
             vec![Workspace {
@@ -306,16 +290,7 @@ fn the_checking_arm_catches_what_the_supervisor_must_prevent() {
         SVector::repeat(10.0),
     )
     .expect("limits");
-    let mut arm = CheckingArm {
-        state: JointState::at_rest(0.0, SVector::zeros()),
-        limits: l,
-        previous: SVector::zeros(),
-        stale_from: None,
-        sent: 0,
-        violation: None,
-        stale_prev: SVector::zeros(),
-        stale: false,
-    };
+    let mut arm = CheckingArm::new(l, SVector::zeros());
     // Straight to the driver, no supervisor: a jump in speed is caught.
     let c = JointVelocityCommand {
         t: 0.0,
