@@ -67,9 +67,9 @@ pub enum Command {
     },
     /// Soak test: the busiest scenario (`dual-arm`) in real time at 1 kHz with recording and the
     /// live view on, run after run for a bounded time. Prints deadline misses, control-step
-    /// percentiles to p99.99, memory (RSS) at the start, after the first run and at the end, and
-    /// recording drops; exit status 1 if a record was dropped, memory grew past the bound after
-    /// the first run, or an invalid configuration was sent.
+    /// percentiles to p99.99, memory (RSS) at the start, a quarter of the way through, its peak
+    /// and at the end, and recording drops; exit status 1 if a record was dropped, memory grew
+    /// past the bound after the first quarter, or an invalid configuration was sent.
     Soak {
         /// How long, minutes.
         #[arg(long, default_value_t = 10.0, conflicts_with = "seconds")]
@@ -89,7 +89,7 @@ pub enum Command {
         /// Keep every run's recording.
         #[arg(long)]
         keep: bool,
-        /// Largest memory growth after the first run that passes, MB.
+        /// Largest memory growth from a quarter of the way through to the end that passes, MB.
         #[arg(long, default_value_t = 32.0)]
         max_growth_mb: f64,
         /// Print the report as JSON.

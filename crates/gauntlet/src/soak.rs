@@ -48,8 +48,10 @@ pub struct SoakReport {
     pub control_step_us: Percentiles,
     /// Resident memory when the soak started, MB.
     pub rss_start_mb: f64,
-    /// Resident memory after the first run (everything warmed up), MB.
+    /// Resident memory a quarter of the way through (everything warmed up), MB.
     pub rss_warm_mb: f64,
+    /// Largest resident memory seen (sampled every 250 ms), MB.
+    pub rss_peak_mb: f64,
     /// Resident memory at the end, MB.
     pub rss_end_mb: f64,
     /// Messages recorded, all runs.
@@ -67,7 +69,7 @@ pub struct SoakReport {
 }
 
 impl SoakReport {
-    /// Memory growth after warm-up, MB.
+    /// Memory growth from a quarter of the way through to the end, MB.
     pub fn growth_mb(&self) -> f64 {
         self.rss_end_mb - self.rss_warm_mb
     }
@@ -100,6 +102,7 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
         control_step_us: Percentiles::of(&mut []),
         rss_start_mb: rss_mb(),
         rss_warm_mb: f64::NAN,
+        rss_peak_mb: f64::NAN,
         rss_end_mb: f64::NAN,
         messages: 0,
         dropped: 0,
@@ -110,6 +113,28 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
     };
     let mut steps = Distribution::new();
     let started = Instant::now();
+    // Memory, sampled every 250 ms on its own thread: a quarter of the way through (warm), the
+    // peak. A run can be the whole soak, so the samples cannot wait for runs to end.
+    let done = Stop::new();
+    let sampler = {
+        let done = done.clone();
+        let warm_at = o.duration / 4;
+        std::thread::Builder::new()
+            .name("gauntlet-soak-rss".into())
+            .spawn(move || {
+                let (mut warm, mut peak) = (f64::NAN, 0.0f64);
+                while !done.is_requested() {
+                    let now = rss_mb();
+                    peak = peak.max(now);
+                    if warm.is_nan() && started.elapsed() >= warm_at {
+                        warm = now;
+                    }
+                    std::thread::sleep(Duration::from_millis(250));
+                }
+                (warm, peak)
+            })
+            .map_err(|e| crate::exit::Internal(format!("starting the memory sampler: {e}")))?
+    };
     while started.elapsed() < o.duration && !o.stop.is_requested() {
         let path = o.dir.join(format!("soak-{:04}.mcap", r.runs + 1));
         // The last run is cut to what is left of the soak.
@@ -143,9 +168,6 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
             r.bytes += rec.bytes;
         }
         check_and_remove(&path, o.keep)?;
-        if r.runs == 1 {
-            r.rss_warm_mb = rss_mb();
-        }
         progress.update(
             0,
             &format!(
@@ -160,6 +182,10 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
     }
     r.wall_time_s = started.elapsed().as_secs_f64();
     r.rss_end_mb = rss_mb();
+    done.request();
+    let (warm, peak) = sampler.join().unwrap_or((f64::NAN, f64::NAN));
+    r.rss_warm_mb = if warm.is_nan() { r.rss_end_mb } else { warm };
+    r.rss_peak_mb = peak.max(r.rss_end_mb);
     r.control_step_us = steps.percentiles();
     Ok(r)
 }

@@ -359,9 +359,10 @@ pub fn soak(r: &crate::soak::SoakReport, max_growth_mb: f64) -> String {
     );
     out!(
         s,
-        "memory (RSS)        start {:.1} MB, after the first run {:.1} MB, end {:.1} MB: growth {:+.1} MB (bound {max_growth_mb} MB)",
+        "memory (RSS)        start {:.1} MB, a quarter through {:.1} MB, peak {:.1} MB, end {:.1} MB: growth {:+.1} MB (bound {max_growth_mb} MB)",
         r.rss_start_mb,
         r.rss_warm_mb,
+        r.rss_peak_mb,
         r.rss_end_mb,
         r.growth_mb()
     );

@@ -29,7 +29,9 @@ fn gauntlet(args: &[&str], stdin: &str) -> (i32, String, String) {
 fn help_lists_the_subcommands() {
     let (code, out, _) = gauntlet(&["--help"], "");
     assert_eq!(code, 0);
-    for word in ["run", "soak", "replay", "inspect", "report", "fuzzy", "signal"] {
+    for word in [
+        "run", "soak", "replay", "inspect", "report", "fuzzy", "signal",
+    ] {
         assert!(out.contains(word), "{out}");
     }
     let (code, out, _) = gauntlet(&["run", "--help"], "");
