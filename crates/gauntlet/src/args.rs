@@ -9,7 +9,15 @@ use gauntlet::scenarios::GLOVE_FUZZY_UR3E;
 /// Teleoperate robot arms from data gloves and wrist trackers — filtered, mapped, fuzzy- or
 /// piecewise-controlled or servoed through IK, supervised for safety, recorded; in simulation.
 #[derive(Parser)]
-#[command(name = "gauntlet", version, about, long_about = None)]
+#[command(
+    name = "gauntlet",
+    version,
+    about,
+    long_about = None,
+    after_help = "Exit status (every command): 0 done, 1 failed (task, replay, soak), 2 bad command line, \
+                  3 partial (a damaged recording), 4 bad input, 5 internal or output error, \
+                  130 stopped by Ctrl-C."
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -97,7 +105,8 @@ pub enum Command {
         json: bool,
     },
     /// Re-drive the pipeline from a recording's glove samples and check that every command
-    /// reproduces bit for bit (exit status 0 if so, 2 if not).
+    /// reproduces bit for bit (exit status 0 if so, 1 if not, 3 if the file is damaged and what
+    /// came before reproduces).
     Replay {
         /// The recording.
         file: PathBuf,
