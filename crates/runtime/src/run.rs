@@ -12,6 +12,9 @@ use serde::Serialize;
 
 use crate::stats::{Distribution, Percentiles};
 
+/// How long before a real-time tick is due the loop stops sleeping and spins, s.
+const SPIN_S: f64 = 200e-6;
+
 /// Longest a stopping run keeps commanding its robots toward rest, s of scenario time.
 pub const HALT_LIMIT_S: f64 = 10.0;
 
@@ -422,7 +425,14 @@ fn tick<S: Scenario>(
             let due = (k + 1) as f64 * dt;
             let ahead = due - wall.elapsed().as_secs_f64();
             if ahead > 0.0 {
-                std::thread::sleep(Duration::from_secs_f64(ahead));
+                // Sleep most of the way and wait out the rest spinning: a sleeping thread is
+                // woken up to a few hundred µs late on a loaded machine, a spinning one is not.
+                if ahead > SPIN_S {
+                    std::thread::sleep(Duration::from_secs_f64(ahead - SPIN_S));
+                }
+                while wall.elapsed().as_secs_f64() < due {
+                    std::hint::spin_loop();
+                }
             } else {
                 misses += 1;
             }
