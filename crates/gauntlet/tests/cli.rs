@@ -141,10 +141,7 @@ fn fuzzy_surface_and_compile_write_what_they_say() {
 fn fuzzy_convert_between_fll_and_fis() {
     let dir = std::env::temp_dir().join(format!("gauntlet-convert-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    let fis = format!(
-        "{}/../../fuzz/corpus/fis/tipper.fis",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let fis = format!("{}/tests/fixtures/tipper.fis", env!("CARGO_MANIFEST_DIR"));
     let fll = dir.join("tipper.fll");
     let back = dir.join("tipper.fis");
     let (code, _, err) = gauntlet(
