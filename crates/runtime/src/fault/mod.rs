@@ -181,22 +181,41 @@ impl std::fmt::Display for Fault {
 pub struct Faults(pub Vec<Fault>);
 
 impl Faults {
-    /// Refuse a fault on a device the scenario does not have, naming those it has.
-    pub fn check(&self, devices: &[&str]) -> Result<(), String> {
+    /// Refuse a fault on a device the scenario does not have, naming those it has, and a fault
+    /// its device cannot have (`nan` on an arm, `disconnect` on a glove): `streams` are the
+    /// devices that deliver samples (gloves, trackers, the links they come over), `arms` the
+    /// drivers; `recording` is always there.
+    pub fn check(&self, streams: &[&str], arms: &[&str]) -> Result<(), String> {
         for f in &self.0 {
-            if !devices.contains(&f.device.as_str()) && f.device != "recording" {
-                return Err(format!(
-                    "--fault `{f}`: this scenario has no device `{}` (it has {}, recording)",
-                    f.device,
-                    devices.join(", ")
-                ));
+            let d = f.device.as_str();
+            let fits = match f.kind {
+                FaultKind::Disconnect | FaultKind::ProtectiveStop => arms.contains(&d),
+                FaultKind::DiskFull(_) => d == "recording",
+                _ => streams.contains(&d),
+            };
+            if fits {
+                continue;
             }
+            let known = streams.contains(&d) || arms.contains(&d) || d == "recording";
+            return Err(if known {
+                format!(
+                    "--fault `{f}`: `{d}` cannot have this fault (disconnect and protective-stop are for arms: {}; disk-full for recording; the others for devices that deliver samples: {})",
+                    arms.join(", "),
+                    streams.join(", ")
+                )
+            } else {
+                format!(
+                    "--fault `{f}`: this scenario has no device `{d}` (it has {}, {}, recording)",
+                    streams.join(", "),
+                    arms.join(", ")
+                )
+            });
         }
         Ok(())
     }
 
-    /// The faults of `device`.
-    pub fn plan(&self, device: &str) -> FaultPlan {
+    /// The faults of `device`, for a stream of samples `S` (an arm's plan holds `()`).
+    pub fn plan<S>(&self, device: &str) -> FaultPlan<S> {
         FaultPlan {
             device: device.to_owned(),
             faults: self
@@ -228,8 +247,6 @@ const QUEUE: usize = 256;
 
 /// What a fault plan can do to a sample.
 pub trait Sample: Copy {
-    /// Its time stamp, s.
-    fn time(&self) -> f64;
     /// Shift its time stamp.
     fn shift(&mut self, by: f64);
     /// Make every value NaN.
@@ -237,9 +254,6 @@ pub trait Sample: Copy {
 }
 
 impl Sample for GloveSample {
-    fn time(&self) -> f64 {
-        self.t
-    }
     fn shift(&mut self, by: f64) {
         self.t += by;
     }
@@ -249,9 +263,6 @@ impl Sample for GloveSample {
 }
 
 impl Sample for TrackerSample {
-    fn time(&self) -> f64 {
-        self.t
-    }
     fn shift(&mut self, by: f64) {
         self.t += by;
     }
@@ -260,66 +271,25 @@ impl Sample for TrackerSample {
     }
 }
 
-/// The faults of one device, applied to what it delivers (a sample stream) or to the commands
-/// it takes (an arm). With no faults it passes everything through unchanged and allocates
-/// nothing.
+/// The faults of one device, applied to the samples `S` it delivers or (`S = ()`) to the
+/// commands it takes (an arm). With no faults it passes everything through unchanged and
+/// allocates nothing.
 #[derive(Debug, Clone)]
-pub struct FaultPlan {
+pub struct FaultPlan<S> {
     device: String,
     faults: Vec<Fault>,
     /// Samples on their way: (when they are delivered, the sample).
-    queue: VecDeque<(f64, GloveOrTracker)>,
+    queue: VecDeque<(f64, S)>,
     seen: u64,
     /// A sample held back to be delivered after the next one (reordering).
-    held: Option<GloveOrTracker>,
+    held: Option<S>,
     overflowed: u64,
 }
 
-/// The queue holds either kind of sample without a type parameter on the plan.
-#[derive(Debug, Clone, Copy)]
-enum GloveOrTracker {
-    Glove(GloveSample),
-    Tracker(TrackerSample),
-}
-
-trait Queued: Sample {
-    fn wrap(self) -> GloveOrTracker;
-    fn unwrap(q: GloveOrTracker) -> Option<Self>;
-}
-
-impl Queued for GloveSample {
-    fn wrap(self) -> GloveOrTracker {
-        GloveOrTracker::Glove(self)
-    }
-    fn unwrap(q: GloveOrTracker) -> Option<Self> {
-        match q {
-            GloveOrTracker::Glove(s) => Some(s),
-            GloveOrTracker::Tracker(_) => None,
-        }
-    }
-}
-
-impl Queued for TrackerSample {
-    fn wrap(self) -> GloveOrTracker {
-        GloveOrTracker::Tracker(self)
-    }
-    fn unwrap(q: GloveOrTracker) -> Option<Self> {
-        match q {
-            GloveOrTracker::Tracker(s) => Some(s),
-            GloveOrTracker::Glove(_) => None,
-        }
-    }
-}
-
-impl FaultPlan {
+impl<S> FaultPlan<S> {
     /// A plan with no faults.
     pub fn none(device: &str) -> Self {
         Faults::default().plan(device)
-    }
-
-    /// Whether it has any fault.
-    pub fn is_empty(&self) -> bool {
-        self.faults.is_empty()
     }
 
     /// Samples dropped because too many were held back at once.
@@ -334,75 +304,6 @@ impl FaultPlan {
             .map(|f| f.kind)
     }
 
-    /// What the device delivers at `now`, given what it would deliver without faults.
-    #[allow(private_bounds)]
-    pub fn apply<T: Queued>(
-        &mut self,
-        now: f64,
-        polled: Result<Option<T>, DriverError>,
-    ) -> Result<Option<T>, DriverError> {
-        if self.faults.is_empty() {
-            return polled;
-        }
-        if self.active(now).any(|k| k == FaultKind::Vanish) {
-            return Err(DriverError::Disconnected {
-                device: self.device.clone(),
-                reason: format!("injected fault at t = {now:.3} s"),
-            });
-        }
-        if let Some(mut s) = polled? {
-            self.seen += 1;
-            let mut copies = 1;
-            let mut delay = 0.0;
-            let mut keep = true;
-            for kind in self.active(now).collect::<smallvec::Kinds>() {
-                match kind {
-                    FaultKind::Silence => keep = false,
-                    FaultKind::Stutter(n) => keep &= self.seen.is_multiple_of(u64::from(n)),
-                    FaultKind::Drop(n) => keep &= !self.seen.is_multiple_of(u64::from(n)),
-                    FaultKind::Flood(n) => copies = n,
-                    FaultKind::Duplicate => copies = 2,
-                    FaultKind::Nan => s.poison(),
-                    FaultKind::TimeJump(by) => s.shift(by),
-                    FaultKind::Delay(d) => delay = d,
-                    _ => {}
-                }
-            }
-            if keep {
-                let reorder = self.active(now).any(|k| k == FaultKind::Reorder);
-                let mut push = |q: &mut VecDeque<(f64, GloveOrTracker)>, s: GloveOrTracker| {
-                    for _ in 0..copies {
-                        if q.len() == QUEUE {
-                            q.pop_front();
-                            self.overflowed += 1;
-                        }
-                        q.push_back((now + delay, s));
-                    }
-                };
-                match (reorder, self.held.take()) {
-                    (true, None) => self.held = Some(s.wrap()),
-                    (true, Some(h)) => {
-                        push(&mut self.queue, s.wrap());
-                        push(&mut self.queue, h);
-                    }
-                    (false, held) => {
-                        if let Some(h) = held {
-                            push(&mut self.queue, h);
-                        }
-                        push(&mut self.queue, s.wrap());
-                    }
-                }
-            }
-        }
-        // One sample per poll, the oldest that is due.
-        match self.queue.front() {
-            Some((due, _)) if *due <= now => {
-                Ok(self.queue.pop_front().and_then(|(_, s)| T::unwrap(s)))
-            }
-            _ => Ok(None),
-        }
-    }
-
     /// Whether commands to the arm fail at `t`, and how.
     pub fn arm_fault(&self, t: f64) -> Option<FaultKind> {
         self.faults
@@ -414,38 +315,64 @@ impl FaultPlan {
     }
 }
 
-/// A few kinds at once, on the stack.
-mod smallvec {
-    use super::FaultKind;
-
-    /// Up to 8 simultaneous fault kinds (more are ignored).
-    pub(super) struct Kinds {
-        k: [Option<FaultKind>; 8],
-        n: usize,
-        at: usize,
-    }
-
-    impl FromIterator<FaultKind> for Kinds {
-        fn from_iter<I: IntoIterator<Item = FaultKind>>(it: I) -> Self {
-            let mut s = Kinds {
-                k: [None; 8],
-                n: 0,
-                at: 0,
-            };
-            for kind in it.into_iter().take(8) {
-                s.k[s.n] = Some(kind);
-                s.n += 1;
-            }
-            s
+impl<S: Sample> FaultPlan<S> {
+    /// What the device delivers at `now`, given what it would deliver without faults.
+    pub fn apply(
+        &mut self,
+        now: f64,
+        polled: Result<Option<S>, DriverError>,
+    ) -> Result<Option<S>, DriverError> {
+        if self.faults.is_empty() {
+            return polled;
         }
-    }
-
-    impl Iterator for Kinds {
-        type Item = FaultKind;
-        fn next(&mut self) -> Option<FaultKind> {
-            let k = self.k.get(self.at).copied().flatten();
-            self.at += 1;
-            k
+        if self.active(now).any(|k| k == FaultKind::Vanish) {
+            return Err(DriverError::Disconnected {
+                device: self.device.clone(),
+                reason: format!("injected fault at t = {now:.3} s"),
+            });
+        }
+        if let Some(mut s) = polled? {
+            self.seen += 1;
+            let (mut copies, mut delay, mut keep, mut reorder) = (1, 0.0, true, false);
+            for kind in self.active(now) {
+                match kind {
+                    FaultKind::Silence => keep = false,
+                    FaultKind::Stutter(n) => keep &= self.seen.is_multiple_of(u64::from(n)),
+                    FaultKind::Drop(n) => keep &= !self.seen.is_multiple_of(u64::from(n)),
+                    FaultKind::Flood(n) => copies = n,
+                    FaultKind::Duplicate => copies = 2,
+                    FaultKind::Nan => s.poison(),
+                    FaultKind::TimeJump(by) => s.shift(by),
+                    FaultKind::Delay(d) => delay = d,
+                    FaultKind::Reorder => reorder = true,
+                    _ => {}
+                }
+            }
+            if keep {
+                // Reordering: hold this one back and send it after the next.
+                let order = match (reorder, self.held.take()) {
+                    (true, None) => {
+                        self.held = Some(s);
+                        [None, None]
+                    }
+                    (true, Some(h)) => [Some(s), Some(h)],
+                    (false, h) => [h, Some(s)],
+                };
+                for s in order.into_iter().flatten() {
+                    for _ in 0..copies {
+                        if self.queue.len() == QUEUE {
+                            self.queue.pop_front();
+                            self.overflowed += 1;
+                        }
+                        self.queue.push_back((now + delay, s));
+                    }
+                }
+            }
+        }
+        // One sample per poll, the oldest that is due.
+        match self.queue.front() {
+            Some((due, _)) if *due <= now => Ok(self.queue.pop_front().map(|(_, s)| s)),
+            _ => Ok(None),
         }
     }
 }
@@ -453,12 +380,12 @@ mod smallvec {
 /// A glove behind a fault plan.
 pub struct FaultyGlove<G> {
     inner: G,
-    plan: FaultPlan,
+    plan: FaultPlan<GloveSample>,
 }
 
 impl<G> FaultyGlove<G> {
     /// `inner`, failing as `plan` says.
-    pub fn new(inner: G, plan: FaultPlan) -> Self {
+    pub fn new(inner: G, plan: FaultPlan<GloveSample>) -> Self {
         Self { inner, plan }
     }
 
@@ -484,12 +411,12 @@ impl<G: GloveSource> GloveSource for FaultyGlove<G> {
 /// own joint loops follow) and every command is refused.
 pub struct FaultyArm<D> {
     inner: D,
-    plan: FaultPlan,
+    plan: FaultPlan<()>,
 }
 
 impl<D> FaultyArm<D> {
     /// `inner`, failing as `plan` says.
-    pub fn new(inner: D, plan: FaultPlan) -> Self {
+    pub fn new(inner: D, plan: FaultPlan<()>) -> Self {
         Self { inner, plan }
     }
 }

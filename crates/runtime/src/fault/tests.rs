@@ -6,7 +6,10 @@ fn faults(specs: &[&str]) -> Faults {
 }
 
 /// Poll a 100 Hz stream of gloves samples through `plan` at 500 Hz for `seconds`.
-fn stream(plan: &mut FaultPlan, seconds: f64) -> Vec<Result<Option<GloveSample>, DriverError>> {
+fn stream(
+    plan: &mut FaultPlan<GloveSample>,
+    seconds: f64,
+) -> Vec<Result<Option<GloveSample>, DriverError>> {
     (0..(seconds * 500.0) as u64)
         .map(|k| {
             let now = k as f64 * 0.002;
@@ -44,12 +47,28 @@ fn specs_parse_print_back_and_refuse_nonsense_by_name() {
         assert!(e.contains(why) && e.contains(s), "{s}: {e}");
     }
     let e = faults(&["knee:nan@1"])
-        .check(&["left-glove", "arm"])
+        .check(&["left-glove"], &["arm"])
         .expect_err("no knee");
     assert!(
         e.contains("no device `knee`") && e.contains("left-glove, arm"),
         "{e}"
     );
+    // A fault its device cannot have would do nothing: refused.
+    for s in [
+        "arm:nan@1",
+        "left-glove:disconnect@1",
+        "recording:nan@1",
+        "arm:disk-full=5",
+    ] {
+        let e = faults(&[s]).check(&["left-glove"], &["arm"]).expect_err(s);
+        assert!(e.contains("cannot have this fault"), "{s}: {e}");
+    }
+    let ok = [
+        "left-glove:nan@1",
+        "arm:disconnect@1",
+        "recording:disk-full=5",
+    ];
+    assert_eq!(faults(&ok).check(&["left-glove"], &["arm"]), Ok(()));
 }
 
 #[test]

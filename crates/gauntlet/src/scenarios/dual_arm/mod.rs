@@ -10,7 +10,7 @@ mod replay;
 mod streams;
 
 use anyhow::{Context, Result, bail};
-use gauntlet_core::{ArmDriver, Stage, Tap};
+use gauntlet_core::{ArmDriver, Stage, Tap, TrackerSample};
 use gauntlet_kinematics::Chain;
 use gauntlet_runtime::{
     FaultPlan, Faults, FaultyArm, Percentiles, Progress, RecordingSummary, RunStats,
@@ -61,7 +61,7 @@ pub struct DualArm {
     pub servos: Vec<Servo>,
     trackers: Vec<SimTracker>,
     /// Each tracker's fault plan (none unless `--fault` names it).
-    tracker_faults: Vec<FaultPlan>,
+    tracker_faults: Vec<FaultPlan<TrackerSample>>,
     operators: [HandOperator; 2],
     workcell: Workcell,
     scene: SceneConfig,
@@ -120,8 +120,9 @@ pub fn base_in_world(a: &ArmConfig) -> Isometry3<f64> {
 /// One arm's servo: a simulated UR3e behind its fault plan.
 pub type Servo = PoseServo<FaultyArm<SimArm>>;
 
-/// The devices faults can be injected into (`--fault DEVICE:…`).
-pub const DEVICES: [&str; 4] = ["a-tracker", "b-tracker", "a-arm", "b-arm"];
+/// The devices that deliver samples, and the arms, that faults can be injected into
+/// (`--fault DEVICE:…`).
+pub const DEVICES: ([&str; 2], [&str; 2]) = (["a-tracker", "b-tracker"], ["a-arm", "b-arm"]);
 
 /// The guard over both arms, the arms' servos at home (their drivers failing as `faults` say)
 /// and their trackers.
@@ -130,7 +131,9 @@ pub fn build(
     seed: u64,
     faults: &Faults,
 ) -> Result<(ConfigurationGuard<6>, Vec<Servo>, Vec<SimTracker>)> {
-    faults.check(&DEVICES).map_err(anyhow::Error::msg)?;
+    faults
+        .check(&DEVICES.0, &DEVICES.1)
+        .map_err(anyhow::Error::msg)?;
     let dt = 1.0 / s.control.rate_hz;
     let arms_cfg = [&s.arm_a, &s.arm_b];
     let guard = guard(s)?;

@@ -55,8 +55,9 @@ pub struct Assembly<C> {
     pub(crate) metrics: Metrics,
 }
 
-/// The devices faults can be injected into (`--fault DEVICE:…`).
-pub const DEVICES: [&str; 3] = ["left-glove", "right-glove", "arm"];
+/// The devices that deliver samples, and the arm, that faults can be injected into
+/// (`--fault DEVICE:…`).
+pub const DEVICES: ([&str; 2], [&str; 1]) = (["left-glove", "right-glove"], ["arm"]);
 
 /// Build the scenario with controller `C`.
 pub fn assemble<C: JointVelocityController>(
@@ -74,7 +75,9 @@ pub fn assemble_with_faults<C: JointVelocityController>(
     seed: u64,
     faults: &Faults,
 ) -> Result<Assembly<C>> {
-    faults.check(&DEVICES).map_err(anyhow::Error::msg)?;
+    faults
+        .check(&DEVICES.0, &DEVICES.1)
+        .map_err(anyhow::Error::msg)?;
     let s = &loaded.scenario;
     let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
         .with_context(|| format!("robot description {}", loaded.urdf.1))?;
