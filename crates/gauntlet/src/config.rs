@@ -335,6 +335,27 @@ impl Scenario {
     }
 }
 
+/// Scenario text (either kind) with some keys set: `("loop.rate_hz", 1000.0)` — for runs
+/// derived from a scenario (short test runs, the soak), so that the recording stores what ran.
+/// `origin` names the text in errors; a key whose table is missing is an error.
+pub fn with_values(text: &str, origin: &str, values: &[(&str, f64)]) -> Result<String> {
+    let mut table: toml::Table =
+        toml::from_str(text).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
+    for (key, v) in values {
+        let mut at = &mut table;
+        let mut parts: Vec<&str> = key.split('.').collect();
+        let last = parts.pop().unwrap_or_default();
+        for p in parts {
+            at = at
+                .get_mut(p)
+                .and_then(toml::Value::as_table_mut)
+                .with_context(|| format!("{origin}: no table `{p}` for `{key}`"))?;
+        }
+        at.insert(last.into(), toml::Value::Float(*v));
+    }
+    toml::to_string(&table).context("writing the scenario")
+}
+
 impl Loaded {
     /// The embedded default scenario.
     pub fn embedded() -> Result<Self> {
@@ -378,10 +399,7 @@ impl Loaded {
     /// The same scenario with another simulated-time limit (short runs for tests and
     /// benchmarks); the scenario text is rewritten too, so a recording stores what ran.
     pub fn with_time_limit(&self, seconds: f64) -> Result<Self> {
-        let mut table: toml::Table =
-            toml::from_str(&self.text.0).map_err(|e| anyhow::anyhow!("{}: {e}", self.text.1))?;
-        table.insert("time_limit_s".into(), toml::Value::Float(seconds));
-        let text = toml::to_string(&table).context("writing the scenario")?;
+        let text = with_values(&self.text.0, &self.text.1, &[("time_limit_s", seconds)])?;
         Self::from_texts(
             &text,
             &self.fll.0,

@@ -9,6 +9,7 @@ use anyhow::{Context, Result};
 use gauntlet_runtime::{Distribution, Percentiles, Progress, Stop};
 use serde::Serialize;
 
+use crate::config::with_values;
 use crate::scenarios::RunOptions;
 use crate::scenarios::dual_arm::{self, DUAL_SCENARIO};
 
@@ -91,7 +92,7 @@ pub fn rss_mb() -> f64 {
 pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> {
     std::fs::create_dir_all(&o.dir)
         .map_err(|e| crate::exit::Internal(format!("creating {}: {e}", o.dir.display())))?;
-    let text = DUAL_SCENARIO.replacen("rate_hz = 500.0", &format!("rate_hz = {:?}", o.rate_hz), 1);
+    let origin = "soak (embedded dual-arm)";
     let mut r = SoakReport {
         scenario: crate::scenarios::DUAL_ARM,
         rate_hz: o.rate_hz,
@@ -111,6 +112,8 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
         failed_runs: 0,
         interrupted: false,
     };
+    // Each run's own time limit, unless the soak ends first.
+    let full_run_s = dual_arm::DualScenario::parse(DUAL_SCENARIO, origin)?.time_limit_s;
     let mut steps = Distribution::new();
     let started = Instant::now();
     // Memory, sampled every 250 ms on its own thread: a quarter of the way through (warm), the
@@ -139,11 +142,12 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
         let path = o.dir.join(format!("soak-{:04}.mcap", r.runs + 1));
         // The last run is cut to what is left of the soak.
         let left = (o.duration.saturating_sub(started.elapsed())).as_secs_f64();
-        let text = text.replacen(
-            "time_limit_s = 120.0",
-            &format!("time_limit_s = {:?}", left.clamp(0.1, 120.0)),
-            1,
-        );
+        let limit = left.clamp(0.1, full_run_s);
+        let text = with_values(
+            DUAL_SCENARIO,
+            origin,
+            &[("loop.rate_hz", o.rate_hz), ("time_limit_s", limit)],
+        )?;
         let opts = RunOptions {
             record: Some(path.clone()),
             live: o.live.then_some(0),
@@ -151,13 +155,15 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
             stop: o.stop.clone(),
             ..RunOptions::default()
         };
-        let s = dual_arm::run(&text, "soak (embedded dual-arm)", opts, &mut ())?;
+        let s = dual_arm::run(&text, origin, opts, &mut ())?;
         r.runs += 1;
         r.steps += s.steps;
         r.deadline_misses += s.deadline_misses;
         steps.merge(&s.control_step_distribution);
         r.invalid_configurations_sent += s.invalid_configurations_sent;
-        r.failed_runs += u64::from(!s.task_success && !s.interrupted && left >= 120.0);
+        // The last run, cut short by the end of the soak, fails on its time limit: not counted.
+        let cut = limit < full_run_s && s.task_time_s + 1.5 / o.rate_hz >= limit;
+        r.failed_runs += u64::from(!s.task_success && !s.interrupted && !cut);
         r.interrupted |= s.interrupted;
         if let Some(e) = s.recording_error {
             anyhow::bail!(crate::exit::Internal(format!("run {}: {e}", r.runs)));
