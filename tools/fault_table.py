@@ -62,7 +62,8 @@ with tempfile.TemporaryDirectory() as tmp:
         if scenario == "dual-arm":
             rej = s["arm_a"]["rejected_samples"] + s["arm_b"]["rejected_samples"]
             extra = held(s) - held(baseline)
-            refused = f"{rej} readings refused, {extra:+} steps holding (vs no fault)"
+            stale = sum(s["stale_commands"])
+            refused = f"{rej} readings refused, {stale} stale commands stopped, {extra:+} steps holding (vs no fault)"
             invalid = s.get("invalid_configurations_sent")
         else:
             refused = f"{s['rejected_samples']} samples refused, {s['supervisor']['stale']} stale commands stopped"

@@ -113,6 +113,7 @@ fn glove_nan_bursts_stutter_floods_and_time_jumps_are_refused_or_held_never_sent
         ("flood", "right-glove:flood=5@2-8", "rejected"),
         ("jump-back", "right-glove:jump=-2@3", "held"),
         ("jump-ahead", "left-glove:jump=5@3-4", "rejected"),
+        ("silence", "right-glove:silence@3-4", "paused"),
     ] {
         let (s, path) = glove_run(name, &[fault]);
         assert_eq!(s.guard.invalid_configurations_sent, 0, "{fault}");
@@ -127,6 +128,13 @@ fn glove_nan_bursts_stutter_floods_and_time_jumps_are_refused_or_held_never_sent
             "rejected" => assert!(s.rejected_samples > 0, "{fault}: nothing refused"),
             // Every sample is 2 s older than it should be: the watchdog holds the arm.
             "held" => assert!(s.supervisor.stale > 1000, "{fault}: {}", s.supervisor.stale),
+            // A second without samples: the watchdog stops the arm for most of it (500 Hz,
+            // 0.1 s watchdog), then the arm follows again.
+            "paused" => assert!(
+                (300..600).contains(&s.supervisor.stale),
+                "{fault}: {}",
+                s.supervisor.stale
+            ),
             _ => {}
         }
         let loaded = Loaded::embedded().expect("loads");
@@ -197,6 +205,16 @@ fn a_tracker_that_loses_lock_holds_its_arm_and_the_link_faults_are_refused() {
         );
         if fault.contains("duplicate") || fault.contains("reorder") || fault.contains("nan") {
             assert!(s.arm_a.rejected_samples > 0, "{fault}: nothing refused");
+        }
+        if fault.contains("lose-lock") {
+            // The watchdog stops arm A for most of the second (500 Hz, 0.1 s watchdog), and
+            // the arm follows again after it.
+            assert!(
+                (300..600).contains(&s.stale_commands[0]),
+                "{:?}",
+                s.stale_commands
+            );
+            assert_eq!(s.stale_commands[1], 0);
         }
         let cfg = dual_arm::DualScenario::parse(DUAL_SCENARIO, "embedded").expect("parses");
         within_acceleration(

@@ -101,7 +101,7 @@ pub struct ServoCounts {
     pub invalid_configurations_sent: u64,
     /// Commands the joint limiter changed.
     pub limiter_clamps: u64,
-    /// Tracker readings refused (non-finite values).
+    /// Tracker readings refused (non-finite, or no newer than the last one).
     pub rejected_samples: u64,
     /// Control steps braked without holding: the arm was too fast for the clearance left but
     /// not blocked.

@@ -314,6 +314,9 @@ pub struct DualSummary {
     pub arm_b: ServoCounts,
     /// Commands sent in collision or outside the workspace, both arms. Must be 0.
     pub invalid_configurations_sent: u64,
+    /// Commands the watchdog replaced by a stop because the tracker's input was older than
+    /// `loop.watchdog_s`, arm A then arm B.
+    pub stale_commands: [u64; 2],
     /// Wall-clock time of one control step for both arms (tracker polling, coupling, IK,
     /// guard with collision checks, limiter, watchdog), µs.
     pub control_step_us: Percentiles,
@@ -453,6 +456,7 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
         arm_a: a.servos[0].counts().clone(),
         arm_b: a.servos[1].counts().clone(),
         invalid_configurations_sent: invalid,
+        stale_commands: [0, 1].map(|k| a.servos[k].arm().stale_commands()),
         control_step_us: run.control_step_us,
         control_step_distribution: run.control_step_distribution.clone(),
         sample_to_command_latency_ms: run.sample_to_command_latency_ms,
