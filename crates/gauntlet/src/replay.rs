@@ -253,19 +253,13 @@ fn replay_gloves(rec: &Recording) -> Result<ReplayReport> {
         bail!("{}: {e}", rec.origin);
     }
     let mut report = ReplayReport::new(rec)?;
+    let halt = rec.halt_started_s();
     match kind {
         ControllerKind::Fuzzy => {
             let c = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1)?;
-            drive(&loaded, c, seed, &events, rec.halt_started_s(), &mut report)?;
+            drive(&loaded, c, seed, &events, halt, &mut report)?;
         }
-        ControllerKind::Piecewise => drive(
-            &loaded,
-            Piecewise,
-            seed,
-            &events,
-            rec.halt_started_s(),
-            &mut report,
-        )?,
+        ControllerKind::Piecewise => drive(&loaded, Piecewise, seed, &events, halt, &mut report)?,
     }
     Ok(report)
 }

@@ -69,7 +69,7 @@ impl RunOptions {
 pub(crate) fn run_on_runtime<S: Scenario, T: Serialize>(
     scenario: &mut S,
     opts: &RunOptions,
-    info: RecordingInfo,
+    mut info: RecordingInfo,
     scene: impl FnOnce() -> Result<Scene>,
     progress: &mut dyn Progress,
     summarise: impl FnOnce(&S, &RunStats) -> T,
@@ -82,7 +82,6 @@ pub(crate) fn run_on_runtime<S: Scenario, T: Serialize>(
         }
         None => (None, None),
     };
-    let mut info = info;
     if !opts.faults.0.is_empty() {
         let list: Vec<String> = opts.faults.0.iter().map(ToString::to_string).collect();
         info.metadata.insert("faults".into(), list.join(" "));
