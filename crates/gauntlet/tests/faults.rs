@@ -61,6 +61,14 @@ fn commands(path: &Path, topic: &str) -> Vec<Vec<f64>> {
     out
 }
 
+/// The run was not stopped by the fault: it succeeded, or its (shortened) time limit ended it.
+fn ended_well_or_on_its_time_limit(failure: &Option<String>, fault: &str) {
+    assert!(
+        failure.as_deref().is_none_or(|f| f.contains("time limit")),
+        "{fault}: {failure:?}"
+    );
+}
+
 /// No command changes any joint's velocity by more than its acceleration limit allows.
 fn within_acceleration(cmds: &[Vec<f64>], limits_deg_s2: [f64; 6], dt: f64) {
     for (k, w) in cmds.windows(2).enumerate() {
@@ -117,13 +125,7 @@ fn glove_nan_bursts_stutter_floods_and_time_jumps_are_refused_or_held_never_sent
     ] {
         let (s, path) = glove_run(name, &[fault]);
         assert_eq!(s.guard.invalid_configurations_sent, 0, "{fault}");
-        assert!(
-            s.failure
-                .as_deref()
-                .is_none_or(|f| f.contains("time limit")),
-            "{fault}: {:?}",
-            s.failure
-        );
+        ended_well_or_on_its_time_limit(&s.failure, fault);
         match check {
             "rejected" => assert!(s.rejected_samples > 0, "{fault}: nothing refused"),
             // Every sample is 2 s older than it should be: the watchdog holds the arm.
@@ -196,13 +198,7 @@ fn a_tracker_that_loses_lock_holds_its_arm_and_the_link_faults_are_refused() {
     ] {
         let (s, path) = dual_run(fault.replace([':', '@', '=', '.'], "-").as_str(), &[fault]);
         assert_eq!(s.invalid_configurations_sent, 0, "{fault}");
-        assert!(
-            s.failure
-                .as_deref()
-                .is_none_or(|f| f.contains("time limit")),
-            "{fault}: {:?}",
-            s.failure
-        );
+        ended_well_or_on_its_time_limit(&s.failure, fault);
         if fault.contains("duplicate") || fault.contains("reorder") || fault.contains("nan") {
             assert!(s.arm_a.rejected_samples > 0, "{fault}: nothing refused");
         }
