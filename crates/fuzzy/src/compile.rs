@@ -62,6 +62,27 @@ impl Engine {
                 o.name
             )));
         }
+        // A Function term that reads an output not yet defuzzified reads its previous value.
+        fn reads_history(terms: &[crate::Term], before: usize) -> Option<&crate::Term> {
+            terms.iter().find(|t| match &t.shape {
+                crate::Shape::Function { formula } => formula.reads_output_from(before),
+                _ => false,
+            })
+        }
+        let in_terms = self.inputs.iter().map(|v| (&v.name, &v.terms, 0));
+        let out_terms = self
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(k, v)| (&v.name, &v.terms, k));
+        for (name, terms, before) in in_terms.chain(out_terms) {
+            if let Some(t) = reads_history(terms, before) {
+                return Err(bad(format!(
+                    "`{name}`: Function term `{}` reads an output's previous value: it depends on history, not only on the inputs",
+                    t.name
+                )));
+            }
+        }
         let axes: Vec<(f64, f64, usize)> = self
             .inputs
             .iter()

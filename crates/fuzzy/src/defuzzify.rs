@@ -2,7 +2,7 @@
 //! resolution), its weighted ones (Takagi–Sugeno and Tsukamoto), and an exact centroid for
 //! piecewise-linear sets (seed 000 Eq. 3).
 
-use crate::{SNorm, TNorm, Term};
+use crate::{SNorm, TNorm, Term, Vars};
 
 /// How a weighted defuzzifier reads its terms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -208,12 +208,12 @@ pub(crate) fn aggregated(
     acts: &[Activated],
     aggregation: SNorm,
     x: f64,
-    inputs: &[f64],
+    vars: Vars<'_>,
 ) -> f64 {
     let mut y = 0.0;
     for &(t, degree, implication) in acts {
         let imp = implication.unwrap_or(TNorm::Minimum);
-        y = aggregation.compute(y, imp.compute(degree, terms[t].membership_with(x, inputs)));
+        y = aggregation.compute(y, imp.compute(degree, terms[t].membership_with(x, vars)));
     }
     y
 }
@@ -231,14 +231,14 @@ pub(crate) fn integral(
     acts: &[Activated],
     aggregation: SNorm,
     (min, max): (f64, f64),
-    inputs: &[f64],
+    vars: Vars<'_>,
     samples: &mut Vec<f64>,
 ) -> f64 {
     let Some(resolution) = kind.resolution() else {
         return f64::NAN;
     };
     let dx = (max - min) / resolution as f64;
-    let y = |i: usize| aggregated(terms, acts, aggregation, midpoint(min, dx, i), inputs);
+    let y = |i: usize| aggregated(terms, acts, aggregation, midpoint(min, dx, i), vars);
     match kind {
         Defuzzifier::Centroid { .. } => {
             let (first, last) = centroid_window(terms, acts, aggregation, min, dx, resolution);
@@ -370,7 +370,7 @@ pub(crate) fn weighted(
     aggregation: Option<SNorm>,
     kind: WeightedType,
     sum: bool,
-    inputs: &[f64],
+    vars: Vars<'_>,
     groups: &mut Vec<(usize, f64)>,
 ) -> f64 {
     groups.clear();
@@ -386,7 +386,7 @@ pub(crate) fn weighted(
     for &(t, w) in groups.iter() {
         let z = match kind {
             WeightedType::Tsukamoto => terms[t].tsukamoto(w),
-            _ => terms[t].membership_with(w, inputs),
+            _ => terms[t].membership_with(w, vars),
         };
         weighted_sum += w * z;
         weights += w;
@@ -578,7 +578,7 @@ pub(crate) fn closed_form_centroid(
     let index = |x: f64| (x - min) / dx - 0.5;
     let (mut sxy, mut sy) = (0.0, 0.0);
     let direct = |x: f64, sxy: &mut f64, sy: &mut f64| {
-        let y = aggregated(terms, acts, SNorm::Maximum, x, &[]);
+        let y = aggregated(terms, acts, SNorm::Maximum, x, Vars::default());
         *sxy += x * y;
         *sy += y;
     };
@@ -633,7 +633,7 @@ mod tests {
         let (mut sxy, mut sy) = (0.0, 0.0);
         for i in 0..n {
             let x = min + (i as f64 + 0.5) * dx;
-            let y = aggregated(terms, acts, agg, x, &[]);
+            let y = aggregated(terms, acts, agg, x, Vars::default());
             sxy += x * y;
             sy += y;
         }
@@ -672,7 +672,15 @@ mod tests {
                     .collect();
                 for n in [7, 100, 1000] {
                     let kind = Defuzzifier::Centroid { resolution: n };
-                    let a = integral(kind, &terms, &acts, agg, (-1.0, 1.0), &[], &mut Vec::new());
+                    let a = integral(
+                        kind,
+                        &terms,
+                        &acts,
+                        agg,
+                        (-1.0, 1.0),
+                        Vars::default(),
+                        &mut Vec::new(),
+                    );
                     let b = full_sweep(&terms, &acts, agg, (-1.0, 1.0), n);
                     assert!(
                         a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),

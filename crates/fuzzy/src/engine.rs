@@ -5,6 +5,7 @@
 //! defuzzifiers) are all this one engine with different FLL settings, as in fuzzylite.
 
 use crate::defuzzify::{self, Activated, ExactScratch, WeightedType};
+use crate::function::Vars;
 use crate::{Defuzzifier, FuzzyError, Hedge, SNorm, TNorm, Term};
 
 /// An input linguistic variable.
@@ -82,7 +83,7 @@ impl OutputVariable {
         self.value
     }
 
-    fn defuzzify(&mut self, inputs: &[f64]) -> f64 {
+    fn defuzzify(&mut self, vars: Vars<'_>) -> f64 {
         if !self.enabled {
             return self.value;
         }
@@ -93,7 +94,7 @@ impl OutputVariable {
                 agg,
                 t,
                 false,
-                inputs,
+                vars,
                 &mut self.scratch.groups,
             ),
             (Some(Defuzzifier::WeightedSum(t)), agg) => defuzzify::weighted(
@@ -102,7 +103,7 @@ impl OutputVariable {
                 agg,
                 t,
                 true,
-                inputs,
+                vars,
                 &mut self.scratch.groups,
             ),
             (_, _) if self.acts.is_empty() => f64::NAN,
@@ -127,7 +128,7 @@ impl OutputVariable {
                         &self.acts,
                         agg,
                         self.range,
-                        inputs,
+                        vars,
                         &mut self.scratch.samples,
                     )
                 })
@@ -138,7 +139,7 @@ impl OutputVariable {
                 &self.acts,
                 agg,
                 self.range,
-                inputs,
+                vars,
                 &mut self.scratch.samples,
             ),
             _ => f64::NAN,
@@ -185,6 +186,16 @@ pub enum Expr {
         /// Hedges, outermost first.
         hedges: Vec<Hedge>,
         /// Term index within the variable (`None` after the `any` hedge).
+        term: Option<usize>,
+    },
+    /// `output is [hedges] term`: the term's degree activated so far in this evaluation
+    /// (fuzzylite's chained engines, e.g. `SimpleDimmerChained`).
+    IsOutput {
+        /// Output variable index.
+        output: usize,
+        /// Hedges, outermost first.
+        hedges: Vec<Hedge>,
+        /// Term index within the output (`None` after the `any` hedge).
         term: Option<usize>,
     },
     /// Conjunction.
@@ -362,6 +373,8 @@ pub struct Engine {
     values: Vec<f64>,
     degrees: Vec<f64>,
     order: Vec<usize>,
+    /// Each output's value as `Function` terms read it during an evaluation.
+    out_values: Vec<f64>,
 }
 
 impl PartialEq for Engine {
@@ -391,6 +404,7 @@ impl Engine {
             values: Vec::new(),
             degrees: Vec::new(),
             order: Vec::new(),
+            out_values: Vec::new(),
         }
     }
 
@@ -399,14 +413,20 @@ impl Engine {
     /// fits its terms. Called by the readers; call it after building or editing an engine by
     /// hand.
     pub fn validate(&mut self) -> Result<(), FuzzyError> {
+        if let Err(message) = self.resolve_functions() {
+            return Err(FuzzyError::Invalid {
+                engine: self.name.clone(),
+                message,
+            });
+        }
         let bad = |message: String| FuzzyError::Invalid {
             engine: self.name.clone(),
             message,
         };
         let check_terms = |kind: &str, name: &str, range: (f64, f64), terms: &[Term]| {
-            if !(range.0.is_finite() && range.1.is_finite() && range.0 < range.1) {
+            if !(range.0.is_finite() && range.1.is_finite() && range.0 <= range.1) {
                 return Err(format!(
-                    "{kind} `{name}`: range {} {} is empty or not finite",
+                    "{kind} `{name}`: range {} {} is reversed or not finite",
                     range.0, range.1
                 ));
             }
@@ -502,6 +522,15 @@ impl Engine {
                         return Err(bad(format!("output `{}` has no defuzzifier", out.name)));
                     };
                     if d.is_integral() {
+                        if out.range.0 >= out.range.1 {
+                            return Err(bad(format!(
+                                "output `{}`: range {} {} is empty, which {} cannot integrate",
+                                out.name,
+                                out.range.0,
+                                out.range.1,
+                                d.class()
+                            )));
+                        }
                         if out.aggregation.is_none() {
                             return Err(bad(format!(
                                 "output `{}` has no aggregation for its {} defuzzifier",
@@ -558,8 +587,41 @@ impl Engine {
             out.acts = Vec::with_capacity(rule_count);
         }
         self.values = vec![0.0; self.inputs.len()];
+        self.out_values = self.outputs.iter().map(|o| o.value).collect();
         self.degrees = vec![0.0; max_rules];
         self.order = Vec::with_capacity(max_rules);
+        Ok(())
+    }
+
+    /// Bind every `Function` term's variable names to this engine's variables.
+    fn resolve_functions(&mut self) -> Result<(), String> {
+        let inputs: Vec<String> = self.inputs.iter().map(|v| v.name.clone()).collect();
+        let outputs: Vec<String> = self.outputs.iter().map(|v| v.name.clone()).collect();
+        let (i, o): (Vec<&str>, Vec<&str>) = (
+            inputs.iter().map(String::as_str).collect(),
+            outputs.iter().map(String::as_str).collect(),
+        );
+        let terms = self
+            .inputs
+            .iter_mut()
+            .map(|v| (&v.name, &mut v.terms))
+            .chain(self.outputs.iter_mut().map(|v| (&v.name, &mut v.terms)));
+        for (var, terms) in terms {
+            for t in terms.iter_mut() {
+                if let crate::Shape::Function { formula } = &mut t.shape {
+                    // fuzzylite reserves `x` for the point of evaluation.
+                    if i.contains(&"x") || o.contains(&"x") {
+                        return Err(format!(
+                            "`{var}`: Function term `{}` cannot be used in an engine with a variable named `x`",
+                            t.name
+                        ));
+                    }
+                    formula
+                        .resolve(&i, &o)
+                        .map_err(|m| format!("`{var}`: Function term `{}`: {m}", t.name))?;
+                }
+            }
+        }
         Ok(())
     }
 
@@ -680,20 +742,52 @@ impl Engine {
                 *x
             };
         }
-        for o in &mut self.outputs {
-            o.acts.clear();
+        let Engine {
+            inputs: in_vars,
+            outputs: out_vars,
+            blocks,
+            values,
+            degrees: all_degrees,
+            order,
+            out_values,
+            ..
+        } = self;
+        if out_values.len() != out_vars.len() {
+            out_values.resize(out_vars.len(), f64::NAN);
         }
-        for block in self.blocks.iter().filter(|b| b.enabled) {
-            if self.degrees.len() < block.rules.len() {
-                self.degrees.resize(block.rules.len(), 0.0);
+        for (o, v) in out_vars.iter_mut().zip(out_values.iter_mut()) {
+            o.acts.clear();
+            *v = o.value;
+        }
+        for block in blocks.iter().filter(|b| b.enabled) {
+            let n = block.rules.len();
+            if all_degrees.len() < n {
+                all_degrees.resize(n, 0.0);
             }
-            for (d, rule) in self.degrees.iter_mut().zip(&block.rules) {
-                *d = rule.weight * activation(&rule.antecedent, &self.inputs, &self.values, block);
+            let degree = |k: usize, outs: &[OutputVariable]| {
+                let rule = &block.rules[k];
+                let vars = Vars {
+                    inputs: values,
+                    outputs: out_values,
+                };
+                rule.weight * activation(&rule.antecedent, in_vars, outs, vars, block)
+            };
+            if block.activation == Activation::General {
+                // Rule by rule, as fuzzylite's General does: a rule that reads an output sees
+                // the conclusions of the rules before it.
+                for k in 0..n {
+                    let d = degree(k, out_vars);
+                    conclude(&block.rules[k], d, block.implication, out_vars);
+                }
+                continue;
             }
-            let degrees = &mut self.degrees[..block.rules.len()];
-            self.order.clear();
+            for k in 0..n {
+                all_degrees[k] = degree(k, out_vars);
+            }
+            let degrees = &mut all_degrees[..n];
+            order.clear();
             match block.activation {
-                Activation::General => self.order.extend(0..degrees.len()),
+                Activation::General => {}
                 Activation::First { rules, threshold } | Activation::Last { rules, threshold } => {
                     let forward = matches!(block.activation, Activation::First { .. });
                     let take = |k: usize, order: &mut Vec<usize>| {
@@ -702,19 +796,16 @@ impl Engine {
                         }
                     };
                     if forward {
-                        (0..degrees.len()).for_each(|k| take(k, &mut self.order));
+                        (0..degrees.len()).for_each(|k| take(k, order));
                     } else {
-                        (0..degrees.len())
-                            .rev()
-                            .for_each(|k| take(k, &mut self.order));
+                        (0..degrees.len()).rev().for_each(|k| take(k, order));
                     }
                 }
                 Activation::Highest { rules } | Activation::Lowest { rules } => {
-                    self.order
-                        .extend((0..degrees.len()).filter(|&k| degrees[k] > 0.0));
+                    order.extend((0..degrees.len()).filter(|&k| degrees[k] > 0.0));
                     let highest = matches!(block.activation, Activation::Highest { .. });
                     // fuzzylite pops a heap of (∓degree, index): ties go to the earlier rule.
-                    self.order.sort_by(|&a, &b| {
+                    order.sort_by(|&a, &b| {
                         let by = if highest {
                             degrees[b].total_cmp(&degrees[a])
                         } else {
@@ -722,17 +813,17 @@ impl Engine {
                         };
                         by.then(a.cmp(&b))
                     });
-                    self.order.truncate(rules);
+                    order.truncate(rules);
                 }
                 Activation::Proportional => {
                     let mut sum = 0.0;
                     for (k, d) in degrees.iter().enumerate() {
                         if *d > 0.0 {
-                            self.order.push(k);
+                            order.push(k);
                             sum += d;
                         }
                     }
-                    for &k in &self.order {
+                    for &k in order.iter() {
                         degrees[k] /= sum;
                     }
                 }
@@ -740,26 +831,24 @@ impl Engine {
                     comparator,
                     threshold,
                 } => {
-                    self.order.extend(
+                    order.extend(
                         (0..degrees.len()).filter(|&k| comparator.holds(degrees[k], threshold)),
                     );
                 }
             }
-            for &k in &self.order {
-                // fuzzylite's Consequent.modify applies each conclusion's hedges to one running
-                // degree, so a hedge also weakens the conclusions after it; reproduced as is.
-                let mut d = degrees[k];
-                for c in &block.rules[k].conclusions {
-                    let out = &mut self.outputs[c.output];
-                    if out.enabled {
-                        d = c.hedges.iter().rev().fold(d, |d, h| h.apply(d));
-                        out.acts.push((c.term, d, block.implication));
-                    }
-                }
+            for &k in order.iter() {
+                conclude(&block.rules[k], degrees[k], block.implication, out_vars);
             }
         }
-        for (o, y) in self.outputs.iter_mut().zip(outputs.iter_mut()) {
-            *y = o.defuzzify(&self.values);
+        // In declaration order: a Function term sees the outputs defuzzified before it.
+        for (k, y) in outputs.iter_mut().enumerate() {
+            let vars = Vars {
+                inputs: values,
+                outputs: out_values,
+            };
+            let v = out_vars[k].defuzzify(vars);
+            out_values[k] = v;
+            *y = v;
         }
         Ok(())
     }
@@ -791,7 +880,7 @@ impl Engine {
 
 fn count_ops(e: &Expr) -> (usize, usize) {
     match e {
-        Expr::Is { .. } => (0, 0),
+        Expr::Is { .. } | Expr::IsOutput { .. } => (0, 0),
         Expr::And(a, b) | Expr::Or(a, b) => {
             let (a1, o1) = count_ops(a);
             let (a2, o2) = count_ops(b);
@@ -801,32 +890,80 @@ fn count_ops(e: &Expr) -> (usize, usize) {
     }
 }
 
-fn activation(e: &Expr, vars: &[InputVariable], x: &[f64], block: &RuleBlock) -> f64 {
+/// A fired rule's conclusions. fuzzylite's `Consequent.modify` applies each conclusion's
+/// hedges to one running degree, so a hedge also weakens the conclusions after it; reproduced
+/// as is.
+fn conclude(rule: &Rule, mut d: f64, implication: Option<TNorm>, outputs: &mut [OutputVariable]) {
+    for c in &rule.conclusions {
+        let out = &mut outputs[c.output];
+        if out.enabled {
+            d = c.hedges.iter().rev().fold(d, |d, h| h.apply(d));
+            out.acts.push((c.term, d, implication));
+        }
+    }
+}
+
+fn activation(
+    e: &Expr,
+    inputs: &[InputVariable],
+    outputs: &[OutputVariable],
+    vars: Vars<'_>,
+    block: &RuleBlock,
+) -> f64 {
+    let hedged = |hedges: &[Hedge], mu: f64| hedges.iter().rev().fold(mu, |m, h| h.apply(m));
     match e {
         Expr::Is {
             variable,
             hedges,
             term,
         } => {
-            let v = &vars[*variable];
+            let v = &inputs[*variable];
             if !v.enabled {
                 return 0.0;
             }
             // `x is any …`: fuzzylite applies the hedges to NaN (Any gives 1).
             let mu = match term {
                 Some(t) if hedges.last() != Some(&Hedge::Any) => {
-                    v.terms[*t].membership(x[*variable])
+                    v.terms[*t].membership_with(vars.inputs[*variable], vars)
                 }
                 _ => f64::NAN,
             };
-            hedges.iter().rev().fold(mu, |m, h| h.apply(m))
+            hedged(hedges, mu)
+        }
+        Expr::IsOutput {
+            output,
+            hedges,
+            term,
+        } => {
+            let o = &outputs[*output];
+            // fuzzylite's `Aggregated.activation_degree`: the term's activations so far,
+            // grouped by name with the output's aggregation (UnboundedSum for none).
+            let mu = match term {
+                Some(t) if hedges.last() != Some(&Hedge::Any) => {
+                    let agg = o.aggregation.unwrap_or(SNorm::UnboundedSum);
+                    let name = &o.terms[*t].name;
+                    let mut acts = o.acts.iter().filter(|a| o.terms[a.0].name == *name);
+                    match acts.next() {
+                        None => 0.0,
+                        Some(first) => acts.fold(first.1, |d, a| agg.compute(d, a.1)),
+                    }
+                }
+                _ => f64::NAN,
+            };
+            hedged(hedges, mu)
         }
         // `validate` guarantees the operators exist for rules that use them.
         Expr::And(a, b) => block.conjunction.map_or(f64::NAN, |t| {
-            t.compute(activation(a, vars, x, block), activation(b, vars, x, block))
+            t.compute(
+                activation(a, inputs, outputs, vars, block),
+                activation(b, inputs, outputs, vars, block),
+            )
         }),
         Expr::Or(a, b) => block.disjunction.map_or(f64::NAN, |s| {
-            s.compute(activation(a, vars, x, block), activation(b, vars, x, block))
+            s.compute(
+                activation(a, inputs, outputs, vars, block),
+                activation(b, inputs, outputs, vars, block),
+            )
         }),
     }
 }

@@ -740,6 +740,7 @@ impl Engine {
 /// `not` the only hedge.
 fn flatten(e: &Expr, idx: &mut [i64], connection: &mut Option<bool>) -> Result<(), String> {
     match e {
+        Expr::IsOutput { .. } => Err("a rule that reads an output has no FIS equivalent".into()),
         Expr::Is {
             variable,
             hedges,

@@ -197,9 +197,11 @@ impl Engine {
                             return Err(at(format!("`range` needs two numbers, found `{value}`")));
                         }
                         let (a, b) = (num(t[0])?, num(t[1])?);
-                        if !(a.is_finite() && b.is_finite() && a < b) {
+                        // An empty range (`0 0`) is fuzzylite's for outputs that only
+                        // weighted defuzzifiers read (e.g. its `juggler` example).
+                        if !(a.is_finite() && b.is_finite() && a <= b) {
                             return Err(at(format!(
-                                "range `{value}` must be finite with minimum below maximum"
+                                "range `{value}` must be finite with minimum not above maximum"
                             )));
                         }
                         Ok((a, b))
@@ -222,6 +224,13 @@ impl Engine {
                                     Term::CLASSES.join(", ")
                                 ),
                             ));
+                        }
+                        if class.text == "Function" {
+                            // The rest of the line is the formula, as fuzzylite reads it.
+                            let formula = value[class.col - vcol + class.text.len()..].trim();
+                            return Term::function(name.text, formula).map_err(|m| {
+                                cx.err(ln, class.col, format!("term `{}`: {m}", name.text))
+                            });
                         }
                         let params = t[2..]
                             .iter()
@@ -383,6 +392,10 @@ impl Engine {
             let _ = writeln!(s, "description: {}", self.description);
         }
         let term = |s: &mut String, t: &Term| {
+            if let crate::Shape::Function { formula } = &t.shape {
+                let _ = writeln!(s, "  term: {} Function {}", t.name, formula.text());
+                return;
+            }
             let mut params: Vec<String> = t.parameters().into_iter().map(format_number).collect();
             if t.height != 1.0 && !t.is_takagi_sugeno() {
                 params.push(format_number(t.height));
@@ -499,6 +512,17 @@ impl Engine {
                 term,
             } => {
                 let v = &self.inputs[*variable];
+                let term = term.map_or("", |t| v.terms[t].name.as_str());
+                format!("{} is {}{}", v.name, hedge_text(hedges), term)
+                    .trim_end()
+                    .to_owned()
+            }
+            Expr::IsOutput {
+                output,
+                hedges,
+                term,
+            } => {
+                let v = &self.outputs[*output];
                 let term = term.map_or("", |t| v.terms[t].name.as_str());
                 format!("{} is {}{}", v.name, hedge_text(hedges), term)
                     .trim_end()
@@ -708,18 +732,22 @@ fn proposition<'t>(
     let t = toks
         .get(i)
         .ok_or_else(|| err(end_col, format!("expected a term of `{}`", v.text)))?;
-    let term = terms.iter().position(|x| x.name == t.text).ok_or_else(|| {
-        let names: Vec<&str> = terms.iter().map(|x| x.name.as_str()).collect();
-        err(
-            t.col,
-            format!(
-                "`{}` has no term `{}` (terms: {})",
-                v.text,
-                t.text,
-                names.join(", ")
-            ),
-        )
-    })?;
+    // The last term of that name, as fuzzylite's `{t.name: t for t in terms}` picks it.
+    let term = terms
+        .iter()
+        .rposition(|x| x.name == t.text)
+        .ok_or_else(|| {
+            let names: Vec<&str> = terms.iter().map(|x| x.name.as_str()).collect();
+            err(
+                t.col,
+                format!(
+                    "`{}` has no term `{}` (terms: {})",
+                    v.text,
+                    t.text,
+                    names.join(", ")
+                ),
+            )
+        })?;
     Ok((var, hedges, Some(term), i + 1))
 }
 
@@ -798,23 +826,39 @@ fn parse_atom(
         }
         return Err(cx.err(p.line, open, "unclosed `(`"));
     }
+    // An output in an antecedent chains engines (fuzzylite reads inputs first, then outputs).
+    let name = toks.get(*pos).map_or("", |t| t.text);
+    let reads_output =
+        !e.inputs.iter().any(|v| v.name == name) && e.outputs.iter().any(|v| v.name == name);
     let (variable, hedges, term, next) = proposition(
         cx,
         p,
         toks,
         *pos,
         |name| {
+            if reads_output {
+                let k = e.outputs.iter().position(|v| v.name == name)?;
+                return Some((k, &e.outputs[k].terms[..]));
+            }
             e.inputs
                 .iter()
                 .position(|v| v.name == name)
                 .map(|k| (k, &e.inputs[k].terms[..]))
         },
-        "input",
+        "input or output",
     )?;
     *pos = next;
-    Ok(Expr::Is {
-        variable,
-        hedges,
-        term,
+    Ok(if reads_output {
+        Expr::IsOutput {
+            output: variable,
+            hedges,
+            term,
+        }
+    } else {
+        Expr::Is {
+            variable,
+            hedges,
+            term,
+        }
     })
 }

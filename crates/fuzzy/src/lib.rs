@@ -6,6 +6,7 @@ mod engine;
 mod error;
 mod fis;
 mod fll;
+mod function;
 mod norm;
 mod term;
 
@@ -17,5 +18,6 @@ pub use engine::{
 };
 pub use error::FuzzyError;
 pub use fll::{format_number, parse_number};
+pub use function::{Formula, Vars};
 pub use norm::{Hedge, SNorm, TNorm};
 pub use term::{Shape, Term};

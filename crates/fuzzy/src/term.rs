@@ -3,6 +3,8 @@
 
 use std::f64::consts::PI;
 
+use crate::function::{Formula, Vars};
+
 /// The shape of a membership function (fuzzylite's term classes).
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -180,6 +182,11 @@ pub enum Shape {
         /// Coefficients, one per input, then an optional constant.
         coefficients: Vec<f64>,
     },
+    /// fuzzylite's `Function`: a formula over `x` and the engine's variables.
+    Function {
+        /// The parsed formula.
+        formula: Formula,
+    },
 }
 
 /// A named term of a linguistic variable.
@@ -269,10 +276,10 @@ impl Term {
         }
     }
 
-    /// μ(x), as fuzzylite 8 computes it. `inputs` are the engine's input values, used only by
-    /// [`Shape::Linear`].
+    /// μ(x), as fuzzylite 8 computes it. `vars` are the engine's values, used only by
+    /// [`Shape::Linear`] (the inputs) and [`Shape::Function`] (any variable).
     #[inline]
-    pub fn membership_with(&self, x: f64, inputs: &[f64]) -> f64 {
+    pub fn membership_with(&self, x: f64, vars: Vars<'_>) -> f64 {
         let h = self.height;
         match self.shape {
             Shape::Triangle { a, b, c } => {
@@ -434,7 +441,9 @@ impl Term {
             }
             Shape::Discrete { ref points } => h * interp(x, points),
             Shape::Constant { value } => value,
+            Shape::Function { ref formula } => formula.evaluate(x, vars),
             Shape::Linear { ref coefficients } => {
+                let inputs = vars.inputs;
                 let n = inputs.len();
                 let mut y = 0.0;
                 for (c, v) in coefficients.iter().zip(inputs) {
@@ -449,10 +458,21 @@ impl Term {
         }
     }
 
-    /// μ(x) for terms that do not depend on the inputs (every shape but `Linear`).
+    /// μ(x) for terms that do not depend on the engine's values (every shape but `Linear`
+    /// and a `Function` that names a variable).
     #[inline]
     pub fn membership(&self, x: f64) -> f64 {
-        self.membership_with(x, &[])
+        self.membership_with(x, Vars::default())
+    }
+
+    /// A `Function` term from its formula.
+    pub fn function(name: &str, formula: &str) -> Result<Self, String> {
+        Ok(Self::new(
+            name,
+            Shape::Function {
+                formula: Formula::parse(formula)?,
+            },
+        ))
     }
 
     /// Whether the term is monotonic, so Tsukamoto inference can invert it.
@@ -468,9 +488,12 @@ impl Term {
         )
     }
 
-    /// Whether the term is a Takagi–Sugeno output (Constant, Linear).
+    /// Whether the term is a Takagi–Sugeno output (Constant, Linear, Function).
     pub fn is_takagi_sugeno(&self) -> bool {
-        matches!(self.shape, Shape::Constant { .. } | Shape::Linear { .. })
+        matches!(
+            self.shape,
+            Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function { .. }
+        )
     }
 
     /// The x where μ(x) = y, for monotonic terms (fuzzylite's `tsukamoto`); NaN otherwise.
@@ -532,11 +555,12 @@ impl Term {
             Shape::Discrete { .. } => "Discrete",
             Shape::Constant { .. } => "Constant",
             Shape::Linear { .. } => "Linear",
+            Shape::Function { .. } => "Function",
         }
     }
 
     /// Every FLL class name this crate reads.
-    pub const CLASSES: [&'static str; 22] = [
+    pub const CLASSES: [&'static str; 23] = [
         "Triangle",
         "Trapezoid",
         "Rectangle",
@@ -559,6 +583,7 @@ impl Term {
         "Discrete",
         "Constant",
         "Linear",
+        "Function",
     ];
 
     /// Build a term from its FLL class and parameters (the height, when present, is the
@@ -804,6 +829,7 @@ impl Term {
             Shape::Discrete { ref points } => points.iter().flat_map(|(x, y)| [*x, *y]).collect(),
             Shape::Constant { value } => vec![value],
             Shape::Linear { ref coefficients } => coefficients.clone(),
+            Shape::Function { .. } => Vec::new(),
         }
     }
 

@@ -153,8 +153,22 @@ fn resource_limits_are_errors_not_hangs() {
 }
 
 #[test]
-fn function_terms_are_refused_by_class() {
-    let (line, col, msg) = err_of(&GOOD.replacen("Triangle -2 -1 1", "Function sin(e) + 1", 1));
+fn malformed_or_unbound_function_terms_are_refused_by_name() {
+    let (line, col, msg) = err_of(&GOOD.replacen("Triangle -2 -1 1", "Function sin(e + 1", 1));
     assert_eq!((line, col), (4, 11), "{msg}");
-    assert!(msg.contains("`Function`"), "{msg}");
+    assert!(
+        msg.contains("term `N`") && msg.contains("parentheses"),
+        "{msg}"
+    );
+    let (_, _, msg) = err_of(&GOOD.replacen("Triangle -2 -1 1", "Function sin(speed)", 1));
+    assert!(
+        msg.contains("unknown variable `speed`") && msg.contains("x, e, u"),
+        "{msg}"
+    );
+    // A formula that reads the engine's variables loads and evaluates.
+    let text = GOOD.replacen("Triangle -2 -1 1", "Function max(0, 0 - e)", 1);
+    let mut engine = Engine::from_fll(&text, "t.fll").expect("loads");
+    let mut y = [0.0];
+    engine.process(&[-0.5], &mut y).expect("arity");
+    assert!(y[0] > 0.0, "{y:?}");
 }
