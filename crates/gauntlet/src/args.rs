@@ -131,6 +131,12 @@ pub enum Command {
         #[arg(long, short, value_name = "FILE.html")]
         out: Option<PathBuf>,
     },
+    /// Experiments from the seeds, run in simulation: `tracking` is seed 003's PID-vs-fuzzy
+    /// comparison.
+    Experiment {
+        #[command(subcommand)]
+        command: ExperimentCommand,
+    },
     /// Fuzzy-logic tools.
     Fuzzy {
         #[command(subcommand)]
@@ -145,6 +151,39 @@ pub enum Command {
     Signal {
         #[command(subcommand)]
         command: SignalCommand,
+    },
+}
+
+#[derive(Subcommand)]
+pub enum ExperimentCommand {
+    /// Seed 003's tracking experiment: every joint of a 12-joint hand follows an open → closed
+    /// grasp at 1 kHz under a PID and under the fuzzy (e, Δe) controller (both tuned alike on
+    /// the nominal plant), over randomised trials (friction ±30 %, glove and voltage noise),
+    /// nominal and with +50 g at the fingertips. Prints the seed's table (SSE, overshoot,
+    /// rise, settling, IAE, SSE change with the load) beside the seed's own numbers, and
+    /// writes tracking.csv, tracking.json and tracking.html.
+    Tracking {
+        /// Randomised trials.
+        #[arg(long, default_value_t = 20)]
+        trials: usize,
+        /// Seed of the randomisation (same seed, same table).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Drive parameters (default: the embedded assets/hands/finger_drive.toml).
+        #[arg(long, value_name = "FILE.toml")]
+        drive: Option<PathBuf>,
+        /// An (e, de) → du rule base instead of seed 003's (e.g. from `gauntlet mine tune`).
+        #[arg(long, value_name = "FILE.fll")]
+        rules: Option<PathBuf>,
+        /// Rounds of the coordinate search that tunes both controllers.
+        #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(0..=12))]
+        tuning_rounds: u32,
+        /// Where the CSV, JSON and HTML go.
+        #[arg(long, value_name = "DIR", default_value = "runs/experiment-tracking")]
+        out: PathBuf,
+        /// Print the summary as JSON instead of the table.
+        #[arg(long)]
+        json: bool,
     },
 }
 

@@ -6,6 +6,7 @@
 
 pub mod config;
 pub mod exit;
+pub mod experiment;
 pub mod inspect;
 pub mod live;
 pub mod pipeline;

@@ -5,7 +5,7 @@ mod args;
 use std::io::IsTerminal;
 
 use anyhow::{Context, Result};
-use args::{Cli, Command, FuzzyCommand, KinCommand, SignalCommand};
+use args::{Cli, Command, ExperimentCommand, FuzzyCommand, KinCommand, SignalCommand};
 use clap::Parser;
 use gauntlet::config::{DEFAULT_SCENARIO, Loaded};
 use gauntlet::exit::{Exit, Internal, status_of, write_file};
@@ -294,6 +294,42 @@ fn run(cli: Cli) -> Result<Exit> {
                 (false, true) => Exit::Success,
                 (false, false) => Exit::Failed,
             });
+        }
+        Command::Experiment {
+            command:
+                ExperimentCommand::Tracking {
+                    trials,
+                    seed,
+                    drive,
+                    rules,
+                    tuning_rounds,
+                    out,
+                    json,
+                },
+        } => {
+            let o = gauntlet::experiment::TrackingOptions {
+                trials,
+                seed,
+                drive,
+                rules,
+                tuning_rounds: tuning_rounds as usize,
+                out,
+            };
+            let s = gauntlet::experiment::tracking(&o, |k, n| {
+                if k == n || k % 5 == 0 {
+                    eprintln!("trial {k}/{n}");
+                }
+            })?;
+            emit(&if json {
+                serde_json::to_string_pretty(&s)? + "\n"
+            } else {
+                gauntlet::experiment::table(&s)
+            })?;
+            eprintln!(
+                "wrote {0}/tracking.csv, {0}/tracking.json, {0}/tracking.html",
+                o.out.display()
+            );
+            return Ok(Exit::Success);
         }
         Command::Replay { file, json } => {
             let rec = gauntlet::replay::Recording::open(&file)?;

@@ -1,36 +1,22 @@
 //! The `gauntlet` binary as a user meets it.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
 
-fn gauntlet(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gauntlet"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("binary starts");
-    child
-        .stdin
-        .take()
-        .expect("piped")
-        .write_all(stdin.as_bytes())
-        .expect("stdin");
-    let out = child.wait_with_output().expect("finishes");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::gauntlet;
 
 #[test]
 fn help_lists_the_subcommands() {
     let (code, out, _) = gauntlet(&["--help"], "");
     assert_eq!(code, 0);
     for word in [
-        "run", "soak", "replay", "inspect", "report", "fuzzy", "signal",
+        "run",
+        "soak",
+        "replay",
+        "inspect",
+        "report",
+        "experiment",
+        "fuzzy",
+        "signal",
     ] {
         assert!(out.contains(word), "{out}");
     }

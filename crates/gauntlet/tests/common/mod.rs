@@ -1,8 +1,33 @@
-//! What the integration tests share: running the reference tools of `tools/` with the Python
-//! that `tools/setup.sh` made.
+//! What the integration tests share: running the binary, and the reference tools of `tools/`
+//! with the Python that `tools/setup.sh` made.
+#![allow(dead_code)] // each test binary uses some of these
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Stdio};
+
+/// Run the `gauntlet` binary with `stdin`: (exit status, stdout, stderr).
+pub fn gauntlet(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gauntlet"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary starts");
+    child
+        .stdin
+        .take()
+        .expect("piped")
+        .write_all(stdin.as_bytes())
+        .expect("stdin");
+    let out = child.wait_with_output().expect("finishes");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
 
 /// The reference Python (`GAUNTLET_REFERENCE_PYTHON`, relative to the workspace root as
 /// `.ci/run` sets it), or `None` with a note that the check `what` is skipped.
