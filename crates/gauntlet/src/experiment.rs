@@ -6,8 +6,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use gauntlet_control::{
-    DriveParams, Experiment, ExperimentConfig, SEED003_LOAD_SSE_INCREASE, Summary,
+    Controllers, Drive, DriveParams, Experiment, ExperimentConfig, FuzzyBank, JointController, Pid,
+    SEED003_LOAD_SSE_INCREASE, Summary,
 };
+use gauntlet_drivers::can::{broadcast, frame_bits};
 use gauntlet_fuzzy::Engine;
 
 use crate::exit::{read_text, write_file};
@@ -33,8 +35,20 @@ pub struct TrackingOptions {
 /// Most trials one run accepts.
 pub const MAX_TRIALS: usize = 10_000;
 
-/// Run the experiment and write its files; returns the summary.
-pub fn tracking(o: &TrackingOptions, mut progress: impl FnMut(usize, usize)) -> Result<Summary> {
+/// What `experiment tracking` found.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Tracking {
+    /// The table and every trial.
+    pub tracking: Summary,
+    /// The latency budget.
+    pub latency: LatencyBudget,
+}
+
+/// Scans timed for the latency budget.
+const BUDGET_SCANS: usize = 20_000;
+
+/// Run the experiment and write its files.
+pub fn tracking(o: &TrackingOptions, mut progress: impl FnMut(usize, usize)) -> Result<Tracking> {
     if o.trials < 2 || o.trials > MAX_TRIALS {
         anyhow::bail!(
             "--trials {}: at least 2 (a standard deviation needs two) and at most {MAX_TRIALS}",
@@ -59,15 +73,20 @@ pub fn tracking(o: &TrackingOptions, mut progress: impl FnMut(usize, usize)) -> 
     };
     let controllers = e.tune(o.tuning_rounds);
     let s = e.evaluate(controllers, |k| progress(k + 1, o.trials))?;
+    let latency = latency_budget(drive, controllers, s.joints, BUDGET_SCANS)?;
+    let t = Tracking {
+        tracking: s,
+        latency,
+    };
     std::fs::create_dir_all(&o.out)
         .with_context(|| format!("cannot create {}", o.out.display()))?;
     write_file(
         &o.out.join("tracking.json"),
-        serde_json::to_string_pretty(&s)?,
+        serde_json::to_string_pretty(&t)?,
     )?;
-    write_file(&o.out.join("tracking.csv"), csv(&s))?;
-    write_file(&o.out.join("tracking.html"), html(&s)?)?;
-    Ok(s)
+    write_file(&o.out.join("tracking.csv"), csv(&t.tracking))?;
+    write_file(&o.out.join("tracking.html"), html(&t)?)?;
+    Ok(t)
 }
 
 fn pm((m, s): (f64, f64)) -> String {
@@ -150,7 +169,8 @@ fn csv(s: &Summary) -> String {
     out
 }
 
-fn html(s: &Summary) -> Result<String> {
+fn html(t: &Tracking) -> Result<String> {
+    let s = &t.tracking;
     let series =
         |i: usize| -> Vec<(f64, f64)> { s.trace.iter().map(|p| (1e3 * p[0], p[i])).collect() };
     let svg = plot::svg((900, 420), |area| {
@@ -168,11 +188,126 @@ fn html(s: &Summary) -> Result<String> {
             ],
         )
     })?;
-    let table = table(s).replace('&', "&amp;").replace('<', "&lt;");
+    let table = (table(s) + "\n" + &budget_text(&t.latency))
+        .replace('&', "&amp;")
+        .replace('<', "&lt;");
     Ok(format!(
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>seed 003 tracking</title></head>\
          <body><h1>Seed 003: PID vs fuzzy (e, Δe) tracking</h1><pre>{table}</pre>{svg}</body></html>\n"
     ))
+}
+
+/// Seed 003's latency budget L ≈ T_s/2 + τ_scan + τ_CAN + τ_DSP, each term measured.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct LatencyBudget {
+    /// Half the sampling period (s): the mean wait of an encoder sample for the next scan.
+    pub half_period_s: f64,
+    /// The central controller's scan, every joint's fuzzy controller (s): p50, p99, max on
+    /// this machine.
+    pub scan_s: [f64; 3],
+    /// The scan's broadcast frames on a 1 Mbit/s bus, stuff bits included (s): mean, max.
+    pub can_s: [f64; 2],
+    /// Bits of the largest scan (all frames).
+    pub can_bits_max: u32,
+    /// One joint's DSP: decode its command and run its local PID (s): p50, p99, max.
+    pub dsp_s: [f64; 3],
+    /// The budget with each measured term at its p99 and the bus at its largest scan (s).
+    pub total_s: f64,
+}
+
+/// Run the fuzzy controller for `joints` joints against the drive model for `scans` scans,
+/// broadcasting each scan's commands, and time every term.
+pub fn latency_budget(
+    drive: DriveParams,
+    controllers: Controllers,
+    joints: usize,
+    scans: usize,
+) -> Result<LatencyBudget> {
+    let period = 1e-3;
+    let limit = drive.motor.supply_v;
+    let mut bank = FuzzyBank::new(joints, controllers.fuzzy, limit)?;
+    let mut drives = vec![Drive::new(drive); joints];
+    let mut dsp = Pid::new(controllers.pid, period, limit)?;
+    let (mut r, mut y, mut u) = (vec![0.0; joints], vec![0.0; joints], vec![0.0; joints]);
+    let (mut scan, mut dspt) = (
+        Vec::with_capacity(scans),
+        Vec::with_capacity(scans * joints),
+    );
+    let (mut bits_sum, mut bits_max) = (0u64, 0u32);
+    for k in 0..scans {
+        // Open and close the hand once a second.
+        let phase = (k as f64 * period) % 1.0;
+        for j in 0..joints {
+            r[j] = 1.2
+                * gauntlet_control::min_jerk(if phase < 0.5 {
+                    phase / 0.15
+                } else {
+                    (1.0 - phase) / 0.15
+                });
+            y[j] = drives[j].measured();
+        }
+        let t = std::time::Instant::now();
+        bank.step(&r, &y, &mut u)?;
+        scan.push(t.elapsed().as_secs_f64());
+        let frames = broadcast::encode(&u)?;
+        let bits: u32 = frames.iter().map(frame_bits).sum();
+        bits_sum += u64::from(bits);
+        bits_max = bits_max.max(bits);
+        for j in 0..joints {
+            let t = std::time::Instant::now();
+            let cmd = frames
+                .iter()
+                .find_map(|f| broadcast::decode(f, j).ok().flatten())
+                .unwrap_or(0.0);
+            let local = dsp.step(cmd, drives[j].applied_v);
+            std::hint::black_box(local);
+            dspt.push(t.elapsed().as_secs_f64());
+            drives[j].step(cmd, period);
+        }
+    }
+    let pct = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
+        [at(0.5), at(0.99), at(1.0)]
+    };
+    let scan_s = pct(&mut scan);
+    let dsp_s = pct(&mut dspt);
+    let can_s = [
+        bits_sum as f64 / scans as f64 / 1e6,
+        f64::from(bits_max) / 1e6,
+    ];
+    Ok(LatencyBudget {
+        half_period_s: period / 2.0,
+        scan_s,
+        can_s,
+        can_bits_max: bits_max,
+        dsp_s,
+        total_s: period / 2.0 + scan_s[1] + can_s[1] + dsp_s[1],
+    })
+}
+
+/// The budget as text.
+pub fn budget_text(b: &LatencyBudget) -> String {
+    let us = |s: f64| format!("{:.1} µs", s * 1e6);
+    format!(
+        "latency budget L ≈ T_s/2 + τ_scan + τ_CAN + τ_DSP (seed 003: below 2–3 ms)\n\
+         \x20 T_s/2    {}\n\
+         \x20 τ_scan   {} p50, {} p99, {} max (12 fuzzy joint controllers, this machine)\n\
+         \x20 τ_CAN    {} mean, {} max (3 broadcast frames, {} bits with stuffing, 1 Mbit/s)\n\
+         \x20 τ_DSP    {} p50, {} p99, {} max (decode + local PID, this machine)\n\
+         \x20 L        {} (τ_scan, τ_DSP at p99; τ_CAN at its largest scan)\n",
+        us(b.half_period_s),
+        us(b.scan_s[0]),
+        us(b.scan_s[1]),
+        us(b.scan_s[2]),
+        us(b.can_s[0]),
+        us(b.can_s[1]),
+        b.can_bits_max,
+        us(b.dsp_s[0]),
+        us(b.dsp_s[1]),
+        us(b.dsp_s[2]),
+        us(b.total_s)
+    )
 }
 
 /// Where the files go by default.

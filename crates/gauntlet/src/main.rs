@@ -315,15 +315,17 @@ fn run(cli: Cli) -> Result<Exit> {
                 tuning_rounds: tuning_rounds as usize,
                 out,
             };
-            let s = gauntlet::experiment::tracking(&o, |k, n| {
+            let t = gauntlet::experiment::tracking(&o, |k, n| {
                 if k == n || k % 5 == 0 {
                     eprintln!("trial {k}/{n}");
                 }
             })?;
             emit(&if json {
-                serde_json::to_string_pretty(&s)? + "\n"
+                serde_json::to_string_pretty(&t)? + "\n"
             } else {
-                gauntlet::experiment::table(&s)
+                gauntlet::experiment::table(&t.tracking)
+                    + "\n"
+                    + &gauntlet::experiment::budget_text(&t.latency)
             })?;
             eprintln!(
                 "wrote {0}/tracking.csv, {0}/tracking.json, {0}/tracking.html",

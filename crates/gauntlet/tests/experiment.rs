@@ -33,6 +33,8 @@ fn tracking_prints_both_tables_and_writes_its_files() {
         "2.80 ± 0.50",
         "135.00 ± 8.00",
         "+210",
+        "latency budget",
+        "τ_CAN",
     ] {
         assert!(stdout.contains(row), "{row} missing:\n{stdout}");
     }
@@ -40,8 +42,22 @@ fn tracking_prints_both_tables_and_writes_its_files() {
         &std::fs::read_to_string(dir.join("tracking.json")).expect("json written"),
     )
     .expect("json parses");
-    assert_eq!(json["trials"], 3);
-    assert_eq!(json["rows"].as_array().map(Vec::len), Some(6));
+    assert_eq!(json["tracking"]["trials"], 3);
+    assert_eq!(json["tracking"]["rows"].as_array().map(Vec::len), Some(6));
+    // Every term of the latency budget measured, the bus from the frames' bits.
+    let l = &json["latency"];
+    assert!(
+        l["can_bits_max"]
+            .as_u64()
+            .is_some_and(|b| b > 3 * 111 && b < 3 * 140),
+        "{l}"
+    );
+    assert!(
+        l["total_s"]
+            .as_f64()
+            .is_some_and(|t| t > 0.5e-3 && t < 3e-3),
+        "{l}"
+    );
     let csv = std::fs::read_to_string(dir.join("tracking.csv")).expect("csv written");
     // A header and 3 trials × 2 controllers × 2 loads.
     assert_eq!(csv.lines().count(), 1 + 12, "{csv}");
@@ -61,7 +77,9 @@ fn tracking_prints_both_tables_and_writes_its_files() {
         ],
         "",
     );
-    assert_eq!(stdout, again);
+    // (The table part: the budget's timings are this machine's and vary.)
+    let table = |s: &str| s.split("latency budget").next().unwrap_or("").to_owned();
+    assert_eq!(table(&stdout), table(&again));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
