@@ -43,6 +43,7 @@ pub struct FuzzyBank {
     sign: f64,
     last_e: Vec<Option<f64>>,
     u: Vec<f64>,
+    inputs: Vec<[f64; 2]>,
 }
 
 impl FuzzyBank {
@@ -112,6 +113,7 @@ impl FuzzyBank {
             sign: -1.0,
             last_e: vec![None; joints],
             u: vec![0.0; joints],
+            inputs: vec![[f64::NAN; 2]; joints],
         })
     }
 
@@ -153,6 +155,7 @@ impl FuzzyBank {
         let mut du = [0.0];
         for j in 0..n {
             if !(r[j].is_finite() && y[j].is_finite()) {
+                self.inputs[j] = [f64::NAN; 2];
                 self.last_e[j] = None;
                 self.u[j] = 0.0;
                 u[j] = 0.0;
@@ -165,12 +168,18 @@ impl FuzzyBank {
                 (e / s.e_rad).clamp(-1.0, 1.0),
                 (de / s.de_rad).clamp(-1.0, 1.0),
             ];
+            self.inputs[j] = x;
             self.table.process(&x, &mut du)?;
             let step = if du[0].is_finite() { du[0] } else { 0.0 };
             self.u[j] = (self.u[j] + self.sign * s.du_v * step).clamp(-self.limit, self.limit);
             u[j] = self.u[j];
         }
         Ok(())
+    }
+
+    /// Each joint's normalised (e, de) of the last scan (NaN where the input was bad).
+    pub fn last_inputs(&self) -> &[[f64; 2]] {
+        &self.inputs
     }
 
     /// Forget every joint's history.
@@ -234,6 +243,8 @@ mod tests {
             assert_eq!(u[1], 0.0);
         }
         assert_eq!(u[0], 3.0);
+        assert_eq!(bank.last_inputs()[0], [1.0, 0.0]);
+        assert!(bank.last_inputs()[1][0].is_nan());
         // Saturated, the command leaves the limit on the first reversed error.
         bank.step(&[-10.0, 0.0], &[0.0, 0.0], &mut u)
             .expect("two joints");

@@ -25,9 +25,9 @@ mod pid;
 pub use drive::{DEFAULT_DRIVE, Drive, DriveParams, Encoder, Gear, Link, Load, Motor, SUBSTEP_S};
 pub use error::ControlError;
 pub use experiment::{
-    Controllers, Experiment, ExperimentConfig, Row, SEED003_LOAD_SSE_INCREASE, SEED003_TABLE,
+    Controllers, Experiment, ExperimentConfig, Row, SEED003_LOAD_SSE_INCREASE, SEED003_TABLE, Scan,
     Summary, Trial, TrialResult, min_jerk,
 };
-pub use fuzzy_joint::{FuzzyBank, FuzzyScaling};
+pub use fuzzy_joint::{FuzzyBank, FuzzyScaling, SEED003_FLL, TABLE_POINTS};
 pub use metrics::{Metrics, StepMetrics};
 pub use pid::{JointController, Pid, PidGains};

@@ -137,6 +137,12 @@ pub enum Command {
         #[command(subcommand)]
         command: ExperimentCommand,
     },
+    /// Seed 003's data mining: grasp types in glove postures, association rules, rule-base
+    /// tuning.
+    Mine {
+        #[command(subcommand)]
+        command: MineCommand,
+    },
     /// Fuzzy-logic tools.
     Fuzzy {
         #[command(subcommand)]
@@ -184,6 +190,72 @@ pub enum ExperimentCommand {
         /// Print the summary as JSON instead of the table.
         #[arg(long)]
         json: bool,
+    },
+}
+
+#[derive(Subcommand)]
+pub enum MineCommand {
+    /// Find grasp types in glove postures: PCA, then k-means in PCA space. Reads recordings
+    /// (every glove JointState topic ending in --topic-suffix) or CSV files of postures.
+    Grasps {
+        /// Recordings (.mcap) or CSV files (a header, numeric columns).
+        #[arg(required = true, value_name = "FILE")]
+        files: Vec<PathBuf>,
+        /// Which glove topics of a recording: /glove/<hand>/<this> (the calibrated postures by
+        /// default, comparable across operators; `/raw` for the sensor readings).
+        #[arg(long, default_value = "/normalised")]
+        topic_suffix: String,
+        /// Principal components kept.
+        #[arg(long, default_value_t = 3)]
+        components: usize,
+        /// Grasp types (clusters).
+        #[arg(long, short, default_value_t = 3)]
+        k: usize,
+        /// Seed of k-means++.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Write every posture's grasp type and coordinates here.
+        #[arg(long, value_name = "FILE.csv")]
+        out: Option<PathBuf>,
+    },
+    /// Association rules (apriori) from a CSV of categorical columns, e.g. object features,
+    /// grasp type and grip-force set-point per trial; sorted by lift.
+    Rules {
+        /// The table.
+        #[arg(value_name = "FILE.csv")]
+        file: PathBuf,
+        /// Least support of an itemset.
+        #[arg(long, default_value_t = 0.1)]
+        min_support: f64,
+        /// Least confidence of a rule.
+        #[arg(long, default_value_t = 0.7)]
+        min_confidence: f64,
+        /// Rules printed.
+        #[arg(long, default_value_t = 20)]
+        top: usize,
+    },
+    /// Tune the (e, de) rule base from a tracking experiment's scans (the cells where tracking
+    /// was poor get adjusted consequents), write it, and print the tracking table with the
+    /// original and the tuned rules.
+    Tune {
+        /// The scans: `fuzzy_scans.csv` of `gauntlet experiment tracking`.
+        #[arg(long, value_name = "FILE.csv")]
+        scans: PathBuf,
+        /// The rule base to tune (default: seed 003's).
+        #[arg(long, value_name = "FILE.fll")]
+        rules: Option<PathBuf>,
+        /// How many of the worst cells to adjust.
+        #[arg(long, default_value_t = 3)]
+        cells: usize,
+        /// Trials of each tracking run.
+        #[arg(long, default_value_t = 10)]
+        trials: usize,
+        /// Seed of the tracking runs.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Where the tuned rule base goes.
+        #[arg(long, value_name = "FILE.fll", default_value = "runs/tuned_e_de.fll")]
+        out: PathBuf,
     },
 }
 

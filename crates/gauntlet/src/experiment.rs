@@ -85,6 +85,16 @@ pub fn tracking(o: &TrackingOptions, mut progress: impl FnMut(usize, usize)) -> 
         serde_json::to_string_pretty(&t)?,
     )?;
     write_file(&o.out.join("tracking.csv"), csv(&t.tracking))?;
+    // Trial 1's fuzzy scans, for `gauntlet mine tune`.
+    let mut scans = String::from("t,joint,e_norm,de_norm,e_rad\n");
+    for s in e.fuzzy_scans(controllers, 0)? {
+        let _ = writeln!(
+            scans,
+            "{},{},{},{},{}",
+            s.t, s.joint, s.e_norm, s.de_norm, s.e_rad
+        );
+    }
+    write_file(&o.out.join("fuzzy_scans.csv"), scans)?;
     write_file(&o.out.join("tracking.html"), html(&t)?)?;
     Ok(t)
 }

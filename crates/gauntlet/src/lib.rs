@@ -9,6 +9,7 @@ pub mod exit;
 pub mod experiment;
 pub mod inspect;
 pub mod live;
+pub mod mine;
 pub mod pipeline;
 pub mod plot;
 pub mod replay;

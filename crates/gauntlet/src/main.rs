@@ -5,7 +5,7 @@ mod args;
 use std::io::IsTerminal;
 
 use anyhow::{Context, Result};
-use args::{Cli, Command, ExperimentCommand, FuzzyCommand, KinCommand, SignalCommand};
+use args::{Cli, Command, ExperimentCommand, FuzzyCommand, KinCommand, MineCommand, SignalCommand};
 use clap::Parser;
 use gauntlet::config::{DEFAULT_SCENARIO, Loaded};
 use gauntlet::exit::{Exit, Internal, status_of, write_file};
@@ -331,6 +331,55 @@ fn run(cli: Cli) -> Result<Exit> {
                 "wrote {0}/tracking.csv, {0}/tracking.json, {0}/tracking.html",
                 o.out.display()
             );
+            return Ok(Exit::Success);
+        }
+        Command::Mine { command } => {
+            match command {
+                MineCommand::Grasps {
+                    files,
+                    topic_suffix,
+                    components,
+                    k,
+                    seed,
+                    out,
+                } => {
+                    let p = gauntlet::mine::read_postures(&files, &topic_suffix)?;
+                    let g = gauntlet::mine::grasps(p, components, k, seed)?;
+                    emit(&gauntlet::mine::grasps_text(&g)?)?;
+                    if let Some(out) = out {
+                        write_file(&out, gauntlet::mine::grasps_csv(&g)?)?;
+                        eprintln!("wrote {}", out.display());
+                    }
+                }
+                MineCommand::Rules {
+                    file,
+                    min_support,
+                    min_confidence,
+                    top,
+                } => {
+                    let (t, rules) = gauntlet::mine::rules(&file, min_support, min_confidence)?;
+                    emit(&gauntlet::mine::rules_text(&t, &rules, top))?;
+                }
+                MineCommand::Tune {
+                    scans,
+                    rules,
+                    cells,
+                    trials,
+                    seed,
+                    out,
+                } => {
+                    if !(2..=gauntlet::experiment::MAX_TRIALS).contains(&trials) {
+                        anyhow::bail!(
+                            "--trials {trials}: between 2 and {}",
+                            gauntlet::experiment::MAX_TRIALS
+                        );
+                    }
+                    let t = gauntlet::mine::tune(&scans, rules.as_deref(), cells, trials, seed)?;
+                    gauntlet::mine::write_tuned(&t, &out)?;
+                    emit(&gauntlet::mine::tune_text(&t))?;
+                    eprintln!("wrote {}", out.display());
+                }
+            }
             return Ok(Exit::Success);
         }
         Command::Replay { file, json } => {

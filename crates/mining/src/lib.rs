@@ -23,4 +23,4 @@ pub use apriori::{Itemset, Rule, Transactions, apriori, association_rules};
 pub use error::MiningError;
 pub use kmeans::{KMeans, kmeans, kmeans_n};
 pub use pca::Pca;
-pub use tune::{CellStats, Change, cell_stats, tune_rules};
+pub use tune::{CellStats, Change, apply, cell_stats, propose};

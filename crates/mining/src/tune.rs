@@ -3,10 +3,12 @@
 //!
 //! Each scan of a recorded experiment is credited to the rule cell it fired most — the pair of
 //! the `e` and `de` terms of highest membership — with its |e|·dt (its share of the IAE) and
-//! its signed e. The `cells` cells with the largest share whose error has a consistent sign
-//! (|mean e| ≥ half the mean |e|: the controller lags there) get a consequent one term
-//! stronger in the correcting direction; cells whose error changes sign (mean e near zero:
-//! it oscillates there) get one term softer, toward ZE. The rest of the table is unchanged.
+//! its signed e and de. For the cells with the largest share, `propose` suggests moving the
+//! consequent one term: stronger in the correcting direction where the error has a consistent
+//! sign and is not already closing (|mean e| ≥ half the mean |e|, mean de not opposite: the
+//! controller lags there), softer toward ZE where the error changes sign (it oscillates), and
+//! then the other direction as an alternative. Whether a change helps is measured, not
+//! assumed: `gauntlet mine tune` keeps one only if the tracking cost falls.
 //!
 //! The correcting direction is −sign(e) on the table's own scale: the controller applies −Δu
 //! (see `gauntlet-control`'s sign note), so a lagging positive error needs a lower term.
@@ -26,6 +28,8 @@ pub struct CellStats {
     pub sum_e: f64,
     /// Σ |e| (rad).
     pub sum_abs_e: f64,
+    /// Σ de (normalised).
+    pub sum_de: f64,
 }
 
 fn argmax_term(engine: &Engine, input: usize, x: f64) -> usize {
@@ -108,12 +112,13 @@ pub fn cell_stats(
         s.iae += e.abs() * dt;
         s.sum_e += e;
         s.sum_abs_e += e.abs();
+        s.sum_de += den;
     }
     out.sort_by(|a, b| b.1.iae.total_cmp(&a.1.iae));
     out
 }
 
-/// One change the tuning made.
+/// A proposed change: one rule's consequent moved one term.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Change {
     /// The rule (1-based).
@@ -124,19 +129,15 @@ pub struct Change {
     pub after: String,
     /// The cell's share of the IAE (rad·s).
     pub iae: f64,
-    /// Why: "lags" or "oscillates".
+    /// Why: "lags" (stronger), "oscillates" (softer) or "alternative" (the other way).
     pub why: &'static str,
+    /// The tuned engine with this change alone.
+    pub engine: Engine,
 }
 
-/// Adjust the consequents of the `cells` worst cells; the tuned engine and what changed.
-pub fn tune_rules(
-    engine: &Engine,
-    scans: &[(f64, f64, f64)],
-    dt: f64,
-    cells: usize,
-) -> Result<(Engine, Vec<Change>), MiningError> {
-    let grid = grid(engine)?;
-    // Output terms from most negative to most positive (by where each peaks).
+/// Output terms from most negative to most positive (by where each peaks), and the index in
+/// that order of the one nearest zero.
+fn term_order(engine: &Engine) -> (Vec<usize>, usize) {
     let out = &engine.outputs[0];
     let peak = |t: usize| {
         let (lo, hi) = out.range;
@@ -154,50 +155,82 @@ pub fn tune_rules(
     let zero = (0..order.len())
         .min_by(|&a, &b| peak(order[a]).abs().total_cmp(&peak(order[b]).abs()))
         .unwrap_or(0);
-    let stats = cell_stats(engine, scans, dt);
-    let mut tuned = engine.clone();
-    let mut changes = Vec::new();
-    for ((te, td), s) in stats.iter().take(cells) {
+    (order, zero)
+}
+
+/// Changes proposed for the `cells` cells with the largest share of the IAE: first the one
+/// the data suggests (module docs), then the other direction, each as its own engine. Which
+/// to keep is for the caller to decide by running the experiment (`gauntlet mine tune`
+/// keeps a change only if it lowers the tracking cost).
+pub fn propose(
+    engine: &Engine,
+    scans: &[(f64, f64, f64)],
+    dt: f64,
+    cells: usize,
+) -> Result<Vec<Change>, MiningError> {
+    let grid = grid(engine)?;
+    let (order, zero) = term_order(engine);
+    let mut out = Vec::new();
+    for ((te, td), s) in cell_stats(engine, scans, dt).iter().take(cells) {
         let Some(&(_, _, rule, term)) = grid.iter().find(|c| c.0 == *te && c.1 == *td) else {
             continue;
         };
         let rank = order.iter().position(|t| *t == term).unwrap_or(zero);
         let mean_e = s.sum_e / s.scans as f64;
         let mean_abs = s.sum_abs_e / s.scans as f64;
-        let (new_rank, why) = if mean_e.abs() >= 0.5 * mean_abs {
-            // Lagging: one term toward −sign(e) on the table's scale.
-            let r = if mean_e > 0.0 {
-                rank.saturating_sub(1)
-            } else {
-                (rank + 1).min(order.len() - 1)
-            };
-            (r, "lags")
+        let closing = (s.sum_de / s.scans as f64) * mean_e < 0.0;
+        // The suggested rank: stronger against a lagging error, softer where it oscillates.
+        let stronger = if mean_e > 0.0 {
+            rank.checked_sub(1)
         } else {
-            let r = match rank.cmp(&zero) {
-                std::cmp::Ordering::Greater => rank - 1,
-                std::cmp::Ordering::Less => rank + 1,
-                std::cmp::Ordering::Equal => rank,
-            };
-            (r, "oscillates")
+            Some(rank + 1)
         };
-        if new_rank == rank {
-            continue;
+        let softer = match rank.cmp(&zero) {
+            std::cmp::Ordering::Greater => Some(rank - 1),
+            std::cmp::Ordering::Less => Some(rank + 1),
+            std::cmp::Ordering::Equal => None,
+        };
+        let lags = mean_e.abs() >= 0.5 * mean_abs && !closing;
+        let (first, why) = if lags {
+            (stronger, "lags")
+        } else {
+            (softer, "oscillates")
+        };
+        let other = [rank.checked_sub(1), Some(rank + 1)]
+            .into_iter()
+            .flatten()
+            .find(|r| Some(*r) != first);
+        for (r, why) in [(first, why), (other, "alternative")] {
+            let Some(r) = r.filter(|r| *r < order.len() && *r != rank) else {
+                continue;
+            };
+            let mut tuned = engine.clone();
+            tuned.blocks[0].rules[rule].conclusions[0].term = order[r];
+            tuned
+                .validate()
+                .map_err(|e| MiningError::RuleBase(e.to_string()))?;
+            out.push(Change {
+                rule: rule + 1,
+                before: engine.rule_text(&engine.blocks[0].rules[rule]),
+                after: tuned.rule_text(&tuned.blocks[0].rules[rule]),
+                iae: s.iae,
+                why,
+                engine: tuned,
+            });
         }
-        let before = engine.rule_text(&engine.blocks[0].rules[rule]);
-        tuned.blocks[0].rules[rule].conclusions[0].term = order[new_rank];
-        let after = tuned.rule_text(&tuned.blocks[0].rules[rule]);
-        changes.push(Change {
-            rule: rule + 1,
-            before,
-            after,
-            iae: s.iae,
-            why,
-        });
     }
-    tuned
-        .validate()
-        .map_err(|e| MiningError::RuleBase(e.to_string()))?;
-    Ok((tuned, changes))
+    Ok(out)
+}
+
+/// Apply a change's rule to another engine of the same grid (to combine kept changes).
+pub fn apply(engine: &mut Engine, change: &Change) {
+    let k = change.rule - 1;
+    if let (Some(dst), Some(src)) = (
+        engine.blocks.first_mut().and_then(|b| b.rules.get_mut(k)),
+        change.engine.blocks.first().and_then(|b| b.rules.get(k)),
+    ) {
+        *dst = src.clone();
+    }
 }
 
 #[cfg(test)]
@@ -207,29 +240,33 @@ mod tests {
     const FLL: &str = include_str!("../../../assets/fuzzy/seed003_e_de.fll");
 
     #[test]
-    fn a_lagging_cell_gets_a_stronger_consequent_and_nothing_else_changes() {
+    fn a_lagging_cell_is_proposed_stronger_first_and_nothing_else_changes() {
         let engine = Engine::from_fll(FLL, "seed003").expect("loads");
         // Every scan in cell (e = PS, de = ZE) with a positive error: it lags there.
         let scans = vec![(0.5, 0.0, 0.01); 100];
-        let (tuned, changes) = tune_rules(&engine, &scans, 1e-3, 3).expect("tunes");
-        assert_eq!(changes.len(), 1, "{changes:?}");
+        let changes = propose(&engine, &scans, 1e-3, 3).expect("proposes");
+        assert_eq!(changes.len(), 2, "{changes:?}");
         assert_eq!(changes[0].before, "if e is PS and de is ZE then du is NS");
         assert_eq!(changes[0].after, "if e is PS and de is ZE then du is NL");
+        assert_eq!(changes[1].after, "if e is PS and de is ZE then du is ZE");
         let differ = engine.blocks[0]
             .rules
             .iter()
-            .zip(&tuned.blocks[0].rules)
+            .zip(&changes[0].engine.blocks[0].rules)
             .filter(|(a, b)| a != b)
             .count();
         assert_eq!(differ, 1);
-        // Oscillating around zero in (PS, ZE): softened toward ZE instead.
+        // Oscillating around zero in (PS, ZE): softened toward ZE first.
         let scans: Vec<_> = (0..100)
             .map(|i| (0.5, 0.0, if i % 2 == 0 { 0.01 } else { -0.01 }))
             .collect();
-        let (_, changes) = tune_rules(&engine, &scans, 1e-3, 3).expect("tunes");
+        let changes = propose(&engine, &scans, 1e-3, 3).expect("proposes");
         assert_eq!(changes[0].after, "if e is PS and de is ZE then du is ZE");
-        // The tuned engine writes and reads back.
-        let again = Engine::from_fll(&tuned.to_fll(), "tuned").expect("reads back");
-        assert_eq!(again, tuned);
+        // A change applies to another engine; the result writes and reads back.
+        let mut e = engine.clone();
+        apply(&mut e, &changes[0]);
+        assert_eq!(e, changes[0].engine);
+        let again = Engine::from_fll(&e.to_fll(), "tuned").expect("reads back");
+        assert_eq!(again, e);
     }
 }
