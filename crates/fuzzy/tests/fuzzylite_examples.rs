@@ -3,12 +3,13 @@
 //!
 //! The examples are read from the reference environment (`tools/setup.sh` installs the
 //! wheel; `.ci/run` sets `GAUNTLET_REFERENCE_PYTHON`), not copied here: fuzzylite is GPL-3.0
-//! and Gauntlet Apache-2.0. Without it the test says so and checks nothing.
+//! or proprietary, Gauntlet Apache-2.0. Without it the test says so and checks nothing.
 //!
 //! The `.fld` files print every value with 9 decimals, inputs included, so a row is evaluated
 //! at inputs up to 5·10⁻¹⁰ from the ones fuzzylite used. A value agrees when it is within
 //! `ABS` of the reference, or within what the rounding of the inputs can explain: the
-//! output's change over the nearest grid step, scaled to 10⁻⁹ of that step.
+//! output's change to the neighbouring rows times 10⁻⁶ (5·10⁻¹⁰ of input rounding over a grid
+//! step of at least 10⁻³ of the range, with margin).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
