@@ -463,6 +463,12 @@ fn pieces(
         s.left.clear();
         s.right.clear();
         for &t in &s.active {
+            // A term that is 0 over the whole interval adds a line at 0: the envelope starts
+            // there anyway.
+            let (lo, hi) = terms[t].support();
+            if hi <= l || lo >= r {
+                continue;
+            }
             let (fp, fq) = (f(t, p), f(t, q));
             let slope = (fq - fp) / (q - p);
             s.left.push(fp - slope * (p - l));
@@ -470,8 +476,8 @@ fn pieces(
         }
         s.cuts.clear();
         s.cuts.extend([0.0, 1.0]);
-        for i in 0..s.active.len() {
-            for j in i + 1..s.active.len() {
+        for i in 0..s.left.len() {
+            for j in i + 1..s.left.len() {
                 let dl = s.left[i] - s.left[j];
                 let dr = s.right[i] - s.right[j];
                 if (dl > 0.0 && dr < 0.0) || (dl < 0.0 && dr > 0.0) {

@@ -4,6 +4,7 @@
 //! Linear outputs, weighted defuzzifiers) and Tsukamoto (monotonic outputs, weighted
 //! defuzzifiers) are all this one engine with different FLL settings, as in fuzzylite.
 
+use crate::antecedent::{Antecedents, conclude, count_ops};
 use crate::defuzzify::{self, Activated, ExactScratch, WeightedType};
 use crate::function::Vars;
 use crate::{Defuzzifier, FuzzyError, Hedge, SNorm, TNorm, Term};
@@ -49,10 +50,17 @@ pub struct OutputVariable {
     /// Terms.
     pub terms: Vec<Term>,
     value: f64,
-    acts: Vec<Activated>,
+    pub(crate) acts: Vec<Activated>,
     scratch: ExactScratch,
     /// Whether the sampled centroid may be computed piece by piece (set by `validate`).
     piecewise: bool,
+    /// Whether a conclusion of degree 0 changes nothing and may be left out (set by
+    /// `validate`): an integral defuzzifier over terms that are never NaN, where any S-norm
+    /// has 0 as identity and any T-norm gives 0 at degree 0.
+    pub(crate) skip_zero: bool,
+    /// Whether any rule concluded on this output in the evaluation (kept apart from `acts`,
+    /// which may leave the zero ones out).
+    pub(crate) fired: bool,
 }
 
 impl OutputVariable {
@@ -75,6 +83,8 @@ impl OutputVariable {
             acts: Vec::new(),
             scratch: ExactScratch::default(),
             piecewise: false,
+            skip_zero: false,
+            fired: false,
         }
     }
 
@@ -106,7 +116,7 @@ impl OutputVariable {
                 vars,
                 &mut self.scratch.groups,
             ),
-            (_, _) if self.acts.is_empty() => f64::NAN,
+            (_, _) if !self.fired => f64::NAN,
             (Some(Defuzzifier::CentroidExact), Some(_)) => {
                 defuzzify::exact_centroid(&self.terms, &self.acts, self.range, &mut self.scratch)
             }
@@ -375,6 +385,7 @@ pub struct Engine {
     order: Vec<usize>,
     /// Each output's value as `Function` terms read it during an evaluation.
     out_values: Vec<f64>,
+    antecedents: Antecedents,
 }
 
 impl PartialEq for Engine {
@@ -405,6 +416,7 @@ impl Engine {
             degrees: Vec::new(),
             order: Vec::new(),
             out_values: Vec::new(),
+            antecedents: Antecedents::default(),
         }
     }
 
@@ -577,6 +589,13 @@ impl Engine {
                     .iter()
                     .all(|t| t.is_piecewise_linear() && t.height >= 0.0);
         }
+        for out in &mut self.outputs {
+            out.skip_zero = out.defuzzifier.is_some_and(Defuzzifier::is_integral)
+                && out
+                    .terms
+                    .iter()
+                    .all(|t| !matches!(t.shape, crate::Shape::Function { .. }));
+        }
         let rule_count: usize = self
             .blocks
             .iter()
@@ -588,6 +607,7 @@ impl Engine {
         }
         self.values = vec![0.0; self.inputs.len()];
         self.out_values = self.outputs.iter().map(|o| o.value).collect();
+        self.antecedents.prepare(&self.inputs, &self.blocks);
         self.degrees = vec![0.0; max_rules];
         self.order = Vec::with_capacity(max_rules);
         Ok(())
@@ -750,6 +770,7 @@ impl Engine {
             degrees: all_degrees,
             order,
             out_values,
+            antecedents,
             ..
         } = self;
         if out_values.len() != out_vars.len() {
@@ -757,22 +778,49 @@ impl Engine {
         }
         for (o, v) in out_vars.iter_mut().zip(out_values.iter_mut()) {
             o.acts.clear();
+            o.fired = false;
             *v = o.value;
         }
-        for block in blocks.iter().filter(|b| b.enabled) {
+        if !antecedents.fits(in_vars, blocks) {
+            // Edited since `validate`: lay the cache out again.
+            antecedents.prepare(in_vars, blocks);
+        }
+        antecedents.fill(
+            in_vars,
+            Vars {
+                inputs: values,
+                outputs: out_values,
+            },
+        );
+        for (b, block) in blocks.iter().enumerate().filter(|(_, b)| b.enabled) {
             let n = block.rules.len();
             if all_degrees.len() < n {
                 all_degrees.resize(n, 0.0);
             }
+            // Only the rules that can fire, when the rest could conclude nothing that matters
+            // (`Antecedents::sparse`).
+            let sparse = if block.activation == Activation::General {
+                antecedents.sparse(b, values, out_vars)
+            } else {
+                None
+            };
             let degree = |k: usize, outs: &[OutputVariable]| {
-                let rule = &block.rules[k];
                 let vars = Vars {
                     inputs: values,
                     outputs: out_values,
                 };
-                rule.weight * activation(&rule.antecedent, in_vars, outs, vars, block)
+                antecedents.degree(b, k, block, in_vars, outs, vars)
             };
             if block.activation == Activation::General {
+                if let Some(candidates) = sparse {
+                    for &k in &candidates {
+                        let d = degree(k, out_vars);
+                        conclude(&block.rules[k], d, block.implication, out_vars);
+                    }
+                    antecedents.mark_fired(b, out_vars);
+                    antecedents.give_back(candidates);
+                    continue;
+                }
                 // Rule by rule, as fuzzylite's General does: a rule that reads an output sees
                 // the conclusions of the rules before it.
                 for k in 0..n {
@@ -875,95 +923,5 @@ impl Engine {
         for o in &mut self.outputs {
             o.value = f64::NAN;
         }
-    }
-}
-
-fn count_ops(e: &Expr) -> (usize, usize) {
-    match e {
-        Expr::Is { .. } | Expr::IsOutput { .. } => (0, 0),
-        Expr::And(a, b) | Expr::Or(a, b) => {
-            let (a1, o1) = count_ops(a);
-            let (a2, o2) = count_ops(b);
-            let here = matches!(e, Expr::And(..));
-            (a1 + a2 + here as usize, o1 + o2 + (!here) as usize)
-        }
-    }
-}
-
-/// A fired rule's conclusions. fuzzylite's `Consequent.modify` applies each conclusion's
-/// hedges to one running degree, so a hedge also weakens the conclusions after it; reproduced
-/// as is.
-fn conclude(rule: &Rule, mut d: f64, implication: Option<TNorm>, outputs: &mut [OutputVariable]) {
-    for c in &rule.conclusions {
-        let out = &mut outputs[c.output];
-        if out.enabled {
-            d = c.hedges.iter().rev().fold(d, |d, h| h.apply(d));
-            out.acts.push((c.term, d, implication));
-        }
-    }
-}
-
-fn activation(
-    e: &Expr,
-    inputs: &[InputVariable],
-    outputs: &[OutputVariable],
-    vars: Vars<'_>,
-    block: &RuleBlock,
-) -> f64 {
-    let hedged = |hedges: &[Hedge], mu: f64| hedges.iter().rev().fold(mu, |m, h| h.apply(m));
-    match e {
-        Expr::Is {
-            variable,
-            hedges,
-            term,
-        } => {
-            let v = &inputs[*variable];
-            if !v.enabled {
-                return 0.0;
-            }
-            // `x is any …`: fuzzylite applies the hedges to NaN (Any gives 1).
-            let mu = match term {
-                Some(t) if hedges.last() != Some(&Hedge::Any) => {
-                    v.terms[*t].membership_with(vars.inputs[*variable], vars)
-                }
-                _ => f64::NAN,
-            };
-            hedged(hedges, mu)
-        }
-        Expr::IsOutput {
-            output,
-            hedges,
-            term,
-        } => {
-            let o = &outputs[*output];
-            // fuzzylite's `Aggregated.activation_degree`: the term's activations so far,
-            // grouped by name with the output's aggregation (UnboundedSum for none).
-            let mu = match term {
-                Some(t) if hedges.last() != Some(&Hedge::Any) => {
-                    let agg = o.aggregation.unwrap_or(SNorm::UnboundedSum);
-                    let name = &o.terms[*t].name;
-                    let mut acts = o.acts.iter().filter(|a| o.terms[a.0].name == *name);
-                    match acts.next() {
-                        None => 0.0,
-                        Some(first) => acts.fold(first.1, |d, a| agg.compute(d, a.1)),
-                    }
-                }
-                _ => f64::NAN,
-            };
-            hedged(hedges, mu)
-        }
-        // `validate` guarantees the operators exist for rules that use them.
-        Expr::And(a, b) => block.conjunction.map_or(f64::NAN, |t| {
-            t.compute(
-                activation(a, inputs, outputs, vars, block),
-                activation(b, inputs, outputs, vars, block),
-            )
-        }),
-        Expr::Or(a, b) => block.disjunction.map_or(f64::NAN, |s| {
-            s.compute(
-                activation(a, inputs, outputs, vars, block),
-                activation(b, inputs, outputs, vars, block),
-            )
-        }),
     }
 }

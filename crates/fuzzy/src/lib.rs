@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+mod antecedent;
 mod compile;
 mod defuzzify;
 mod engine;

@@ -19,7 +19,11 @@ fn main() {
             std::process::exit(2)
         })
     };
-    let (width, components, k) = (parse(width, "WIDTH"), parse(components, "COMPONENTS"), parse(k, "K"));
+    let (width, components, k) = (
+        parse(width, "WIDTH"),
+        parse(components, "COMPONENTS"),
+        parse(k, "K"),
+    );
     let bytes = std::fs::read(file).unwrap_or_else(|e| {
         eprintln!("{file}: {e}");
         std::process::exit(4)

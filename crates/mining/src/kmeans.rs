@@ -9,6 +9,7 @@ use rand::{Rng, SeedableRng};
 
 use crate::MiningError;
 use crate::error::rows;
+use crate::par::map_blocks;
 
 /// A clustering.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,7 +35,13 @@ fn seed_plus_plus(data: &[f64], width: usize, k: usize, rng: &mut SmallRng) -> V
     let row = |i: usize| &data[i * width..(i + 1) * width];
     let mut centers = Vec::with_capacity(k * width);
     centers.extend_from_slice(row(rng.random_range(0..n)));
-    let mut closest: Vec<f64> = (0..n).map(|i| dist2(row(i), &centers[..width])).collect();
+    let first = centers.clone();
+    let mut closest: Vec<f64> = map_blocks(data, width, |_, b| {
+        b.chunks_exact(width)
+            .map(|r| dist2(r, &first))
+            .collect::<Vec<f64>>()
+    })
+    .concat();
     let trials = 2 + (k as f64).ln().floor() as usize;
     for _ in 1..k {
         let potential: f64 = closest.iter().sum();
@@ -51,7 +58,14 @@ fn seed_plus_plus(data: &[f64], width: usize, k: usize, rng: &mut SmallRng) -> V
                 target -= d;
             }
             let c = row(pick);
-            let next: Vec<f64> = (0..n).map(|i| closest[i].min(dist2(row(i), c))).collect();
+            let closest = &closest;
+            let next: Vec<f64> = map_blocks(data, width, |start, b| {
+                b.chunks_exact(width)
+                    .enumerate()
+                    .map(|(i, r)| closest[start + i].min(dist2(r, c)))
+                    .collect::<Vec<f64>>()
+            })
+            .concat();
             let p: f64 = next.iter().sum();
             if best.as_ref().is_none_or(|b| p < b.0) {
                 best = Some((p, pick, next));
@@ -65,18 +79,15 @@ fn seed_plus_plus(data: &[f64], width: usize, k: usize, rng: &mut SmallRng) -> V
     centers
 }
 
-fn lloyd(data: &[f64], width: usize, mut centers: Vec<f64>, max_iter: usize, tol: f64) -> KMeans {
-    let n = data.len() / width;
+/// Each row's nearest centre and squared distance, the per-cluster sums and counts.
+fn assign(data: &[f64], width: usize, centers: &[f64]) -> (Vec<usize>, Vec<f64>, Vec<usize>, f64) {
     let k = centers.len() / width;
-    let mut labels = vec![0usize; n];
-    let mut sums = vec![0.0; k * width];
-    let mut counts = vec![0usize; k];
-    let mut iterations = 0;
-    for it in 0..max_iter.max(1) {
-        iterations = it + 1;
-        sums.iter_mut().for_each(|s| *s = 0.0);
-        counts.iter_mut().for_each(|c| *c = 0);
-        for (i, row) in data.chunks_exact(width).enumerate() {
+    let parts = map_blocks(data, width, |_, block| {
+        let mut labels = Vec::with_capacity(block.len() / width);
+        let mut sums = vec![0.0; k * width];
+        let mut counts = vec![0usize; k];
+        let mut inertia = 0.0;
+        for row in block.chunks_exact(width) {
             let mut best = (f64::INFINITY, 0);
             for (c, centre) in centers.chunks_exact(width).enumerate() {
                 let d = dist2(row, centre);
@@ -84,8 +95,9 @@ fn lloyd(data: &[f64], width: usize, mut centers: Vec<f64>, max_iter: usize, tol
                     best = (d, c);
                 }
             }
-            labels[i] = best.1;
+            labels.push(best.1);
             counts[best.1] += 1;
+            inertia += best.0;
             for (s, v) in sums[best.1 * width..(best.1 + 1) * width]
                 .iter_mut()
                 .zip(row)
@@ -93,6 +105,27 @@ fn lloyd(data: &[f64], width: usize, mut centers: Vec<f64>, max_iter: usize, tol
                 *s += v;
             }
         }
+        (labels, sums, counts, inertia)
+    });
+    let mut labels = Vec::with_capacity(data.len() / width);
+    let mut sums = vec![0.0; k * width];
+    let mut counts = vec![0usize; k];
+    let mut inertia = 0.0;
+    for (l, s, c, i) in parts {
+        labels.extend(l);
+        sums.iter_mut().zip(&s).for_each(|(a, b)| *a += b);
+        counts.iter_mut().zip(&c).for_each(|(a, b)| *a += b);
+        inertia += i;
+    }
+    (labels, sums, counts, inertia)
+}
+
+fn lloyd(data: &[f64], width: usize, mut centers: Vec<f64>, max_iter: usize, tol: f64) -> KMeans {
+    let k = centers.len() / width;
+    let mut iterations = 0;
+    for it in 0..max_iter.max(1) {
+        iterations = it + 1;
+        let (_, sums, counts, _) = assign(data, width, &centers);
         let mut shift = 0.0;
         for c in 0..k {
             // An emptied cluster keeps its centre.
@@ -110,18 +143,7 @@ fn lloyd(data: &[f64], width: usize, mut centers: Vec<f64>, max_iter: usize, tol
         }
     }
     // Labels and inertia for the final centres.
-    let mut inertia = 0.0;
-    for (i, row) in data.chunks_exact(width).enumerate() {
-        let mut best = (f64::INFINITY, 0);
-        for (c, centre) in centers.chunks_exact(width).enumerate() {
-            let d = dist2(row, centre);
-            if d < best.0 {
-                best = (d, c);
-            }
-        }
-        labels[i] = best.1;
-        inertia += best.0;
-    }
+    let (labels, _, _, inertia) = assign(data, width, &centers);
     KMeans {
         width,
         centers,

@@ -16,6 +16,7 @@
 mod apriori;
 mod error;
 mod kmeans;
+mod par;
 mod pca;
 mod tune;
 

@@ -8,6 +8,7 @@ use nalgebra::{DMatrix, SymmetricEigen};
 
 use crate::MiningError;
 use crate::error::rows;
+use crate::par::map_blocks;
 
 /// A fitted PCA.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,31 +42,41 @@ impl Pca {
                 why: "must be between 1 and the number of columns",
             });
         }
+        // Two passes, as centring first keeps the covariance accurate.
+        let sums = map_blocks(data, width, |_, block| {
+            let mut m = vec![0.0; width];
+            for row in block.chunks_exact(width) {
+                for (m, v) in m.iter_mut().zip(row) {
+                    *m += v;
+                }
+            }
+            m
+        });
         let mut mean = vec![0.0; width];
-        for row in data.chunks_exact(width) {
-            for (m, v) in mean.iter_mut().zip(row) {
+        for s in &sums {
+            for (m, v) in mean.iter_mut().zip(s) {
                 *m += v;
             }
         }
         mean.iter_mut().for_each(|m| *m /= n as f64);
-        // Upper triangle of Σ (x − μ)(x − μ)ᵀ, one pass.
-        let mut cov = vec![0.0; width * width];
-        let mut centred = vec![0.0; width];
-        for row in data.chunks_exact(width) {
-            for j in 0..width {
-                centred[j] = row[j] - mean[j];
+        // Σ (x − μ)(x − μ)ᵀ block by block, as Xcᵀ·Xc (nalgebra's matrix product).
+        let mu = nalgebra::DVector::from_column_slice(&mean);
+        let parts = map_blocks(data, width, |_, block| {
+            // Row-major rows are the columns of a column-major width × rows matrix.
+            let mut x = DMatrix::from_column_slice(width, block.len() / width, block);
+            for mut col in x.column_iter_mut() {
+                col -= &mu;
             }
-            for a in 0..width {
-                let ca = centred[a];
-                let line = &mut cov[a * width..(a + 1) * width];
-                for b in a..width {
-                    line[b] += ca * centred[b];
-                }
-            }
+            &x * x.transpose()
+        });
+        let mut cov = DMatrix::<f64>::zeros(width, width);
+        for p in &parts {
+            cov += p;
         }
+        // Symmetric by construction up to rounding; use the upper triangle, as one pass did.
         let c = DMatrix::from_fn(width, width, |a, b| {
             let (i, j) = if a <= b { (a, b) } else { (b, a) };
-            cov[i * width + j] / (n - 1) as f64
+            cov[(i, j)] / (n - 1) as f64
         });
         let total: f64 = (0..width).map(|j| c[(j, j)]).sum();
         let eigen = SymmetricEigen::new(c);
@@ -110,17 +121,19 @@ impl Pca {
     pub fn transform(&self, data: &[f64]) -> Result<Vec<f64>, MiningError> {
         rows(data, self.width)?;
         let k = self.len();
-        let mut out = Vec::with_capacity(data.len() / self.width * k);
-        for row in data.chunks_exact(self.width) {
-            for c in self.components.chunks_exact(self.width) {
-                let mut s = 0.0;
-                for j in 0..self.width {
-                    s += (row[j] - self.mean[j]) * c[j];
-                }
-                out.push(s);
+        let w = self.width;
+        let ct = DMatrix::from_row_slice(k, w, &self.components);
+        let mu = nalgebra::DVector::from_column_slice(&self.mean);
+        let parts = map_blocks(data, w, |_, block| {
+            // Rows as the columns of a w × rows matrix; Cᵀ·(x − μ) is k × rows, column-major,
+            // which is the row-major projection.
+            let mut x = DMatrix::from_column_slice(w, block.len() / w, block);
+            for mut col in x.column_iter_mut() {
+                col -= &mu;
             }
-        }
-        Ok(out)
+            (&ct * x).as_slice().to_vec()
+        });
+        Ok(parts.concat())
     }
 
     /// Map projected rows back to the input space (`mean + Σ yₖ·componentₖ`).
