@@ -474,6 +474,16 @@ fn pieces(
             s.left.push(fp - slope * (p - l));
             s.right.push(fq + slope * (r - q));
         }
+        // No term here: the set is 0 (no area, no moment); one term: its own line.
+        match s.left.len() {
+            0 => continue,
+            1 => {
+                s.pieces
+                    .push((l, r, s.left[0].max(0.0), s.right[0].max(0.0)));
+                continue;
+            }
+            _ => {}
+        }
         s.cuts.clear();
         s.cuts.extend([0.0, 1.0]);
         for i in 0..s.left.len() {
