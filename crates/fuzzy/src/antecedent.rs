@@ -30,10 +30,20 @@ pub(crate) struct Antecedents {
     /// Per block whose rules are all plain chains of `and`s: for each cached membership, the
     /// rules whose first proposition it is (ascending); `None` for other blocks.
     first: Vec<Option<Vec<Vec<usize>>>>,
+    /// Per block whose every rule names one term of every input, in input order: the rules
+    /// of each cell of the grid of term combinations (row-major over the inputs).
+    grid: Vec<Option<Vec<Vec<usize>>>>,
     /// Per block: the outputs its rules conclude on.
     targets: Vec<Vec<usize>>,
-    candidates: Vec<usize>,
+    pub(crate) candidates: Vec<usize>,
+    /// Scratch: each input's terms of non-zero membership, and where each input's list starts.
+    active: Vec<usize>,
+    starts: Vec<usize>,
+    odometer: Vec<usize>,
 }
+
+/// Most cells a rule grid may have.
+const MAX_GRID: usize = 1 << 16;
 
 fn plain(e: &Expr, offsets: &[usize]) -> Option<usize> {
     match e {
@@ -126,6 +136,44 @@ impl Antecedents {
                 })
             })
             .collect();
+        let sizes: Vec<usize> = inputs.iter().map(|v| v.terms.len()).collect();
+        let cells = sizes
+            .iter()
+            .try_fold(1usize, |a, n| a.checked_mul(*n))
+            .filter(|c| *c <= MAX_GRID);
+        self.grid = self
+            .programs
+            .iter()
+            .zip(&self.first)
+            .map(|(p, first)| {
+                let cells = cells.filter(|_| !sizes.is_empty())?;
+                first.as_ref()?;
+                let mut grid = vec![Vec::new(); cells];
+                for (k, x) in p.iter().enumerate() {
+                    let Program::All(v) = x else { return None };
+                    if v.len() != sizes.len() {
+                        return None;
+                    }
+                    // One proposition per input, in any order.
+                    let mut term = vec![None; sizes.len()];
+                    for &idx in v {
+                        let i = self.offsets.partition_point(|o| *o <= idx).checked_sub(1)?;
+                        if term[i].replace(idx - self.offsets[i]).is_some() {
+                            return None;
+                        }
+                    }
+                    let mut cell = 0;
+                    for (i, t) in term.iter().enumerate() {
+                        cell = cell * sizes[i] + (*t)?;
+                    }
+                    grid[cell].push(k);
+                }
+                Some(grid)
+            })
+            .collect();
+        self.active = Vec::with_capacity(n);
+        self.starts = Vec::with_capacity(inputs.len() + 1);
+        self.odometer = Vec::with_capacity(inputs.len());
         self.targets = blocks
             .iter()
             .map(|b| {
@@ -166,9 +214,59 @@ impl Antecedents {
         }
         let mut c = std::mem::take(&mut self.candidates);
         c.clear();
-        for (i, rules) in first.iter().enumerate() {
-            if !rules.is_empty() && self.mu[i] != 0.0 {
-                c.extend_from_slice(rules);
+        if let Some(grid) = self.grid.get(b).and_then(Option::as_ref) {
+            // Only the combinations of terms that are all non-zero.
+            self.active.clear();
+            self.starts.clear();
+            let ni = self.offsets.len();
+            for i in 0..ni {
+                self.starts.push(self.active.len());
+                let end = self.offsets.get(i + 1).copied().unwrap_or(self.mu.len());
+                for (t, m) in self.mu[self.offsets[i]..end].iter().enumerate() {
+                    if *m != 0.0 {
+                        self.active.push(t);
+                    }
+                }
+            }
+            self.starts.push(self.active.len());
+            if (0..ni).all(|i| self.starts[i + 1] > self.starts[i]) {
+                self.odometer.clear();
+                self.odometer.resize(ni, 0);
+                loop {
+                    let mut cell = 0;
+                    for i in 0..ni {
+                        let size = self.offsets.get(i + 1).copied().unwrap_or(self.mu.len())
+                            - self.offsets[i];
+                        cell = cell * size + self.active[self.starts[i] + self.odometer[i]];
+                    }
+                    c.extend_from_slice(&grid[cell]);
+                    // Next combination, last input fastest.
+                    let mut i = ni;
+                    loop {
+                        if i == 0 {
+                            break;
+                        }
+                        i -= 1;
+                        self.odometer[i] += 1;
+                        if self.starts[i] + self.odometer[i] < self.starts[i + 1] {
+                            break;
+                        }
+                        self.odometer[i] = 0;
+                        if i == 0 {
+                            i = usize::MAX;
+                            break;
+                        }
+                    }
+                    if i == usize::MAX {
+                        break;
+                    }
+                }
+            }
+        } else {
+            for (i, rules) in first.iter().enumerate() {
+                if !rules.is_empty() && self.mu[i] != 0.0 {
+                    c.extend_from_slice(rules);
+                }
             }
         }
         // Rule order, as fuzzylite concludes (order can matter to a non-max aggregation).
@@ -354,5 +452,30 @@ fn activation(
                 activation(b, inputs, outputs, vars, block, cache),
             )
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::Engine;
+
+    #[test]
+    fn a_grid_rule_base_evaluates_only_the_rules_that_can_fire() {
+        let text = include_str!("../../../assets/fuzzy/seed000_joint_velocity.fll");
+        let mut e = Engine::from_fll(text, "seed000").expect("loads");
+        let mut y = vec![0.0; e.outputs.len()];
+        e.process(&[0.1, -0.25], &mut y).expect("arity");
+        // Two inputs, at most two non-zero terms each: at most 4 of the 49 rules.
+        let n = e.antecedents.candidates.len();
+        assert!((1..=4).contains(&n), "{n} candidates");
+        // The same answer as evaluating every rule (the tree, by editing the engine's
+        // programs away).
+        let mut full = e.clone();
+        full.antecedents = Default::default();
+        let mut z = vec![0.0; y.len()];
+        full.process(&[0.1, -0.25], &mut z).expect("arity");
+        assert_eq!(y, z);
+        // A NaN input evaluates every rule (fuzzylite's Minimum propagates NaN past a 0).
+        e.process(&[f64::NAN, 0.0], &mut y).expect("arity");
     }
 }

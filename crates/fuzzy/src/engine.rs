@@ -385,7 +385,7 @@ pub struct Engine {
     order: Vec<usize>,
     /// Each output's value as `Function` terms read it during an evaluation.
     out_values: Vec<f64>,
-    antecedents: Antecedents,
+    pub(crate) antecedents: Antecedents,
 }
 
 impl PartialEq for Engine {
