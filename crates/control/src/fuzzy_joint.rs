@@ -60,20 +60,6 @@ impl FuzzyBank {
         scaling: FuzzyScaling,
         limit: f64,
     ) -> Result<Self, ControlError> {
-        for (what, value) in [
-            ("e_rad", scaling.e_rad),
-            ("de_rad", scaling.de_rad),
-            ("du_v", scaling.du_v),
-            ("limit", limit),
-        ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(ControlError::Parameter {
-                    what,
-                    value,
-                    why: "must be a positive number",
-                });
-            }
-        }
         let table = engine.compile(&[TABLE_POINTS, TABLE_POINTS])?;
         Self::with_table(table, joints, scaling, limit)
     }

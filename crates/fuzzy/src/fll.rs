@@ -512,10 +512,7 @@ impl Engine {
                 term,
             } => {
                 let v = &self.inputs[*variable];
-                let term = term.map_or("", |t| v.terms[t].name.as_str());
-                format!("{} is {}{}", v.name, hedge_text(hedges), term)
-                    .trim_end()
-                    .to_owned()
+                proposition_text(&v.name, &v.terms, hedges, *term)
             }
             Expr::IsOutput {
                 output,
@@ -523,10 +520,7 @@ impl Engine {
                 term,
             } => {
                 let v = &self.outputs[*output];
-                let term = term.map_or("", |t| v.terms[t].name.as_str());
-                format!("{} is {}{}", v.name, hedge_text(hedges), term)
-                    .trim_end()
-                    .to_owned()
+                proposition_text(&v.name, &v.terms, hedges, *term)
             }
             Expr::And(a, b) => format!(
                 "{} and {}",
@@ -699,6 +693,14 @@ fn parse_rule(cx: &Ctx<'_>, engine: &Engine, p: &PendingRule) -> Result<Rule, Fu
 type Prop = (usize, Vec<Hedge>, Option<usize>, usize);
 
 /// `variable is [hedges] term` at `toks[i..]`; returns indices and the position after it.
+/// `variable is [hedges] term` (no term after `any`).
+fn proposition_text(name: &str, terms: &[Term], hedges: &[Hedge], term: Option<usize>) -> String {
+    let term = term.map_or("", |t| terms[t].name.as_str());
+    format!("{name} is {}{term}", hedge_text(hedges))
+        .trim_end()
+        .to_owned()
+}
+
 fn proposition<'t>(
     cx: &Ctx<'_>,
     p: &PendingRule,

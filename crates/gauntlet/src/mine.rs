@@ -14,6 +14,28 @@ use gauntlet_mining::{
 
 use crate::exit::{read_text, write_file};
 
+/// A CSV file's header and its other non-empty lines' cells (trimmed), each with its line
+/// number.
+type Cells = (Vec<String>, Vec<(usize, Vec<String>)>);
+
+fn csv_cells(path: &Path) -> Result<Cells> {
+    let text = read_text(path)?;
+    let cells = |l: &str| {
+        l.split(',')
+            .map(|s| s.trim().to_owned())
+            .collect::<Vec<_>>()
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let header = lines
+        .next()
+        .map(|(_, l)| cells(l))
+        .with_context(|| format!("{}: empty (a header line is needed)", path.display()))?;
+    Ok((header, lines.map(|(n, l)| (n + 1, cells(l))).collect()))
+}
+
 /// Glove postures from recordings or CSV files: row-major values, width, and where each
 /// row came from.
 #[derive(Debug, Clone, Default)]
@@ -73,22 +95,14 @@ pub fn read_postures(files: &[PathBuf], topic_suffix: &str) -> Result<Postures> 
     for (k, path) in files.iter().enumerate() {
         let origin = path.display().to_string();
         if path.extension().is_some_and(|e| e == "csv") {
-            let text = read_text(path)?;
-            let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-            let names: Vec<String> = lines
-                .next()
-                .with_context(|| format!("{origin}: empty (a header line is needed)"))?
-                .split(',')
-                .map(|s| s.trim().to_owned())
-                .collect();
-            for (n, line) in lines.enumerate() {
-                let place = format!("{origin}:{}", n + 2);
-                let row: Vec<f64> = line
-                    .split(',')
+            let (names, rows) = csv_cells(path)?;
+            for (line, cells) in rows {
+                let place = format!("{origin}:{line}");
+                let row: Vec<f64> = cells
+                    .iter()
                     .map(|s| {
-                        s.trim()
-                            .parse::<f64>()
-                            .map_err(|_| anyhow::anyhow!("{place}: `{}` is not a number", s.trim()))
+                        s.parse::<f64>()
+                            .map_err(|_| anyhow::anyhow!("{place}: `{s}` is not a number"))
                     })
                     .collect::<Result<_>>()?;
                 p.push(&names, &row, (k, "csv".into()), &place)?;
@@ -219,18 +233,9 @@ pub fn rules(
     min_support: f64,
     min_confidence: f64,
 ) -> Result<(Transactions, Vec<gauntlet_mining::Rule>)> {
-    let text = read_text(path)?;
     let origin = path.display().to_string();
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let columns: Vec<String> = lines
-        .next()
-        .with_context(|| format!("{origin}: empty (a header line is needed)"))?
-        .split(',')
-        .map(|s| s.trim().to_owned())
-        .collect();
-    let rows: Vec<Vec<String>> = lines
-        .map(|l| l.split(',').map(|s| s.trim().to_owned()).collect())
-        .collect();
+    let (columns, rows) = csv_cells(path)?;
+    let rows: Vec<Vec<String>> = rows.into_iter().map(|(_, cells)| cells).collect();
     let t = Transactions::from_table(&columns, &rows).with_context(|| origin.clone())?;
     let sets = apriori(&t, min_support, 0)?;
     let mut r = association_rules(&sets, min_confidence);
@@ -399,25 +404,22 @@ pub fn tune_text(t: &Tuned) -> String {
         t.cost_before,
         t.kept.len()
     );
-    for (c, cost) in &t.kept {
-        let _ = writeln!(
-            text,
-            "  rule {} ({}): {} → {}   cost {cost:.6e}",
-            c.rule, c.why, c.before, c.after
-        );
-    }
+    let list = |text: &mut String, changes: &[Tried]| {
+        for (c, cost) in changes {
+            let _ = writeln!(
+                text,
+                "  rule {} ({}): {} → {}   cost {cost:.6e}",
+                c.rule, c.why, c.before, c.after
+            );
+        }
+    };
+    list(&mut text, &t.kept);
     let _ = writeln!(
         text,
         "{} tried and dropped (no lower cost):",
         t.dropped.len()
     );
-    for (c, cost) in &t.dropped {
-        let _ = writeln!(
-            text,
-            "  rule {} ({}): {} → {}   cost {cost:.6e}",
-            c.rule, c.why, c.before, c.after
-        );
-    }
+    list(&mut text, &t.dropped);
     let _ = write!(
         text,
         "\nBEFORE (original rules)\n{}\nAFTER (tuned rules, same controller scaling)\n{}",

@@ -4,11 +4,9 @@ mod common;
 
 use common::gauntlet;
 
-#[test]
-fn tracking_prints_both_tables_and_writes_its_files() {
-    let dir = std::env::temp_dir().join(format!("gauntlet-tracking-{}", std::process::id()));
-    let out = dir.to_string_lossy().into_owned();
-    let (code, stdout, stderr) = gauntlet(
+/// A short tracking experiment writing into `out`.
+fn tracking(out: &str) -> (i32, String, String) {
+    gauntlet(
         &[
             "experiment",
             "tracking",
@@ -17,10 +15,17 @@ fn tracking_prints_both_tables_and_writes_its_files() {
             "--tuning-rounds",
             "1",
             "--out",
-            &out,
+            out,
         ],
         "",
-    );
+    )
+}
+
+#[test]
+fn tracking_prints_both_tables_and_writes_its_files() {
+    let dir = std::env::temp_dir().join(format!("gauntlet-tracking-{}", std::process::id()));
+    let out = dir.to_string_lossy().into_owned();
+    let (code, stdout, stderr) = tracking(&out);
     assert_eq!(code, 0, "{stderr}");
     for row in [
         "steady-state error (°)",
@@ -64,19 +69,7 @@ fn tracking_prints_both_tables_and_writes_its_files() {
     let html = std::fs::read_to_string(dir.join("tracking.html")).expect("html written");
     assert!(html.contains("<svg") && html.contains("PID +50 g"));
     // Same seed, same table.
-    let (_, again, _) = gauntlet(
-        &[
-            "experiment",
-            "tracking",
-            "--trials",
-            "3",
-            "--tuning-rounds",
-            "1",
-            "--out",
-            &out,
-        ],
-        "",
-    );
+    let (_, again, _) = tracking(&out);
     // (The table part: the budget's timings are this machine's and vary.)
     let table = |s: &str| s.split("latency budget").next().unwrap_or("").to_owned();
     assert_eq!(table(&stdout), table(&again));
