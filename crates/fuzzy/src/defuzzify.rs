@@ -2,7 +2,7 @@
 //! resolution), its weighted ones (Takagi–Sugeno and Tsukamoto), and an exact centroid for
 //! piecewise-linear sets (seed 000 Eq. 3).
 
-use crate::{SNorm, TNorm, Term, Vars};
+use crate::{SNorm, Shape, TNorm, Term, Vars};
 
 /// How a weighted defuzzifier reads its terms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -412,6 +412,31 @@ pub(crate) struct ExactScratch {
     pub(crate) groups: Vec<(usize, f64)>,
 }
 
+/// The edge of a Triangle or Trapezoid (with finite feet) under `x`, strictly inside one of
+/// its pieces: (slope, μ(x)). `None` for other shapes, which are sampled.
+fn edge(t: &Term, x: f64) -> Option<(f64, f64)> {
+    let h = t.height;
+    let (a, b, c, d) = match t.shape {
+        Shape::Triangle { a, b, c } => (a, b, b, c),
+        Shape::Trapezoid { a, b, c, d } => (a, b, c, d),
+        _ => return None,
+    };
+    if !(a.is_finite() && d.is_finite()) || x.is_nan() {
+        return None;
+    }
+    Some(if x < a || x > d {
+        (0.0, 0.0)
+    } else if x < b {
+        let m = h / (b - a);
+        (m, m * (x - a))
+    } else if x <= c {
+        (0.0, h)
+    } else {
+        let m = -h / (d - c);
+        (m, -m * (d - x))
+    })
+}
+
 /// Cut max_t imp(α_t, μ_t(x)) over [min, max] into straight pieces. Needs piecewise-linear
 /// terms with non-negative heights, Maximum aggregation and one Minimum or AlgebraicProduct
 /// implication; returns false (and leaves no pieces) when a degree is NaN or negative.
@@ -467,6 +492,26 @@ fn pieces(
             // there anyway.
             let (lo, hi) = terms[t].support();
             if hi <= l || lo >= r {
+                continue;
+            }
+            // Triangles and trapezoids: the line of the edge the piece lies on, in closed form.
+            if let Some((slope, at)) = edge(&terms[t], (l + r) / 2.0) {
+                let alpha = s.alpha[t];
+                let (yl, yr) = (
+                    at + slope * (l - (l + r) / 2.0),
+                    at + slope * (r - (l + r) / 2.0),
+                );
+                let (yl, yr) = match implication {
+                    // No clip level crosses inside a piece: the line is all above it or not.
+                    TNorm::Minimum if at >= alpha => (alpha, alpha),
+                    TNorm::Minimum => (yl, yr),
+                    _ => (
+                        implication.compute(alpha, yl),
+                        implication.compute(alpha, yr),
+                    ),
+                };
+                s.left.push(yl);
+                s.right.push(yr);
                 continue;
             }
             let (fp, fq) = (f(t, p), f(t, q));
