@@ -40,6 +40,8 @@ pub(crate) struct Antecedents {
     active: Vec<usize>,
     starts: Vec<usize>,
     odometer: Vec<usize>,
+    /// Terms per input.
+    sizes: Vec<usize>,
 }
 
 /// Most cells a rule grid may have.
@@ -171,6 +173,7 @@ impl Antecedents {
                 Some(grid)
             })
             .collect();
+        self.sizes = sizes;
         self.active = Vec::with_capacity(n);
         self.starts = Vec::with_capacity(inputs.len() + 1);
         self.odometer = Vec::with_capacity(inputs.len());
@@ -221,8 +224,8 @@ impl Antecedents {
             let ni = self.offsets.len();
             for i in 0..ni {
                 self.starts.push(self.active.len());
-                let end = self.offsets.get(i + 1).copied().unwrap_or(self.mu.len());
-                for (t, m) in self.mu[self.offsets[i]..end].iter().enumerate() {
+                let off = self.offsets[i];
+                for (t, m) in self.mu[off..off + self.sizes[i]].iter().enumerate() {
                     if *m != 0.0 {
                         self.active.push(t);
                     }
@@ -235,9 +238,8 @@ impl Antecedents {
                 loop {
                     let mut cell = 0;
                     for i in 0..ni {
-                        let size = self.offsets.get(i + 1).copied().unwrap_or(self.mu.len())
-                            - self.offsets[i];
-                        cell = cell * size + self.active[self.starts[i] + self.odometer[i]];
+                        cell =
+                            cell * self.sizes[i] + self.active[self.starts[i] + self.odometer[i]];
                     }
                     c.extend_from_slice(&grid[cell]);
                     // Next combination, last input fastest.

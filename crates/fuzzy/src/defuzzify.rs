@@ -468,13 +468,25 @@ fn pieces(
     s.xs.clear();
     s.xs.extend([min, max]);
     for &t in &s.active {
-        terms[t].vertices(&mut s.xs);
-        if implication == TNorm::Minimum {
-            terms[t].level_crossings(s.alpha[t], &mut s.xs);
+        match (implication, &terms[t].shape) {
+            // A triangle clipped below its peak: its feet and the two clip points; the peak
+            // is inside the flat top, not a corner of the clipped set.
+            (TNorm::Minimum, Shape::Triangle { a, c, .. })
+                if s.alpha[t] < terms[t].height && a.is_finite() && c.is_finite() =>
+            {
+                s.xs.extend([*a, *c]);
+                terms[t].level_crossings(s.alpha[t], &mut s.xs);
+            }
+            _ => {
+                terms[t].vertices(&mut s.xs);
+                if implication == TNorm::Minimum {
+                    terms[t].level_crossings(s.alpha[t], &mut s.xs);
+                }
+            }
         }
     }
     s.xs.retain(|x| *x >= min && *x <= max);
-    s.xs.sort_by(f64::total_cmp);
+    s.xs.sort_unstable_by(f64::total_cmp);
     s.xs.dedup();
     let f = |t: usize, x: f64| implication.compute(s.alpha[t], terms[t].membership(x));
     for w in 0..s.xs.len().saturating_sub(1) {
@@ -540,7 +552,7 @@ fn pieces(
                 }
             }
         }
-        s.cuts.sort_by(f64::total_cmp);
+        s.cuts.sort_unstable_by(f64::total_cmp);
         let envelope = |u: f64| {
             s.left
                 .iter()
