@@ -445,11 +445,17 @@ fn edge(t: &Term, x: f64) -> Option<(f64, f64)> {
 /// scaled) copy of the term at the largest degree, because min and product are monotone in
 /// α. Between consecutive breakpoints — term vertices, clip levels and the crossings of any
 /// two terms — the set is one straight line.
+///
+/// `fast` takes triangles' and trapezoids' edges in closed form, leaves out pieces and terms
+/// that are 0 and the peak of a clipped triangle: the same set, cut with other roundings. The
+/// sampled centroid (what recorded runs use) keeps `fast` off, so recordings made before
+/// replay bit for bit; the exact centroid and bisector use it.
 fn pieces(
     terms: &[Term],
     acts: &[Activated],
     (min, max): (f64, f64),
     s: &mut ExactScratch,
+    fast: bool,
 ) -> bool {
     s.pieces.clear();
     s.alpha.clear();
@@ -472,7 +478,7 @@ fn pieces(
             // A triangle clipped below its peak: its feet and the two clip points; the peak
             // is inside the flat top, not a corner of the clipped set.
             (TNorm::Minimum, Shape::Triangle { a, c, .. })
-                if s.alpha[t] < terms[t].height && a.is_finite() && c.is_finite() =>
+                if fast && s.alpha[t] < terms[t].height && a.is_finite() && c.is_finite() =>
             {
                 s.xs.extend([*a, *c]);
                 terms[t].level_crossings(s.alpha[t], &mut s.xs);
@@ -486,7 +492,7 @@ fn pieces(
         }
     }
     s.xs.retain(|x| *x >= min && *x <= max);
-    s.xs.sort_unstable_by(f64::total_cmp);
+    s.xs.sort_by(f64::total_cmp);
     s.xs.dedup();
     let f = |t: usize, x: f64| implication.compute(s.alpha[t], terms[t].membership(x));
     for w in 0..s.xs.len().saturating_sub(1) {
@@ -503,11 +509,11 @@ fn pieces(
             // A term that is 0 over the whole interval adds a line at 0: the envelope starts
             // there anyway.
             let (lo, hi) = terms[t].support();
-            if hi <= l || lo >= r {
+            if fast && (hi <= l || lo >= r) {
                 continue;
             }
             // Triangles and trapezoids: the line of the edge the piece lies on, in closed form.
-            if let Some((slope, at)) = edge(&terms[t], (l + r) / 2.0) {
+            if let Some((slope, at)) = edge(&terms[t], (l + r) / 2.0).filter(|_| fast) {
                 let alpha = s.alpha[t];
                 let (yl, yr) = (
                     at + slope * (l - (l + r) / 2.0),
@@ -533,6 +539,7 @@ fn pieces(
         }
         // No term here: the set is 0 (no area, no moment); one term: its own line.
         match s.left.len() {
+            _ if !fast => {}
             0 => continue,
             1 => {
                 s.pieces
@@ -552,7 +559,7 @@ fn pieces(
                 }
             }
         }
-        s.cuts.sort_unstable_by(f64::total_cmp);
+        s.cuts.sort_by(f64::total_cmp);
         let envelope = |u: f64| {
             s.left
                 .iter()
@@ -579,7 +586,7 @@ pub(crate) fn exact_centroid(
     range: (f64, f64),
     s: &mut ExactScratch,
 ) -> f64 {
-    if !pieces(terms, acts, range, s) {
+    if !pieces(terms, acts, range, s, true) {
         return f64::NAN;
     }
     let (mut sxy, mut sy) = (0.0, 0.0);
@@ -599,7 +606,7 @@ pub(crate) fn exact_bisector(
     range: (f64, f64),
     s: &mut ExactScratch,
 ) -> f64 {
-    if !pieces(terms, acts, range, s) {
+    if !pieces(terms, acts, range, s, true) {
         return f64::NAN;
     }
     let total: f64 = s
@@ -642,7 +649,7 @@ pub(crate) fn closed_form_centroid(
     resolution: usize,
     s: &mut ExactScratch,
 ) -> Option<f64> {
-    if !pieces(terms, acts, (min, max), s) {
+    if !pieces(terms, acts, (min, max), s, false) {
         return None;
     }
     let dx = (max - min) / resolution as f64;
