@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+mod activation;
 mod antecedent;
 mod compile;
 mod defuzzify;
@@ -10,6 +11,7 @@ mod fll;
 mod function;
 mod norm;
 mod term;
+mod validate;
 
 pub use compile::{Compiled, MAX_TABLE_POINTS};
 pub use defuzzify::{DEFAULT_RESOLUTION, Defuzzifier, MAX_RESOLUTION, WeightedType};
