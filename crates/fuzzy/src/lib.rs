@@ -5,6 +5,7 @@ mod antecedent;
 mod compile;
 mod defuzzify;
 mod engine;
+mod envelope;
 mod error;
 mod fis;
 mod fll;
