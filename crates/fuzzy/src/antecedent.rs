@@ -6,7 +6,7 @@
 
 use crate::engine::{Expr, InputVariable, OutputVariable, Rule, RuleBlock};
 use crate::function::Vars;
-use crate::{Hedge, SNorm, TNorm};
+use crate::{Hedge, SNorm, TNorm, Term};
 
 /// How one rule's antecedent is evaluated.
 #[derive(Debug, Clone, PartialEq)]
@@ -122,7 +122,15 @@ impl Antecedents {
             .iter()
             .zip(blocks)
             .map(|(p, b)| {
-                let sparse = b.conjunction.is_some()
+                // A rule with one proposition at 0 is at 0 for Minimum and product over
+                // memberships that are never negative (other T-norms, e.g. BoundedDifference,
+                // need memberships at most 1 for that).
+                let sparse = matches!(
+                    b.conjunction,
+                    Some(TNorm::Minimum | TNorm::AlgebraicProduct)
+                ) && inputs
+                    .iter()
+                    .all(|v| v.terms.iter().all(Term::never_negative))
                     && p.iter()
                         .all(|x| matches!(x, Program::One(_) | Program::All(_)));
                 sparse.then(|| {
@@ -479,5 +487,40 @@ mod tests {
         assert_eq!(y, z);
         // A NaN input evaluates every rule (fuzzylite's Minimum propagates NaN past a 0).
         e.process(&[f64::NAN, 0.0], &mut y).expect("arity");
+    }
+
+    #[test]
+    fn norms_that_can_lift_a_zero_keep_every_rule() {
+        // Heights above 1 with BoundedDifference: max(0, 0 + 2 − 1) = 1, so a rule at 0 can
+        // still contribute; neither shortcut may apply.
+        let text = "Engine: t
+InputVariable: a
+  range: 0 1
+  term: L Triangle -1 0 1 2
+  term: H Triangle 0 1 2 2
+InputVariable: b
+  range: 0 1
+  term: L Triangle -1 0 1 2
+  term: H Triangle 0 1 2 2
+OutputVariable: y
+  range: 0 1
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  term: L Triangle -1 0 1 2
+  term: H Triangle 0 1 2 2
+RuleBlock: r
+  conjunction: BoundedDifference
+  implication: BoundedDifference
+  activation: General
+  rule: if a is L and b is L then y is L
+  rule: if a is H and b is H then y is H
+";
+        let mut e = Engine::from_fll(text, "t").expect("loads");
+        assert!(!e.outputs[0].skip_zero);
+        assert!(e.antecedents.first[0].is_none());
+        let mut y = [0.0];
+        e.process(&[0.0, 0.0], &mut y).expect("arity");
+        assert!(e.antecedents.candidates.is_empty());
     }
 }

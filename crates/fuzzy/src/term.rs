@@ -475,6 +475,18 @@ impl Term {
         ))
     }
 
+    /// Whether μ(x) is a number ≥ 0 for every finite x: every shape with a non-negative
+    /// height, but a `Discrete` with a negative point, a `Function`, and the Takagi–Sugeno
+    /// outputs.
+    pub fn never_negative(&self) -> bool {
+        self.height >= 0.0
+            && match &self.shape {
+                Shape::Discrete { points } => points.iter().all(|p| p.1 >= 0.0),
+                Shape::Function { .. } | Shape::Constant { .. } | Shape::Linear { .. } => false,
+                _ => true,
+            }
+    }
+
     /// Whether the term is monotonic, so Tsukamoto inference can invert it.
     pub fn is_monotonic(&self) -> bool {
         matches!(

@@ -175,11 +175,17 @@ impl Engine {
                     .all(|t| t.is_piecewise_linear() && t.height >= 0.0);
         }
         for out in &mut self.outputs {
+            // A conclusion of degree 0 adds imp(0, μ) = 0 to the aggregation: nothing, for
+            // Maximum with Minimum or product implications over terms that are never negative
+            // or NaN (a BoundedDifference implication or a NormalizedSum aggregation can turn
+            // that 0 into something when a term's height passes 1).
+            let zero_is_nothing = |i: Option<TNorm>| {
+                matches!(i, None | Some(TNorm::Minimum | TNorm::AlgebraicProduct))
+            };
             out.skip_zero = out.defuzzifier.is_some_and(Defuzzifier::is_integral)
-                && out
-                    .terms
-                    .iter()
-                    .all(|t| !matches!(t.shape, crate::Shape::Function { .. }));
+                && out.aggregation == Some(SNorm::Maximum)
+                && self.blocks.iter().all(|b| zero_is_nothing(b.implication))
+                && out.terms.iter().all(Term::never_negative);
         }
         let rule_count: usize = self
             .blocks
