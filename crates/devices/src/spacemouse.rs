@@ -202,7 +202,10 @@ impl Spacenav {
     pub fn connect(path: &Path) -> Result<Self, DriverError> {
         let name = format!("spacenavd {}", path.display());
         let stream = UnixStream::connect(path)
-            .and_then(|s| s.set_read_timeout(Some(Duration::from_millis(50))).map(|()| s))
+            .and_then(|s| {
+                s.set_read_timeout(Some(Duration::from_millis(50)))
+                    .map(|()| s)
+            })
             .map_err(|e| DriverError::Disconnected {
                 device: name.clone(),
                 reason: format!("cannot connect: {e} (is spacenavd running?)"),
@@ -293,10 +296,13 @@ impl Device for HidRaw {
     fn read(&mut self, now: &dyn Fn() -> f64) -> Result<Option<SpaceMouseSample>, DriverError> {
         // A hidraw device blocks until the next report and returns exactly one; a file returns
         // what it holds, and its end is the device going away.
-        let n = self.file.read(&mut self.buf).map_err(|e| DriverError::Disconnected {
-            device: self.name.clone(),
-            reason: e.to_string(),
-        })?;
+        let n = self
+            .file
+            .read(&mut self.buf)
+            .map_err(|e| DriverError::Disconnected {
+                device: self.name.clone(),
+                reason: e.to_string(),
+            })?;
         if n == 0 {
             return Err(DriverError::Disconnected {
                 device: self.name.clone(),
@@ -411,10 +417,7 @@ mod tests {
         }
         assert_eq!(s.apply_reports(six, &r), Ok(1));
         assert_eq!(s.axes, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
-        assert_eq!(
-            s.apply_reports(six, &[9, 0, 0]),
-            Err(EventError::Report(9))
-        );
+        assert_eq!(s.apply_reports(six, &[9, 0, 0]), Err(EventError::Report(9)));
         assert!(matches!(
             s.apply_reports(six, &[1, 0, 0]),
             Err(EventError::Short { id: 1, .. })

@@ -296,7 +296,9 @@ impl Sequence {
             stats.duplicates.fetch_add(1, Ordering::Relaxed);
             Verdict::Duplicate
         } else if ahead < u32::MAX / 2 {
-            stats.lost.fetch_add(u64::from(ahead - 1), Ordering::Relaxed);
+            stats
+                .lost
+                .fetch_add(u64::from(ahead - 1), Ordering::Relaxed);
             self.last = Some(seq);
             Verdict::Fresh
         } else if last.wrapping_sub(seq) > RESTART_GAP {
@@ -325,12 +327,17 @@ struct Receiver {
 impl Receiver {
     fn bind(addr: &str, what: &str, silent_after_s: f64) -> Result<Self, DriverError> {
         let socket = UdpSocket::bind(addr)
-            .and_then(|s| s.set_read_timeout(Some(Duration::from_millis(50))).map(|()| s))
+            .and_then(|s| {
+                s.set_read_timeout(Some(Duration::from_millis(50)))
+                    .map(|()| s)
+            })
             .map_err(|e| DriverError::Disconnected {
                 device: format!("{what} udp://{addr}"),
                 reason: format!("cannot bind: {e}"),
             })?;
-        let local = socket.local_addr().map_or_else(|_| addr.to_owned(), |a| a.to_string());
+        let local = socket
+            .local_addr()
+            .map_or_else(|_| addr.to_owned(), |a| a.to_string());
         Ok(Self {
             socket,
             name: format!("{what} udp://{local}"),
@@ -559,20 +566,36 @@ mod tests {
     fn malformed_datagrams_are_refused_with_the_reason() {
         let mut b = Vec::new();
         encode_glove(&glove(1), &mut b);
-        assert!(matches!(parse_glove(&b[..10]), Err(PacketError::Short { .. })));
-        assert!(matches!(parse_glove(&b[..99]), Err(PacketError::Short { .. })));
+        assert!(matches!(
+            parse_glove(&b[..10]),
+            Err(PacketError::Short { .. })
+        ));
+        assert!(matches!(
+            parse_glove(&b[..99]),
+            Err(PacketError::Short { .. })
+        ));
         let mut bad = b.clone();
         bad[0] = b'X';
         assert!(matches!(parse_glove(&bad), Err(PacketError::Header { .. })));
         let mut bad = b.clone();
         bad[5] = 2;
-        assert!(parse_glove(&bad).expect_err("hand 2").to_string().contains("hand = 2"));
+        assert!(
+            parse_glove(&bad)
+                .expect_err("hand 2")
+                .to_string()
+                .contains("hand = 2")
+        );
         let mut bad = b.clone();
         bad[6] = 21;
         assert!(parse_glove(&bad).is_err());
         let mut bad = b.clone();
         bad[HEADER..HEADER + 4].copy_from_slice(&f32::NAN.to_le_bytes());
-        assert!(parse_glove(&bad).expect_err("NaN").to_string().contains("finite"));
+        assert!(
+            parse_glove(&bad)
+                .expect_err("NaN")
+                .to_string()
+                .contains("finite")
+        );
         let mut t = Vec::new();
         encode_tracker(
             &TrackerPacket {
@@ -585,7 +608,12 @@ mod tests {
             &mut t,
         );
         t[HEADER + 48..HEADER + 56].copy_from_slice(&2.0f64.to_le_bytes());
-        assert!(parse_tracker(&t).expect_err("norm 2").to_string().contains("norm"));
+        assert!(
+            parse_tracker(&t)
+                .expect_err("norm 2")
+                .to_string()
+                .contains("norm")
+        );
     }
 
     #[test]
@@ -597,7 +625,10 @@ mod tests {
             .map(|&q| s.judge(q, &stats))
             .collect();
         use Verdict::*;
-        assert_eq!(verdicts, [Fresh, Fresh, Duplicate, Fresh, Late, Fresh, Fresh, Fresh]);
+        assert_eq!(
+            verdicts,
+            [Fresh, Fresh, Duplicate, Fresh, Late, Fresh, Fresh, Fresh]
+        );
         assert_eq!(stats.lost.load(Ordering::Relaxed), 2 + 4989);
         assert_eq!(stats.duplicates.load(Ordering::Relaxed), 1);
         assert_eq!(stats.reordered.load(Ordering::Relaxed), 1);

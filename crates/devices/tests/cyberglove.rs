@@ -31,12 +31,19 @@ fn a_streaming_22_sensor_glove_is_set_up_and_read() {
     assert_eq!(s.hand, Hand::Right);
     // Index DIP is sensor 6: 10 + 6·5.
     assert_eq!(s.raw[channel(Finger::Index, FingerJoint::Dip)], 40.0);
-    assert!(glove.stats().wrist_switch.load(std::sync::atomic::Ordering::Relaxed));
+    assert!(
+        glove
+            .stats()
+            .wrist_switch
+            .load(std::sync::atomic::Ordering::Relaxed)
+    );
     // The handshake the driver sent: stop, ? S, N 22, U 1, D 0, T (100 Hz), S.
     let c = double.commands();
     assert_eq!(
         c[..14],
-        [0x03, b'?', b'S', b'N', 22, b'U', 1, b'D', 0, b'T', 0x80, 0x04, 1, 0]
+        [
+            0x03, b'?', b'S', b'N', 22, b'U', 1, b'D', 0, b'T', 0x80, 0x04, 1, 0
+        ]
     );
     assert_eq!(c[14], b'S');
 }
@@ -82,7 +89,9 @@ fn garbage_and_a_dropped_byte_cost_records_not_the_stream() {
     assert_eq!(good, 10);
     let stats = glove.stats();
     let bad = stats.bad_records.load(std::sync::atomic::Ordering::Relaxed);
-    let garbage = stats.garbage_bytes.load(std::sync::atomic::Ordering::Relaxed);
+    let garbage = stats
+        .garbage_bytes
+        .load(std::sync::atomic::Ordering::Relaxed);
     assert!(bad + garbage > 0, "the damage was counted");
 }
 
@@ -94,7 +103,10 @@ fn a_refused_command_names_the_command_and_the_port() {
         .expect("refused");
     let text = err.to_string();
     assert!(matches!(err, DriverError::Refused { .. }), "{text}");
-    assert!(text.contains(double.path()) && text.contains("`U`"), "{text}");
+    assert!(
+        text.contains(double.path()) && text.contains("`U`"),
+        "{text}"
+    );
 }
 
 #[test]

@@ -38,7 +38,9 @@ fn spacenavd_motion_and_buttons_arrive_and_a_hang_up_is_named() {
     daemon.send(&SpnavEvent::Press(1)).expect("send");
     daemon.send(&SpnavEvent::Press(0)).expect("send");
     daemon.send(&SpnavEvent::Release(1)).expect("send");
-    let b: Vec<u32> = (0..3).map(|_| next(&mut mouse).expect("button").buttons).collect();
+    let b: Vec<u32> = (0..3)
+        .map(|_| next(&mut mouse).expect("button").buttons)
+        .collect();
     assert_eq!(b, [0b10, 0b11, 0b01]);
     // An event split across two writes still arrives whole.
     let bytes = gauntlet_devices::spacemouse::encode_event(&SpnavEvent::Release(0));
@@ -53,7 +55,9 @@ fn spacenavd_motion_and_buttons_arrive_and_a_hang_up_is_named() {
     daemon.hang_up();
     let err = next(&mut mouse).expect_err("hung up");
     assert!(err.contains("spnav.sock"), "{err}");
-    let missing = Spacenav::connect(&dir.join("none.sock")).err().expect("no daemon");
+    let missing = Spacenav::connect(&dir.join("none.sock"))
+        .err()
+        .expect("no daemon");
     assert!(missing.to_string().contains("spacenavd"), "{missing}");
 }
 

@@ -59,7 +59,12 @@ fn only_fresh_glove_samples_pass_and_the_rest_is_counted() {
     assert_eq!(s.duplicates.load(Ordering::Relaxed), 1);
     assert_eq!(s.reordered.load(Ordering::Relaxed), 1);
     assert_eq!(s.malformed.load(Ordering::Relaxed), 2);
-    let last = s.last_error.lock().expect("lock").clone().expect("an error");
+    let last = s
+        .last_error
+        .lock()
+        .expect("lock")
+        .clone()
+        .expect("an error");
     assert!(last.contains("hand"), "{last}");
     // A second sender is not mixed in.
     let other = UdpSocket::bind("127.0.0.1:0").expect("other");

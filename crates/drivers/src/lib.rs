@@ -11,3 +11,4 @@
 //! ```
 
 pub mod can;
+pub mod ur;

@@ -104,7 +104,11 @@ impl GloveDouble {
 
     /// The sensor bytes the glove reports from now on (1…254; others are clamped into it).
     pub fn set_posture(&self, sensors: &[u8]) {
-        let mut p = self.shared.posture.lock().unwrap_or_else(PoisonError::into_inner);
+        let mut p = self
+            .shared
+            .posture
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
         for (d, s) in p.iter_mut().zip(sensors) {
             *d = (*s).clamp(1, 254);
         }
@@ -270,7 +274,12 @@ impl Firmware {
     fn record(&mut self, start: u8, out: &mut Vec<u8>, s: &Shared) {
         let posture = *s.posture.lock().unwrap_or_else(PoisonError::into_inner);
         let plugged = !s.unplugged.load(Ordering::Relaxed);
-        let status = u8::from(plugged) | if s.wrist.load(Ordering::Relaxed) { 2 } else { 0 };
+        let status = u8::from(plugged)
+            | if s.wrist.load(Ordering::Relaxed) {
+                2
+            } else {
+                0
+            };
         let ms = self.epoch.elapsed().as_millis() as u32;
         let record = Record::new(&posture[..self.sensors], Some(ms), Some(status))
             .with_errors(s.too_fast.load(Ordering::Relaxed), !plugged);

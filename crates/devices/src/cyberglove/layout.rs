@@ -41,7 +41,11 @@ pub const LAYOUT_18: [usize; GLOVE_CHANNELS] = [
 
 /// The layout of a glove with `sensors` sensors (18 or 22).
 pub fn layout(sensors: usize) -> &'static [usize; GLOVE_CHANNELS] {
-    if sensors == 18 { &LAYOUT_18 } else { &LAYOUT_22 }
+    if sensors == 18 {
+        &LAYOUT_18
+    } else {
+        &LAYOUT_22
+    }
 }
 
 /// A record's sensors as Gauntlet's channels, in raw counts (1…254).
@@ -80,7 +84,10 @@ mod tests {
         let r = Record::new(&(1..=18).collect::<Vec<u8>>(), None, None);
         let c = channels(&r);
         for f in [Finger::Index, Finger::Middle, Finger::Ring, Finger::Little] {
-            assert_eq!(c[channel(f, FingerJoint::Dip)], c[channel(f, FingerJoint::Pip)]);
+            assert_eq!(
+                c[channel(f, FingerJoint::Dip)],
+                c[channel(f, FingerJoint::Pip)]
+            );
         }
         let mut used: Vec<usize> = LAYOUT_18.to_vec();
         used.sort_unstable();

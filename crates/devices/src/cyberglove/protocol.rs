@@ -403,8 +403,23 @@ mod tests {
         let mut bytes = Vec::new();
         Record::new(&[5; 18], None, Some(0))
             .with_errors(false, true)
-            .encode(b'S', Format { sensors: 18, timestamp: false, status: true }, &mut bytes);
-        let (ev, _) = parse(Format { sensors: 18, timestamp: false, status: true }, &bytes);
+            .encode(
+                b'S',
+                Format {
+                    sensors: 18,
+                    timestamp: false,
+                    status: true,
+                },
+                &mut bytes,
+            );
+        let (ev, _) = parse(
+            Format {
+                sensors: 18,
+                timestamp: false,
+                status: true,
+            },
+            &bytes,
+        );
         let r = records(&ev);
         assert!(r[0].unplugged() && !r[0].too_fast());
         assert_eq!(r[0].glove_plugged(), Some(false));
@@ -435,7 +450,10 @@ mod tests {
             let (ev, _) = parse(F22, &bytes);
             let got = records(&ev);
             assert!(got.len() >= 8, "dropped byte {cut}: {} records", got.len());
-            assert!(got.iter().all(|r| whole.contains(r)), "dropped byte {cut}: an invented record");
+            assert!(
+                got.iter().all(|r| whole.contains(r)),
+                "dropped byte {cut}: an invented record"
+            );
         }
     }
 

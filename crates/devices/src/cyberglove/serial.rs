@@ -130,7 +130,9 @@ impl CyberGlove {
         self.len = 0;
         let total = self.ask_byte(protocol::SENSORS_TOTAL, "sensor count (? S)")?;
         self.format.sensors = usize::from(total);
-        self.format.validate().map_err(|e| self.bad(format!("{e} (it answered ? S)")))?;
+        self.format
+            .validate()
+            .map_err(|e| self.bad(format!("{e} (it answered ? S)")))?;
         self.setter(&protocol::set(protocol::SENSORS_ENABLED, total), "N")?;
         self.setter(
             &protocol::set(protocol::STATUS, u8::from(self.format.status)),
@@ -199,7 +201,8 @@ impl CyberGlove {
             match self.port.read(&mut self.buf) {
                 Ok(0) => return Err(self.gone("the port reached end of file".into())),
                 Ok(n) => (self.at, self.len) = (0, n),
-                Err(e) if e.kind() == ErrorKind::TimedOut || e.kind() == ErrorKind::Interrupted => {}
+                Err(e) if e.kind() == ErrorKind::TimedOut || e.kind() == ErrorKind::Interrupted => {
+                }
                 Err(e) => return Err(self.gone(format!("reading: {e}"))),
             }
         }
@@ -250,9 +253,9 @@ impl CyberGlove {
 
     fn sample(&mut self, record: &Record, now: f64) -> Result<GloveSample, DriverError> {
         if record.unplugged() {
-            return Err(self.gone(
-                "the glove is not plugged into its interface (it answered `e g`)".into(),
-            ));
+            return Err(
+                self.gone("the glove is not plugged into its interface (it answered `e g`)".into())
+            );
         }
         if record.too_fast() {
             self.stats.too_fast.fetch_add(1, Ordering::Relaxed);
