@@ -3,6 +3,7 @@
 use std::time::{Duration, Instant};
 
 use gauntlet_core::{ArmDriver, JointVelocityCommand};
+use gauntlet_drivers::ur::rtde::{Reply, Value};
 use gauntlet_drivers::ur::{FakeUr, FakeUrConfig, RtdeClient, UrOptions, UrRtdeArm, script};
 use nalgebra::SVector;
 
@@ -136,11 +137,30 @@ fn registers_held_by_one_client_are_refused_to_another_and_unknown_names_are_nam
         .setup_outputs(500.0, &["actual_q", "warp_drive"])
         .expect_err("unknown");
     assert!(err.to_string().contains("warp_drive (NOT_FOUND)"), "{err}");
-    assert!(
-        other
-            .setup_outputs(125.0, &["actual_q", "timestamp"])
-            .is_ok()
-    );
+    let r = other
+        .setup_outputs(500.0, &["timestamp", "actual_q"])
+        .expect("known names");
+    other.start().expect("starts");
+    // Nominally 500 packages a second; a loaded machine may deliver fewer, never more.
+    let (mut n, mut first, mut last) = (0, None, 0.0);
+    let end = Instant::now() + Duration::from_secs(1);
+    let mut values = Vec::new();
+    while Instant::now() < end {
+        if let Some(Reply::Data { recipe, payload }) =
+            other.recv(Duration::from_millis(5)).expect("streams")
+        {
+            assert_eq!(recipe, r.id);
+            r.unpack(&payload, &mut values).expect("unpacks");
+            if let Value::Double(t) = values[0] {
+                first.get_or_insert(t);
+                last = t;
+            }
+            n += 1;
+        }
+    }
+    let span = last - first.expect("some data");
+    eprintln!("{n} state packages in 1 s, controller time {span:.3} s");
+    assert!((300..=520).contains(&n), "{n} packages in 1 s");
 }
 
 #[test]

@@ -72,6 +72,34 @@ pub enum Command {
         /// disk-full=BYTES (recording). E.g. `--fault right-glove:nan@10-10.5`.
         #[arg(long, value_name = "SPEC")]
         fault: Vec<String>,
+        /// Drive a UR robot over RTDE instead of the simulated arm: `ur://HOST[:RTDE_PORT]`, a
+        /// real controller or `gauntlet fake-ur` (the robot must stand at the task's home pose).
+        /// Implies --realtime; `glove-fuzzy-ur3e` only.
+        #[arg(long, value_name = "ur://HOST")]
+        robot: Option<String>,
+    },
+    /// A fake UR controller for tests and demos: dashboard (29999), script (30002) and RTDE
+    /// (30004) served by the simulated UR3e at the default scenario's home pose. Runs Gauntlet's
+    /// speedj script natively; RTDE clients such as ur_rtde's RTDEReceiveInterface can connect.
+    FakeUr {
+        /// Address to listen on.
+        #[arg(long, default_value = "127.0.0.1")]
+        host: std::net::IpAddr,
+        /// Dashboard server port.
+        #[arg(long, default_value_t = 29_999)]
+        dashboard_port: u16,
+        /// Script (secondary interface) port.
+        #[arg(long, default_value_t = 30_002)]
+        script_port: u16,
+        /// RTDE port.
+        #[arg(long, default_value_t = 30_004)]
+        rtde_port: u16,
+        /// Stop after this many seconds (default: until Ctrl-C).
+        #[arg(long, value_name = "S")]
+        duration: Option<f64>,
+        /// Print the joints every this many seconds (0: never).
+        #[arg(long, value_name = "S", default_value_t = 1.0)]
+        status_every: f64,
     },
     /// Soak test: the busiest scenario (`dual-arm`) in real time at 1 kHz with recording and the
     /// live view on, run after run for a bounded time. Prints deadline misses, control-step

@@ -14,6 +14,7 @@ pub mod pipeline;
 pub mod plot;
 pub mod replay;
 pub mod report;
+pub mod robots;
 pub mod scenarios;
 pub mod soak;
 pub mod surface;

@@ -156,6 +156,7 @@ fn run(cli: Cli) -> Result<Exit> {
             no_record,
             live,
             fault,
+            robot,
         } => {
             if list {
                 let mut s = String::new();
@@ -200,9 +201,15 @@ fn run(cli: Cli) -> Result<Exit> {
                 realtime,
                 stop: stop.clone(),
                 faults: faults.clone(),
+                robot: robot.clone(),
             };
             let mut bar = Bar(None);
             let (printed, recording, recording_error, status) = if scenario == DUAL_ARM {
+                if robot.is_some() {
+                    anyhow::bail!(
+                        "--robot drives one UR arm; `dual-arm` drives two and runs in simulation only"
+                    );
+                }
                 if controller.is_some() {
                     anyhow::bail!(
                         "--controller chooses seed 000's joint-velocity controller; `dual-arm` servos poses through IK and has none"
@@ -254,6 +261,27 @@ fn run(cli: Cli) -> Result<Exit> {
                 ))));
             }
             return Ok(status);
+        }
+        Command::FakeUr {
+            host,
+            dashboard_port,
+            script_port,
+            rtde_port,
+            duration,
+            status_every,
+        } => {
+            let stop = gauntlet_runtime::Stop::new();
+            stop_on_signals(&stop)?;
+            let o = gauntlet::robots::FakeUrOptions {
+                host,
+                dashboard_port,
+                script_port,
+                rtde_port,
+                duration_s: duration,
+                status_every_s: status_every,
+            };
+            gauntlet::robots::fake_ur(&o, &stop, &mut std::io::stdout().lock())?;
+            return Ok(Exit::Success);
         }
         Command::Soak {
             minutes,

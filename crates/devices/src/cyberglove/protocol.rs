@@ -131,7 +131,7 @@ impl Record {
     pub fn encode(&self, command: u8, format: Format, out: &mut Vec<u8>) {
         out.push(command);
         for i in 0..format.sensors {
-            out.push(self.sensors.get(i).copied().unwrap_or(1).max(1).min(254));
+            out.push(self.sensors.get(i).copied().unwrap_or(1).clamp(1, 254));
         }
         if format.timestamp {
             let b = self.timestamp.unwrap_or(0).to_le_bytes();

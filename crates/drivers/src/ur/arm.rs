@@ -101,7 +101,7 @@ impl StateCell {
             let v: [f64; 13] =
                 std::array::from_fn(|i| f64::from_bits(self.values[i].load(Ordering::Relaxed)));
             std::sync::atomic::fence(Ordering::Acquire);
-            if before % 2 == 0 && self.seq.load(Ordering::Relaxed) == before {
+            if before.is_multiple_of(2) && self.seq.load(Ordering::Relaxed) == before {
                 return v;
             }
             std::hint::spin_loop();

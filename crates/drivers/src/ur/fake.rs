@@ -12,6 +12,7 @@
 //! nothing.
 
 use std::collections::BTreeMap;
+use std::f64::consts::FRAC_PI_2;
 use std::io::{BufRead, BufReader, ErrorKind, Read, Write};
 use std::net::{IpAddr, SocketAddr, TcpListener, TcpStream};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -56,7 +57,7 @@ impl Default for FakeUrConfig {
             dashboard_port: 29_999,
             script_port: 30_002,
             rtde_port: rtde::PORT,
-            q0: [0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0],
+            q0: [0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0],
             version: [5, 11, 1, 108_318],
             speed: 1.0,
         }
@@ -385,7 +386,9 @@ impl World {
 /// One RTDE client.
 fn rtde_client(mut stream: TcpStream, shared: &Arc<Shared>) {
     let id = shared.next_client.fetch_add(1, Ordering::Relaxed);
-    let _ = stream.set_read_timeout(Some(Duration::from_millis(1)));
+    // Non-blocking with short sleeps: a socket read time-out is rounded up to the kernel's
+    // tick (4–8 ms here), far too coarse for a 500 Hz stream.
+    let _ = stream.set_nonblocking(true);
     let _ = stream.set_nodelay(true);
     let mut buf: Vec<u8> = Vec::new();
     let mut chunk = [0u8; 4096];
@@ -403,7 +406,12 @@ fn rtde_client(mut stream: TcpStream, shared: &Arc<Shared>) {
         match stream.read(&mut chunk) {
             Ok(0) => break,
             Ok(n) => buf.extend(&chunk[..n]),
-            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {}
+            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
+                let wait = next_send.saturating_duration_since(Instant::now());
+                std::thread::sleep(
+                    wait.clamp(Duration::from_micros(100), Duration::from_micros(500)),
+                );
+            }
             Err(_) => break,
         }
         loop {

@@ -312,9 +312,11 @@ fn frame(kind: u8, payload: &[u8], out: &mut Vec<u8>) {
     out.extend(payload);
 }
 
-/// Split a whole package off the front of `buf`: `(type, payload, bytes used)`, or `None`
-/// when more bytes are needed.
-pub fn split(buf: &[u8]) -> Result<Option<(u8, &[u8], usize)>, RtdeError> {
+/// A whole package at the front of a buffer: its type, its payload, and the bytes it used.
+pub type Split<'a> = (u8, &'a [u8], usize);
+
+/// Split a whole package off the front of `buf`, or `None` when more bytes are needed.
+pub fn split(buf: &[u8]) -> Result<Option<Split<'_>>, RtdeError> {
     if buf.len() < HEADER {
         return Ok(None);
     }
@@ -344,6 +346,8 @@ fn text(kind: u8, b: &[u8]) -> Result<String, RtdeError> {
 
 fn names(kind: u8, b: &[u8]) -> Result<Vec<String>, RtdeError> {
     let t = text(kind, b)?;
+    // ur_rtde ends its list with a comma; the controller takes that as the end of the list.
+    let t = t.strip_suffix(',').unwrap_or(&t);
     if t.is_empty() {
         return Err(payload_err(kind, "no variable names"));
     }
@@ -637,6 +641,11 @@ mod tests {
             names: vec!["timestamp".into(), "actual_q".into()],
         });
         round_request(Request::SetupInputs(vec!["input_int_register_0".into()]));
+        // A trailing comma (ur_rtde sends one) ends the list.
+        assert_eq!(
+            Request::decode(b'I', b"a,b,"),
+            Ok(Request::SetupInputs(vec!["a".into(), "b".into()]))
+        );
         round_request(Request::Start);
         round_request(Request::Pause);
         round_request(Request::Data {

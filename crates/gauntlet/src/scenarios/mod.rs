@@ -1,6 +1,7 @@
 //! The scenarios, one per file: each supplies its world, its operator, its pipeline and the
 //! streams it records to the runtime (`gauntlet-runtime`), which runs the loop.
 
+pub mod arm;
 pub mod dual_arm;
 pub mod glove_fuzzy_ur3e;
 
@@ -49,13 +50,15 @@ pub struct RunOptions {
     pub stop: gauntlet_runtime::Stop,
     /// Faults to inject into the scenario's devices (`--fault`).
     pub faults: gauntlet_runtime::Faults,
+    /// Drive this robot instead of the simulated arm (`ur://HOST[:PORT]`); implies real time.
+    pub robot: Option<String>,
 }
 
 impl RunOptions {
     /// Real time when asked for or when a live view is served; otherwise as fast as the machine
     /// allows.
     pub fn pacing(&self) -> Pacing {
-        if self.realtime || self.live.is_some() {
+        if self.realtime || self.live.is_some() || self.robot.is_some() {
             Pacing::RealTime
         } else {
             Pacing::Simulated

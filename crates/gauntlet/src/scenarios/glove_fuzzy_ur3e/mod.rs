@@ -9,9 +9,12 @@ use anyhow::{Context, Result, bail};
 use gauntlet_core::{
     ArmDriver, GLOVE_CHANNELS, GloveSource, Hand, JointVelocityCommand, Stage, Tap,
 };
+use gauntlet_drivers::ur::{UrOptions, UrRtdeArm};
 use gauntlet_kinematics::Chain;
 use gauntlet_mapping::{ARM_JOINTS, Gripper, IntentMapper, JointVelocityController};
 use gauntlet_runtime::{Faults, FaultyArm, FaultyGlove};
+
+use super::arm::Arm;
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
 use gauntlet_safety::{ArmLimits, Supervisor};
@@ -32,7 +35,7 @@ pub struct Assembly<C> {
     /// Operator-side pipeline.
     pub pipeline: Pipeline<C>,
     /// The simulated arm behind the configuration guard and the supervisor.
-    pub joints: GuardedJoints<FaultyArm<SimArm>, 6>,
+    pub joints: GuardedJoints<FaultyArm<Arm>, 6>,
     /// Gloves, left then right (behind their fault plans: none unless `--fault` names them).
     pub gloves: [FaultyGlove<SimGlove>; 2],
     /// Gripper, object, table.
@@ -59,6 +62,25 @@ pub struct Assembly<C> {
 /// (`--fault DEVICE:…`).
 pub const DEVICES: ([&str; 2], [&str; 1]) = (["left-glove", "right-glove"], ["arm"]);
 
+/// Connect to the UR at `url` and check that it stands at `home` (the task starts there).
+fn connect_at_home(url: &str, home: &SVector<f64, 6>) -> Result<UrRtdeArm> {
+    let options = UrOptions::from_url(url).map_err(anyhow::Error::msg)?;
+    let arm = UrRtdeArm::connect(options).with_context(|| format!("--robot {url}"))?;
+    let q = arm.state().position;
+    for j in 0..6 {
+        if (q[j] - home[j]).abs() > 0.05 {
+            bail!(
+                "--robot {url}: joint {} is at {:.1} deg, but the task starts at its home pose \
+                 {:.1} deg (`task.home_deg`); move the robot there first",
+                j + 1,
+                q[j].to_degrees(),
+                home[j].to_degrees()
+            );
+        }
+    }
+    Ok(arm)
+}
+
 /// Build the scenario with controller `C`.
 pub fn assemble<C: JointVelocityController>(
     loaded: &Loaded,
@@ -71,9 +93,21 @@ pub fn assemble<C: JointVelocityController>(
 /// Build the scenario with controller `C`, its devices failing as `faults` say.
 pub fn assemble_with_faults<C: JointVelocityController>(
     loaded: &Loaded,
+    controller: C,
+    seed: u64,
+    faults: &Faults,
+) -> Result<Assembly<C>> {
+    assemble_on(loaded, controller, seed, faults, None)
+}
+
+/// Build the scenario driving `robot` (`ur://HOST[:PORT]`) instead of the simulated arm, if
+/// given: the robot must stand at the task's home pose.
+pub fn assemble_on<C: JointVelocityController>(
+    loaded: &Loaded,
     mut controller: C,
     seed: u64,
     faults: &Faults,
+    robot: Option<&str>,
 ) -> Result<Assembly<C>> {
     faults
         .check(&DEVICES.0, &DEVICES.1)
@@ -122,8 +156,12 @@ pub fn assemble_with_faults<C: JointVelocityController>(
     )?;
     let dt = 1.0 / s.control.rate_hz;
     let home = deg(s.task.home_deg);
+    let driver = match robot {
+        None => Arm::Sim(SimArm::ur3e(home)),
+        Some(url) => Arm::Ur(Box::new(connect_at_home(url, &home)?)),
+    };
     let arm = Supervisor::new(
-        FaultyArm::new(SimArm::ur3e(home), faults.plan("arm")),
+        FaultyArm::new(driver, faults.plan("arm")),
         limits,
         dt,
         s.control.watchdog_s,
@@ -352,6 +390,7 @@ impl<C: JointVelocityController> Assembly<C> {
             .inner_mut()
             .inner_mut()
             .advance(self.dt);
+        // (A robot over RTDE moves by itself; its state is what the next line reads.)
         let after = self.joints.arm().state();
         tap.record(Stage::JointStates(0), t, after.values(&mut [0.0; 12]));
         self.metrics.add(after.velocity.into());

@@ -11,7 +11,7 @@ use gauntlet_servo::GuardCounts;
 use nalgebra::Point3;
 use serde::Serialize;
 
-use super::{Assembly, assemble_with_faults, deg};
+use super::{Assembly, assemble_on, deg};
 use crate::config::{ControllerKind, Loaded};
 use crate::scenarios::{RunOptions, run_on_runtime};
 
@@ -216,7 +216,13 @@ fn run_with<C: JointVelocityController>(
 ) -> Result<Summary> {
     let name = controller.name();
     let seed = opts.seed.unwrap_or(loaded.scenario.seed);
-    let mut a = assemble_with_faults(loaded, controller, seed, &opts.faults)?;
+    let mut a = assemble_on(
+        loaded,
+        controller,
+        seed,
+        &opts.faults,
+        opts.robot.as_deref(),
+    )?;
     let scene = || {
         let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
             .with_context(|| format!("robot description {}", loaded.urdf.1))?;
