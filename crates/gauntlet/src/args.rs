@@ -78,6 +78,20 @@ pub enum Command {
         #[arg(long, value_name = "ur://HOST")]
         robot: Option<String>,
     },
+    /// List the devices this machine has (serial ports, spacenavd, hidraw), or stream one
+    /// device's readings live to check it before a run.
+    Devices {
+        /// Stream this device: cyberglove:PORT[:left|right], udp-glove:ADDR[:left|right],
+        /// udp-tracker:ADDR, spacenav[:SOCKET], hidraw:PATH[:six-axis].
+        #[arg(long, value_name = "KIND:WHERE")]
+        stream: Option<String>,
+        /// Stop after this many readings.
+        #[arg(long, value_name = "N")]
+        count: Option<u64>,
+        /// Stop after this many seconds.
+        #[arg(long, value_name = "S", default_value_t = 3600.0)]
+        seconds: f64,
+    },
     /// A fake UR controller for tests and demos: dashboard (29999), script (30002) and RTDE
     /// (30004) served by the simulated UR3e at the default scenario's home pose. Runs Gauntlet's
     /// speedj script natively; RTDE clients such as ur_rtde's RTDEReceiveInterface can connect.

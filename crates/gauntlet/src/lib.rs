@@ -5,6 +5,7 @@
 //! [`pipeline::Pipeline`] is seed 000's operator-side pipeline.
 
 pub mod config;
+pub mod devices;
 pub mod exit;
 pub mod experiment;
 pub mod inspect;

@@ -262,6 +262,24 @@ fn run(cli: Cli) -> Result<Exit> {
             }
             return Ok(status);
         }
+        Command::Devices {
+            stream,
+            count,
+            seconds,
+        } => {
+            let mut out = std::io::stdout().lock();
+            match stream {
+                None => gauntlet::devices::list(&mut out)?,
+                Some(spec) => {
+                    if !(seconds.is_finite() && seconds > 0.0) {
+                        anyhow::bail!("--seconds {seconds}: must be a positive number");
+                    }
+                    let n = gauntlet::devices::stream_named(&spec, count, seconds, &mut out)?;
+                    eprintln!("{n} readings");
+                }
+            }
+            return Ok(Exit::Success);
+        }
         Command::FakeUr {
             host,
             dashboard_port,

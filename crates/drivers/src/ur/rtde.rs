@@ -346,8 +346,8 @@ fn text(kind: u8, b: &[u8]) -> Result<String, RtdeError> {
 
 fn names(kind: u8, b: &[u8]) -> Result<Vec<String>, RtdeError> {
     let t = text(kind, b)?;
-    // ur_rtde ends its list with a comma; the controller takes that as the end of the list.
-    let t = t.strip_suffix(',').unwrap_or(&t);
+    // ur_rtde ends its list with a comma; the controller takes trailing commas as the end.
+    let t = t.trim_end_matches(',');
     if t.is_empty() {
         return Err(payload_err(kind, "no variable names"));
     }
