@@ -78,6 +78,29 @@ pub enum Command {
         #[arg(long, value_name = "ur://HOST")]
         robot: Option<String>,
     },
+    /// Calibrate an operator's gloves: hold three poses (flat, fist, spread) per glove; writes
+    /// the calibration file the scenarios read (`[files] calibration`).
+    Calibrate {
+        /// A glove to calibrate (once per hand): cyberglove:PORT[:left|right] or
+        /// udp-glove:ADDR[:left|right].
+        #[arg(long, value_name = "KIND:WHERE", required = true)]
+        glove: Vec<String>,
+        /// Who is being calibrated (stored in the file).
+        #[arg(long, value_name = "NAME")]
+        operator: String,
+        /// Where to write the calibration.
+        #[arg(long, value_name = "FILE.toml")]
+        out: PathBuf,
+        /// Seconds to hold each pose.
+        #[arg(long, value_name = "S", default_value_t = 3.0)]
+        hold: f64,
+        /// Ranges for a hand not calibrated now (default: the embedded simulated operator's).
+        #[arg(long, value_name = "FILE.toml")]
+        base: Option<PathBuf>,
+        /// Overwrite FILE if it exists.
+        #[arg(long)]
+        force: bool,
+    },
     /// List the devices this machine has (serial ports, spacenavd, hidraw), or stream one
     /// device's readings live to check it before a run.
     Devices {

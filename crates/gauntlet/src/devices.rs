@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
-use gauntlet_core::{DriverError, Hand, channel_name};
+use gauntlet_core::{DriverError, GloveSample, Hand, channel_name};
 use gauntlet_devices::cyberglove::{CyberGlove, Options};
 use gauntlet_devices::spacemouse::{HidLayout, HidRaw, SPACENAVD_SOCKET, Spacenav};
 use gauntlet_devices::udp::{UdpGlove, UdpTracker};
@@ -77,6 +77,7 @@ pub fn list(out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
+/// The hand a spec names (right unless it says left).
 fn hand(s: Option<&str>, spec: &str) -> Result<Hand> {
     Ok(match s {
         None | Some("right") => Hand::Right,
@@ -174,6 +175,34 @@ pub fn stream(spec: &str, count: Option<u64>, seconds: f64, out: &mut dyn Write)
         other => bail!("unknown device kind `{other}` in `{spec}` (kinds: {KINDS})"),
     }
     Ok(n)
+}
+
+/// A glove named as `--stream` names one (`cyberglove:…` or `udp-glove:…`), opened.
+pub fn open_glove(spec: &str) -> Result<Box<dyn Device<Sample = GloveSample>>> {
+    let (kind, rest) = spec.split_once(':').unwrap_or((spec, ""));
+    match kind {
+        "cyberglove" => {
+            let (port, h) = match rest.rsplit_once(':') {
+                Some((p, h @ ("left" | "right"))) => (p, hand(Some(h), spec)?),
+                _ => (rest, Hand::Right),
+            };
+            if port.is_empty() {
+                bail!("`{spec}`: name the serial port, e.g. cyberglove:/dev/ttyUSB0");
+            }
+            Ok(Box::new(
+                CyberGlove::open(port, Options::new(h)).map_err(stream_error)?,
+            ))
+        }
+        "udp-glove" => {
+            let (addr, h) = addr_and_hand(rest, spec)?;
+            Ok(Box::new(
+                UdpGlove::bind(addr, h, 2.0).map_err(stream_error)?,
+            ))
+        }
+        other => bail!(
+            "`{spec}`: `{other}` is not a glove (cyberglove:PORT[:left|right] or udp-glove:ADDR[:left|right])"
+        ),
+    }
 }
 
 fn stream_error(e: DriverError) -> anyhow::Error {

@@ -262,6 +262,64 @@ fn run(cli: Cli) -> Result<Exit> {
             }
             return Ok(status);
         }
+        Command::Calibrate {
+            glove,
+            operator,
+            out,
+            hold,
+            base,
+            force,
+        } => {
+            if !(hold.is_finite() && (0.1..=60.0).contains(&hold)) {
+                anyhow::bail!("--hold {hold}: hold each pose 0.1 to 60 s");
+            }
+            if out.exists() && !force {
+                anyhow::bail!(
+                    "{} exists: choose another --out or add --force",
+                    out.display()
+                );
+            }
+            let base = match &base {
+                Some(p) => gauntlet_signal::Calibration::from_toml(
+                    &gauntlet::exit::read_text(p).context("reading --base")?,
+                    &p.display().to_string(),
+                )?,
+                None => gauntlet_signal::Calibration::from_toml(
+                    gauntlet::config::DEFAULT_CALIBRATION,
+                    "embedded calibration",
+                )?,
+            };
+            let mut gloves = Vec::new();
+            for spec in &glove {
+                let d = gauntlet::devices::open_glove(spec)
+                    .with_context(|| format!("--glove {spec}"))?;
+                let hand = if spec.ends_with(":left") {
+                    gauntlet_core::Hand::Left
+                } else {
+                    gauntlet_core::Hand::Right
+                };
+                if gloves.iter().any(|(h, _)| *h == hand) {
+                    anyhow::bail!("--glove {spec}: the {hand} hand is named twice");
+                }
+                gloves.push((hand, d));
+            }
+            let cal = gauntlet::calibrate::calibrate(
+                gloves,
+                &operator,
+                base,
+                hold,
+                &mut std::io::stdin().lock(),
+                &mut std::io::stdout().lock(),
+            )?;
+            let text = format!(
+                "# Glove calibration of {operator}, written by `gauntlet calibrate`: raw readings at the two ends\n\
+                 # of each joint's range (seed 000 Eq. 2): [flat, fist] for flexion, [together, spread] for *_spread.\n{}",
+                cal.to_toml()
+            );
+            write_file(&out, text)?;
+            eprintln!("calibration written to {}", out.display());
+            return Ok(Exit::Success);
+        }
         Command::Devices {
             stream,
             count,

@@ -30,6 +30,19 @@ pub trait Device: Send + 'static {
     fn read(&mut self, now: &dyn Fn() -> f64) -> Result<Option<Self::Sample>, DriverError>;
 }
 
+/// A boxed device is a device: a command line can pick one at run time.
+impl<D: Device + ?Sized> Device for Box<D> {
+    type Sample = D::Sample;
+
+    fn name(&self) -> String {
+        (**self).name()
+    }
+
+    fn read(&mut self, now: &dyn Fn() -> f64) -> Result<Option<Self::Sample>, DriverError> {
+        (**self).read(now)
+    }
+}
+
 /// A running device thread and the loop's end of its hand-off.
 pub struct DeviceThread<T> {
     name: String,
