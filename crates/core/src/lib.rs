@@ -3,6 +3,7 @@
 pub mod clock;
 mod glove;
 mod robot;
+mod shared;
 mod spacemouse;
 mod tap;
 mod tracker;
@@ -12,6 +13,7 @@ pub use glove::{
     channel, channel_name,
 };
 pub use robot::{ArmDriver, DriverError, JointState, JointVelocityCommand};
+pub use shared::SharedValues;
 pub use spacemouse::SpaceMouseSample;
 pub use tap::{NullTap, Stage, Tap};
 pub use tracker::{TrackerSample, TrackerSource, pose_from_values, pose_values};

@@ -15,7 +15,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use gauntlet_core::{ArmDriver, DriverError, JointState, JointVelocityCommand};
+use gauntlet_core::{ArmDriver, DriverError, JointState, JointVelocityCommand, SharedValues};
 use nalgebra::SVector;
 
 use super::client::RtdeClient;
@@ -80,37 +80,9 @@ impl UrOptions {
     }
 }
 
-/// t, q[6], qd[6], behind a sequence lock (one writer: the link thread).
-struct StateCell {
-    seq: AtomicU64,
-    values: [AtomicU64; 13],
-}
-
-impl StateCell {
-    fn write(&self, v: &[f64; 13]) {
-        self.seq.fetch_add(1, Ordering::AcqRel);
-        for (d, s) in self.values.iter().zip(v) {
-            d.store(s.to_bits(), Ordering::Relaxed);
-        }
-        self.seq.fetch_add(1, Ordering::Release);
-    }
-
-    fn read(&self) -> [f64; 13] {
-        loop {
-            let before = self.seq.load(Ordering::Acquire);
-            let v: [f64; 13] =
-                std::array::from_fn(|i| f64::from_bits(self.values[i].load(Ordering::Relaxed)));
-            std::sync::atomic::fence(Ordering::Acquire);
-            if before.is_multiple_of(2) && self.seq.load(Ordering::Relaxed) == before {
-                return v;
-            }
-            std::hint::spin_loop();
-        }
-    }
-}
-
 struct Link {
-    state: StateCell,
+    /// t, q[6], qd[6] (one writer: the link thread).
+    state: SharedValues<13>,
     connected: AtomicBool,
     /// Nanoseconds since the driver's epoch when the newest state arrived.
     last_state_ns: AtomicU64,
@@ -139,10 +111,7 @@ impl UrRtdeArm {
         let epoch = Instant::now();
         let mut session = Session::open(&options)?;
         let link = Arc::new(Link {
-            state: StateCell {
-                seq: AtomicU64::new(0),
-                values: std::array::from_fn(|_| AtomicU64::new(0)),
-            },
+            state: SharedValues::default(),
             connected: AtomicBool::new(true),
             last_state_ns: AtomicU64::new(0),
             connects: AtomicU64::new(1),
