@@ -72,11 +72,47 @@ pub enum Command {
         /// disk-full=BYTES (recording). E.g. `--fault right-glove:nan@10-10.5`.
         #[arg(long, value_name = "SPEC")]
         fault: Vec<String>,
-        /// Drive a UR robot over RTDE instead of the simulated arm: `ur://HOST[:RTDE_PORT]`, a
-        /// real controller or `gauntlet fake-ur` (the robot must stand at the task's home pose).
-        /// Implies --realtime; `glove-fuzzy-ur3e` only.
+        /// Drive a robot instead of the simulated arm: `ur://HOST[:RTDE_PORT]` (a UR controller
+        /// or `gauntlet fake-ur`) or `zenoh://HOST:PORT` (`gauntlet robot` on another machine,
+        /// with --credentials). It must stand at the task's home pose. Implies --realtime;
+        /// `glove-fuzzy-ur3e` only.
+        #[arg(long, value_name = "URL")]
+        robot: Option<String>,
+        /// The operator's identity for a `zenoh://` robot: a `user:password` file from
+        /// `gauntlet keys`.
+        #[arg(long, value_name = "FILE")]
+        credentials: Option<PathBuf>,
+    },
+    /// Make credentials for the operator ↔ robot link: random passwords for `operator` (who
+    /// may command) and `viewer` (who may only watch), a users file for `gauntlet robot` and
+    /// one credentials file each (mode 0600).
+    Keys {
+        /// Directory to write users.txt, operator.cred and viewer.cred into.
+        #[arg(long, value_name = "DIR", default_value = "keys")]
+        dir: PathBuf,
+    },
+    /// The robot's half of seed 000's scenario as its own process: the arm (simulated, or a UR
+    /// with --robot) behind the guard and the supervisor, commanded over Zenoh by an operator
+    /// running `gauntlet run --robot zenoh://THIS_HOST:PORT --credentials operator.cred`.
+    Robot {
+        /// Zenoh endpoint to listen on.
+        #[arg(long, value_name = "ENDPOINT", default_value = "tcp/127.0.0.1:7447")]
+        listen: String,
+        /// The users file from `gauntlet keys`.
+        #[arg(long, value_name = "FILE", default_value = "keys/users.txt")]
+        users: PathBuf,
+        /// Drive this UR (`ur://HOST[:PORT]`) instead of the simulated arm.
         #[arg(long, value_name = "ur://HOST")]
         robot: Option<String>,
+        /// Stop after this many seconds (default: until Ctrl-C).
+        #[arg(long, value_name = "S")]
+        duration: Option<f64>,
+        /// Print the joints every this many seconds (0: never).
+        #[arg(long, value_name = "S", default_value_t = 1.0)]
+        status_every: f64,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Calibrate an operator's gloves: hold three poses (flat, fist, spread) per glove; writes
     /// the calibration file the scenarios read (`[files] calibration`).

@@ -14,6 +14,7 @@ pub mod live;
 pub mod mine;
 pub mod pipeline;
 pub mod plot;
+pub mod remote;
 pub mod replay;
 pub mod report;
 pub mod robots;

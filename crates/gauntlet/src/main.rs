@@ -157,6 +157,7 @@ fn run(cli: Cli) -> Result<Exit> {
             live,
             fault,
             robot,
+            credentials,
         } => {
             if list {
                 let mut s = String::new();
@@ -202,6 +203,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 stop: stop.clone(),
                 faults: faults.clone(),
                 robot: robot.clone(),
+                credentials: credentials.clone(),
             };
             let mut bar = Bar(None);
             let (printed, recording, recording_error, status) = if scenario == DUAL_ARM {
@@ -335,6 +337,68 @@ fn run(cli: Cli) -> Result<Exit> {
                     let n = gauntlet::devices::stream_named(&spec, count, seconds, &mut out)?;
                     eprintln!("{n} readings");
                 }
+            }
+            return Ok(Exit::Success);
+        }
+        Command::Keys { dir } => {
+            let k = gauntlet_net::make_keys(&dir)?;
+            println!(
+                "wrote {} (for `gauntlet robot --users`), {} and {} (for `--credentials`)",
+                k.dictionary.display(),
+                k.operator.display(),
+                k.viewer.display()
+            );
+            return Ok(Exit::Success);
+        }
+        Command::Robot {
+            listen,
+            users,
+            robot,
+            duration,
+            status_every,
+            json,
+        } => {
+            if let Some(url) = &robot
+                && !url.starts_with("ur://")
+            {
+                anyhow::bail!(
+                    "--robot {url}: the robot node drives a UR (ur://HOST) or the simulated arm"
+                );
+            }
+            let stop = gauntlet_runtime::Stop::new();
+            stop_on_signals(&stop)?;
+            let o = gauntlet::remote::RobotNodeOptions {
+                listen,
+                users,
+                robot: robot.map(|u| u.to_owned()),
+                duration_s: duration,
+                status_every_s: status_every,
+            };
+            // Not a held lock on stderr: zenoh's threads may write to it.
+            let s = gauntlet::remote::robot_node(&o, &stop, &mut std::io::stderr())?;
+            if json {
+                emit(&format!("{}\n", serde_json::to_string(&s)?))?;
+            } else {
+                emit(&format!(
+                    "robot: {} steps, {} commands taken, {} dropped, {} malformed; {} halts, {} resumed; \
+                     refused: {} messages (access control), {} peers (authentication)\n\
+                     link (send → receipt)      p50 {:.0} us   p99 {:.0} us   max {:.0} us\n\
+                     input sample → applied     p50 {:.2} ms   p99 {:.2} ms   max {:.2} ms\n",
+                    s.steps,
+                    s.accepted,
+                    s.dropped,
+                    s.malformed,
+                    s.halts,
+                    s.resumed,
+                    s.refused_unauthorized,
+                    s.refused_unauthenticated,
+                    s.link_us.p50,
+                    s.link_us.p99,
+                    s.link_us.max,
+                    s.input_to_apply_ms.p50,
+                    s.input_to_apply_ms.p99,
+                    s.input_to_apply_ms.max
+                ))?;
             }
             return Ok(Exit::Success);
         }

@@ -1,6 +1,6 @@
 //! Refusals made visible: zenoh reports a peer that failed authentication and a message its
-//! access control denied only in its own trace logs; this layer picks those events out, prints
-//! one line each and counts them.
+//! access control denied only in its own trace logs; this layer picks those events out, counts
+//! them and keeps a line each for the robot to log.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -11,13 +11,38 @@ use tracing_subscriber::Layer;
 use tracing_subscriber::filter::Targets;
 use tracing_subscriber::layer::{Context, SubscriberExt};
 
-/// Counts of refusals seen.
+/// Counts of refusals seen, and the log lines not yet taken.
 #[derive(Debug, Default)]
 pub struct Denials {
     /// Messages the access control denied (a peer without the right to publish, subscribe, ask).
     pub unauthorized: AtomicU64,
     /// Peers that failed authentication (unknown user, wrong password, none offered).
     pub unauthenticated: AtomicU64,
+    /// Lines to log (at most 1000 waiting). Zenoh reports refusals from inside its routing
+    /// locks, so nothing is printed there: the robot's loop takes these and prints them.
+    pending: std::sync::Mutex<Vec<String>>,
+}
+
+impl Denials {
+    /// The refusals logged since the last call.
+    pub fn take(&self) -> Vec<String> {
+        std::mem::take(
+            &mut *self
+                .pending
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner),
+        )
+    }
+
+    fn push(&self, line: String) {
+        let mut p = self
+            .pending
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if p.len() < 1000 {
+            p.push(line);
+        }
+    }
 }
 
 struct Message(String);
@@ -39,14 +64,23 @@ impl<S: Subscriber> Layer<S> for RefusalLayer {
         let mut m = Message(String::new());
         event.record(&mut m);
         let text = m.0;
-        if text.contains("is unauthorized to") {
+        // Egress denials are the robot not announcing what a peer may not use (routine, for
+        // every peer); ingress ones are a peer trying something it may not.
+        // Only what carries data or asks for it: a peer declaring interest in everything (as
+        // clients do when they declare a publisher) is denied the rest quietly.
+        let refused = ["Put", "Delete", "Query", "Declare Subscriber"]
+            .iter()
+            .any(|m| text.contains(&format!("is unauthorized to {m} (ingress)")));
+        if refused {
             self.counts.unauthorized.fetch_add(1, Ordering::Relaxed);
-            eprintln!("refused (access control): {text}");
+            self.counts
+                .push(format!("refused (access control): {text}"));
         } else if text.contains("UsrPwd extension")
             && (text.contains("Invalid") || text.contains("Expected"))
         {
             self.counts.unauthenticated.fetch_add(1, Ordering::Relaxed);
-            eprintln!("refused (authentication): {text}");
+            self.counts
+                .push(format!("refused (authentication): {text}"));
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use gauntlet_core::{ArmDriver, DriverError, JointState, JointVelocityCommand};
 use gauntlet_drivers::ur::UrRtdeArm;
+use gauntlet_net::ZenohArm;
 use gauntlet_sim::SimArm;
 
 /// Simulated or over RTDE.
@@ -13,6 +14,59 @@ pub enum Arm {
     Sim(SimArm),
     /// A UR controller: its own joint loops run in real time.
     Ur(Box<UrRtdeArm>),
+    /// A robot in another process, perhaps on another machine (`gauntlet robot`), over Zenoh.
+    Net(Box<ZenohArm>),
+}
+
+/// Which robot a scenario drives, when not the simulated arm.
+#[derive(Debug, Clone)]
+pub enum RobotTarget {
+    /// A UR over RTDE: `ur://HOST[:PORT]`.
+    Ur(String),
+    /// `gauntlet robot` over Zenoh: `zenoh://HOST:PORT`, as the identity in `credentials`.
+    Zenoh {
+        /// The robot's address as given.
+        url: String,
+        /// A `user:password` file (`gauntlet keys`).
+        credentials: std::path::PathBuf,
+    },
+}
+
+impl RobotTarget {
+    /// From `--robot URL` and `--credentials FILE`.
+    pub fn parse(url: &str, credentials: Option<&std::path::Path>) -> Result<Self, String> {
+        if url.starts_with("ur://") {
+            if credentials.is_some() {
+                return Err("--credentials is for zenoh:// robots; a UR takes none".into());
+            }
+            return Ok(Self::Ur(url.to_owned()));
+        }
+        if let Some(rest) = url.strip_prefix("zenoh://") {
+            if rest
+                .rsplit_once(':')
+                .is_none_or(|(h, p)| h.is_empty() || p.parse::<u16>().is_err())
+            {
+                return Err(format!("`{url}`: a Zenoh robot is named zenoh://HOST:PORT"));
+            }
+            let Some(c) = credentials else {
+                return Err(format!(
+                    "`{url}`: --credentials FILE is needed (make one with `gauntlet keys`)"
+                ));
+            };
+            return Ok(Self::Zenoh {
+                url: url.to_owned(),
+                credentials: c.to_owned(),
+            });
+        }
+        Err(format!(
+            "`{url}`: a robot is named ur://HOST[:RTDE_PORT] or zenoh://HOST:PORT"
+        ))
+    }
+
+    /// The Zenoh endpoint of a `zenoh://HOST:PORT` address.
+    pub fn endpoint(url: &str) -> String {
+        format!("tcp/{}", url.trim_start_matches("zenoh://"))
+    }
 }
 
 impl Arm {
@@ -29,6 +83,7 @@ impl ArmDriver<6> for Arm {
         match self {
             Self::Sim(a) => a.state(),
             Self::Ur(a) => a.state(),
+            Self::Net(a) => a.state(),
         }
     }
 
@@ -36,6 +91,7 @@ impl ArmDriver<6> for Arm {
         match self {
             Self::Sim(a) => a.command(command),
             Self::Ur(a) => a.command(command),
+            Self::Net(a) => a.command(command),
         }
     }
 }

@@ -50,8 +50,11 @@ pub struct RunOptions {
     pub stop: gauntlet_runtime::Stop,
     /// Faults to inject into the scenario's devices (`--fault`).
     pub faults: gauntlet_runtime::Faults,
-    /// Drive this robot instead of the simulated arm (`ur://HOST[:PORT]`); implies real time.
+    /// Drive this robot instead of the simulated arm (`ur://HOST[:PORT]` or
+    /// `zenoh://HOST:PORT`); implies real time.
     pub robot: Option<String>,
+    /// The identity to connect to a `zenoh://` robot as (a `user:password` file).
+    pub credentials: Option<PathBuf>,
 }
 
 impl RunOptions {

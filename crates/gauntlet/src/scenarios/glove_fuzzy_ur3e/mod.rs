@@ -14,7 +14,8 @@ use gauntlet_kinematics::Chain;
 use gauntlet_mapping::{ARM_JOINTS, Gripper, IntentMapper, JointVelocityController};
 use gauntlet_runtime::{Faults, FaultyArm, FaultyGlove};
 
-use super::arm::Arm;
+use super::arm::{Arm, RobotTarget};
+use gauntlet_net::{Credentials, ZenohArm};
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
 use gauntlet_safety::{ArmLimits, Supervisor};
@@ -22,6 +23,7 @@ use gauntlet_servo::GuardedJoints;
 use gauntlet_signal::{Butterworth, Calibration, ChannelRange};
 use gauntlet_sim::{Action, OperatorConfig, SimArm, SimGlove, SimOperator, SpeedCurve, Workcell};
 use nalgebra::{Point3, SVector};
+use std::time::Duration;
 
 use crate::config::Loaded;
 use crate::pipeline::Pipeline;
@@ -62,10 +64,8 @@ pub struct Assembly<C> {
 /// (`--fault DEVICE:…`).
 pub const DEVICES: ([&str; 2], [&str; 1]) = (["left-glove", "right-glove"], ["arm"]);
 
-/// Connect to the UR at `url` and check that it stands at `home` (the task starts there).
-fn connect_at_home(url: &str, home: &SVector<f64, 6>) -> Result<UrRtdeArm> {
-    let options = UrOptions::from_url(url).map_err(anyhow::Error::msg)?;
-    let arm = UrRtdeArm::connect(options).with_context(|| format!("--robot {url}"))?;
+/// Check that the robot at `url` stands at `home` (the task starts there).
+fn at_home(arm: &impl ArmDriver<6>, url: &str, home: &SVector<f64, 6>) -> Result<()> {
     let q = arm.state().position;
     for j in 0..6 {
         if (q[j] - home[j]).abs() > 0.05 {
@@ -78,40 +78,35 @@ fn connect_at_home(url: &str, home: &SVector<f64, 6>) -> Result<UrRtdeArm> {
             );
         }
     }
-    Ok(arm)
+    Ok(())
 }
 
-/// Build the scenario with controller `C`.
-pub fn assemble<C: JointVelocityController>(
-    loaded: &Loaded,
-    controller: C,
-    seed: u64,
-) -> Result<Assembly<C>> {
-    assemble_with_faults(loaded, controller, seed, &Faults::default())
+/// The robot's half of the scenario: the arm (simulated, or a UR over RTDE) behind the
+/// supervisor and the configuration guard, the chain, and the task's points. It is all a robot
+/// needs without its operator: `gauntlet robot` builds only this.
+pub struct RobotSide {
+    /// The arm behind the configuration guard and the supervisor.
+    pub joints: GuardedJoints<FaultyArm<Arm>, 6>,
+    /// The configuration guard: the arm against itself and the pads, every command.
+    pub guard: ConfigurationGuard<6>,
+    /// The arm's kinematic chain.
+    pub chain: Chain,
+    /// Where the object stands, m.
+    pub object: Point3<f64>,
+    /// Where it should end, m.
+    pub target: Point3<f64>,
+    /// The task's home pose, rad.
+    pub home: SVector<f64, 6>,
+    /// Control period, s.
+    pub dt: f64,
 }
 
-/// Build the scenario with controller `C`, its devices failing as `faults` say.
-pub fn assemble_with_faults<C: JointVelocityController>(
+/// Build the robot's half of the scenario, driving `robot` (`ur://HOST[:PORT]`) if given.
+pub fn robot_side(
     loaded: &Loaded,
-    controller: C,
-    seed: u64,
     faults: &Faults,
-) -> Result<Assembly<C>> {
-    assemble_on(loaded, controller, seed, faults, None)
-}
-
-/// Build the scenario driving `robot` (`ur://HOST[:PORT]`) instead of the simulated arm, if
-/// given: the robot must stand at the task's home pose.
-pub fn assemble_on<C: JointVelocityController>(
-    loaded: &Loaded,
-    mut controller: C,
-    seed: u64,
-    faults: &Faults,
-    robot: Option<&str>,
-) -> Result<Assembly<C>> {
-    faults
-        .check(&DEVICES.0, &DEVICES.1)
-        .map_err(anyhow::Error::msg)?;
+    robot: Option<&RobotTarget>,
+) -> Result<RobotSide> {
     let s = &loaded.scenario;
     let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
         .with_context(|| format!("robot description {}", loaded.urdf.1))?;
@@ -158,7 +153,19 @@ pub fn assemble_on<C: JointVelocityController>(
     let home = deg(s.task.home_deg);
     let driver = match robot {
         None => Arm::Sim(SimArm::ur3e(home)),
-        Some(url) => Arm::Ur(Box::new(connect_at_home(url, &home)?)),
+        Some(RobotTarget::Ur(url)) => {
+            let options = UrOptions::from_url(url).map_err(anyhow::Error::msg)?;
+            let arm = UrRtdeArm::connect(options).with_context(|| format!("--robot {url}"))?;
+            at_home(&arm, url, &home)?;
+            Arm::Ur(Box::new(arm))
+        }
+        Some(RobotTarget::Zenoh { url, credentials }) => {
+            let who = Credentials::from_file(credentials).context("--credentials")?;
+            let arm = ZenohArm::connect(&RobotTarget::endpoint(url), &who, Duration::from_secs(5))
+                .with_context(|| format!("--robot {url}"))?;
+            at_home(&arm, url, &home)?;
+            Arm::Net(Box::new(arm))
+        }
     };
     let arm = Supervisor::new(
         FaultyArm::new(driver, faults.plan("arm")),
@@ -167,57 +174,6 @@ pub fn assemble_on<C: JointVelocityController>(
         s.control.watchdog_s,
     )?;
     let joints = GuardedJoints::new(arm, 0, deg(s.robot.acceleration_limit_deg_s2), dt);
-    let filter = Butterworth::lowpass(s.filter.order, s.filter.cutoff_hz, s.glove.rate_hz)
-        .context("`[filter]`")?;
-    let calibration = Calibration::from_toml(&loaded.calibration.0, &loaded.calibration.1)?;
-    let scale = deg(s.robot.speed_scale_deg_s);
-    let positive = controller.positive_direction();
-    let curve = SpeedCurve::learn(|x| controller.velocity(positive, x));
-    if curve.max_speed() <= 0.0 {
-        bail!(
-            "the controller never moves a joint: check the rule base {}",
-            loaded.fll.1
-        );
-    }
-    let mapper = IntentMapper::new(controller, scale)?;
-    let pipeline = Pipeline::new(&filter, calibration.clone(), mapper);
-    // The true sensor ends differ from the calibration file by up to calibration_error_counts.
-    let mut spread = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-    let mut jitter = |x: f64| {
-        spread ^= spread << 13;
-        spread ^= spread >> 7;
-        spread ^= spread << 17;
-        x + s.glove.calibration_error_counts
-            * ((spread >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0)
-    };
-    let glove = |hand: Hand, k: u64, jitter: &mut dyn FnMut(f64) -> f64| {
-        let cal = calibration.hand(hand);
-        let ranges: [ChannelRange; GLOVE_CHANNELS] = std::array::from_fn(|i| {
-            let r = cal.range(i);
-            ChannelRange {
-                raw_min: jitter(r.raw_min),
-                raw_max: jitter(r.raw_max),
-            }
-        });
-        SimGlove::new(
-            hand,
-            s.glove.rate_hz,
-            ranges,
-            s.glove.noise_counts,
-            s.glove.drift_counts_per_min,
-            seed ^ k,
-        )
-    };
-    let gloves = [
-        FaultyGlove::new(
-            glove(Hand::Left, 11, &mut jitter),
-            faults.plan("left-glove"),
-        ),
-        FaultyGlove::new(
-            glove(Hand::Right, 22, &mut jitter),
-            faults.plan("right-glove"),
-        ),
-    ];
     let object = Point3::from(
         chain
             .forward(deg(s.task.grasp_deg).as_slice())
@@ -275,6 +231,109 @@ pub fn assemble_on<C: JointVelocityController>(
             ..GuardConfig::default()
         },
     );
+    Ok(RobotSide {
+        joints,
+        guard,
+        chain,
+        object,
+        target,
+        home,
+        dt,
+    })
+}
+
+/// Build the scenario with controller `C`.
+pub fn assemble<C: JointVelocityController>(
+    loaded: &Loaded,
+    controller: C,
+    seed: u64,
+) -> Result<Assembly<C>> {
+    assemble_with_faults(loaded, controller, seed, &Faults::default())
+}
+
+/// Build the scenario with controller `C`, its devices failing as `faults` say.
+pub fn assemble_with_faults<C: JointVelocityController>(
+    loaded: &Loaded,
+    controller: C,
+    seed: u64,
+    faults: &Faults,
+) -> Result<Assembly<C>> {
+    assemble_on(loaded, controller, seed, faults, None)
+}
+
+/// Build the scenario driving `robot` (`ur://HOST[:PORT]`) instead of the simulated arm, if
+/// given: the robot must stand at the task's home pose.
+pub fn assemble_on<C: JointVelocityController>(
+    loaded: &Loaded,
+    mut controller: C,
+    seed: u64,
+    faults: &Faults,
+    robot: Option<&RobotTarget>,
+) -> Result<Assembly<C>> {
+    faults
+        .check(&DEVICES.0, &DEVICES.1)
+        .map_err(anyhow::Error::msg)?;
+    let s = &loaded.scenario;
+    let RobotSide {
+        joints,
+        guard,
+        chain,
+        object,
+        target,
+        home,
+        dt,
+    } = robot_side(loaded, faults, robot)?;
+    let filter = Butterworth::lowpass(s.filter.order, s.filter.cutoff_hz, s.glove.rate_hz)
+        .context("`[filter]`")?;
+    let calibration = Calibration::from_toml(&loaded.calibration.0, &loaded.calibration.1)?;
+    let scale = deg(s.robot.speed_scale_deg_s);
+    let positive = controller.positive_direction();
+    let curve = SpeedCurve::learn(|x| controller.velocity(positive, x));
+    if curve.max_speed() <= 0.0 {
+        bail!(
+            "the controller never moves a joint: check the rule base {}",
+            loaded.fll.1
+        );
+    }
+    let mapper = IntentMapper::new(controller, scale)?;
+    let pipeline = Pipeline::new(&filter, calibration.clone(), mapper);
+    // The true sensor ends differ from the calibration file by up to calibration_error_counts.
+    let mut spread = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut jitter = |x: f64| {
+        spread ^= spread << 13;
+        spread ^= spread >> 7;
+        spread ^= spread << 17;
+        x + s.glove.calibration_error_counts
+            * ((spread >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0)
+    };
+    let glove = |hand: Hand, k: u64, jitter: &mut dyn FnMut(f64) -> f64| {
+        let cal = calibration.hand(hand);
+        let ranges: [ChannelRange; GLOVE_CHANNELS] = std::array::from_fn(|i| {
+            let r = cal.range(i);
+            ChannelRange {
+                raw_min: jitter(r.raw_min),
+                raw_max: jitter(r.raw_max),
+            }
+        });
+        SimGlove::new(
+            hand,
+            s.glove.rate_hz,
+            ranges,
+            s.glove.noise_counts,
+            s.glove.drift_counts_per_min,
+            seed ^ k,
+        )
+    };
+    let gloves = [
+        FaultyGlove::new(
+            glove(Hand::Left, 11, &mut jitter),
+            faults.plan("left-glove"),
+        ),
+        FaultyGlove::new(
+            glove(Hand::Right, 22, &mut jitter),
+            faults.plan("right-glove"),
+        ),
+    ];
     let workcell = Workcell::new(chain, object, s.robot.capture_radius_m);
     let t = &s.task;
     let plan = vec![

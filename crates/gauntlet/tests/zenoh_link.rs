@@ -1,0 +1,162 @@
+//! `gauntlet robot` over Zenoh, with an outside peer: the PyPI `eclipse-zenoh` client
+//! (`tools/check_zenoh.py`, same Zenoh version). A viewer reads states and its commands never
+//! arrive; a wrong password is refused; the operator's commands are taken. Then seed 000's
+//! scenario drives the robot from a second process (`gauntlet run --robot zenoh://…`) and the
+//! robot halts when the operator goes away.
+
+mod common;
+
+use std::process::{Child, Command, Stdio};
+
+use common::gauntlet;
+
+fn port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .expect("a free port")
+        .port()
+}
+
+fn robot(users: &std::path::Path, listen: &str, seconds: &str) -> Child {
+    let child = Command::new(env!("CARGO_BIN_EXE_gauntlet"))
+        .args([
+            "robot",
+            "--listen",
+            listen,
+            "--users",
+            users.to_str().expect("utf-8"),
+        ])
+        .args(["--duration", seconds, "--status-every", "0", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("robot starts");
+    // Listening before the first peer dials.
+    std::thread::sleep(std::time::Duration::from_millis(800));
+    child
+}
+
+fn summary(child: Child) -> (serde_json::Value, String) {
+    let out = child.wait_with_output().expect("robot ends");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = serde_json::from_slice(&out.stdout).expect("JSON summary");
+    (v, String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+fn peer(python: &std::path::Path, listen: &str, who: &str, command: bool) -> serde_json::Value {
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tools/check_zenoh.py");
+    let mut c = Command::new(python);
+    c.args([script, listen, who, "1.0"]);
+    if command {
+        c.arg("--command");
+    }
+    let out = c.output().expect("python runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+#[test]
+fn only_the_authorised_operator_commands_the_robot() {
+    let dir = std::env::temp_dir().join(format!("gauntlet-zenoh-{}", std::process::id()));
+    let (code, _, err) = gauntlet(&["keys", "--dir", dir.to_str().expect("utf-8")], "");
+    assert_eq!(code, 0, "{err}");
+    let users = dir.join("users.txt");
+    let listen = format!("tcp/127.0.0.1:{}", port());
+
+    if let Some(python) = common::python("the eclipse-zenoh peer") {
+        // A viewer and a stranger: nothing may reach the robot.
+        let r = robot(&users, &listen, "4");
+        let viewer = peer(
+            &python,
+            &listen,
+            dir.join("viewer.cred").to_str().expect("utf-8"),
+            true,
+        );
+        assert_eq!(viewer["connected"], true, "{viewer}");
+        assert!(viewer["states"].as_u64().expect("count") > 100, "{viewer}");
+        assert!(
+            viewer["commands_sent"].as_u64().expect("count") > 100,
+            "{viewer}"
+        );
+        let home = viewer["first"][2].as_f64().expect("q3");
+        assert!((home - 80f64.to_radians()).abs() < 1e-9, "{viewer}");
+        let stranger = peer(&python, &listen, "operator:not-the-password", true);
+        assert_eq!(stranger["connected"], false, "{stranger}");
+        let (s, log) = summary(r);
+        assert_eq!(
+            s["accepted"], 0,
+            "a viewer's command reached the robot: {s}"
+        );
+        assert!(
+            s["refused_unauthenticated"].as_u64().expect("count") >= 1,
+            "{s}\n{log}"
+        );
+        assert!(log.contains("refused (authentication)"), "{log}");
+
+        // The operator's identity, from the same outside client: its commands are taken.
+        let r = robot(&users, &listen, "3");
+        let op = peer(
+            &python,
+            &listen,
+            dir.join("operator.cred").to_str().expect("utf-8"),
+            true,
+        );
+        let sent = op["commands_sent"].as_u64().expect("count");
+        let (s, _) = summary(r);
+        assert_eq!(s["accepted"].as_u64(), Some(sent), "{s} {op}");
+        assert_eq!(
+            s["halts"], 1,
+            "the operator left: the robot halted once: {s}"
+        );
+    }
+
+    // Seed 000's operator side in another process drives the robot's arm.
+    let short =
+        gauntlet::config::DEFAULT_SCENARIO.replace("time_limit_s = 300.0", "time_limit_s = 3.0");
+    let config = dir.join("short.toml");
+    std::fs::write(&config, short).expect("config");
+    let r = robot(&users, &listen, "6");
+    let url = format!("zenoh://{}", listen.trim_start_matches("tcp/"));
+    let cred = dir.join("operator.cred");
+    let (code, out, err) = gauntlet(
+        &[
+            "run",
+            "--config",
+            config.to_str().expect("utf-8"),
+            "--robot",
+            &url,
+            "--credentials",
+            cred.to_str().expect("utf-8"),
+            "--no-record",
+            "--json",
+        ],
+        "",
+    );
+    assert_eq!(code, 1, "ends on its 3 s time limit: {err}");
+    let run: serde_json::Value = serde_json::from_str(&out).expect("run summary");
+    assert!(
+        run["peak_joint_velocity_deg_s"][0]
+            .as_f64()
+            .unwrap_or_default()
+            > 5.0,
+        "{run}"
+    );
+    let (s, log) = summary(r);
+    assert!(s["accepted"].as_u64().expect("count") > 500, "{s}");
+    assert_eq!(s["dropped"], 0, "{s}");
+    assert_eq!(s["halts"], 1, "{s}\n{log}");
+    assert!(log.contains("halted: no fresh command"), "{log}");
+    // Without credentials, or with a file that is not one, the operator is refused by name.
+    let (code, _, err) = gauntlet(&["run", "--robot", &url, "--no-record"], "");
+    assert_ne!(code, 0);
+    assert!(err.contains("--credentials"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
