@@ -28,6 +28,16 @@ impl<const N: usize> JointState<N> {
         &out[..n]
     }
 
+    /// The state packed as `[t, q…, q̇…]` (what the drivers' I/O threads share): `values`
+    /// holds at least 1 + 2·N numbers.
+    pub fn from_packed(values: &[f64]) -> Self {
+        Self {
+            t: values[0],
+            position: SVector::from_fn(|j, _| values[1 + j]),
+            velocity: SVector::from_fn(|j, _| values[1 + N + j]),
+        }
+    }
+
     /// A robot at rest at `position`.
     pub fn at_rest(t: f64, position: SVector<f64, N>) -> Self {
         Self {
@@ -48,6 +58,14 @@ pub struct JointVelocityCommand<const N: usize> {
     pub input_t: f64,
     /// Commanded joint velocities, rad/s.
     pub velocity: SVector<f64, N>,
+}
+
+impl<const N: usize> JointVelocityCommand<N> {
+    /// The first joint whose velocity is NaN or infinite, if any (a driver refuses such a
+    /// command, naming the joint).
+    pub fn first_non_finite(&self) -> Option<usize> {
+        self.velocity.iter().position(|v| !v.is_finite())
+    }
 }
 
 /// Errors from a device or robot driver.

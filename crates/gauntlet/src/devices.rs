@@ -120,26 +120,7 @@ pub fn stream(spec: &str, count: Option<u64>, seconds: f64, out: &mut dyn Write)
         }};
     }
     match kind {
-        "cyberglove" => {
-            let (port, h) = match rest.rsplit_once(':') {
-                Some((p, h @ ("left" | "right"))) => (p, hand(Some(h), spec)?),
-                _ => (rest, Hand::Right),
-            };
-            if port.is_empty() {
-                bail!("`{spec}`: name the serial port, e.g. cyberglove:/dev/ttyUSB0");
-            }
-            pump!(
-                CyberGlove::open(port, Options::new(h)).map_err(stream_error)?,
-                glove_line
-            )
-        }
-        "udp-glove" => {
-            let (addr, h) = addr_and_hand(rest, spec)?;
-            pump!(
-                UdpGlove::bind(addr, h, 2.0).map_err(stream_error)?,
-                glove_line
-            )
-        }
+        "cyberglove" | "udp-glove" => pump!(open_glove(spec)?, glove_line),
         "udp-tracker" => pump!(
             UdpTracker::bind(rest, 2.0).map_err(stream_error)?,
             |s: &gauntlet_core::TrackerSample| {

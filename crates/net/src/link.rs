@@ -7,7 +7,6 @@ use std::time::{Duration, Instant};
 
 use gauntlet_core::{ArmDriver, DriverError, JointState, JointVelocityCommand, SharedValues};
 use gauntlet_record::cdr::Writer;
-use nalgebra::SVector;
 use zenoh::Wait;
 
 use crate::config::{self, Credentials};
@@ -305,12 +304,7 @@ impl ZenohArm {
 
 impl ArmDriver<6> for ZenohArm {
     fn state(&self) -> JointState<6> {
-        let v = self.seen.state.read();
-        JointState {
-            t: v[0],
-            position: SVector::from_fn(|j, _| v[1 + j]),
-            velocity: SVector::from_fn(|j, _| v[7 + j]),
-        }
+        JointState::from_packed(&self.seen.state.read())
     }
 
     fn command(&mut self, command: &JointVelocityCommand<6>) -> Result<(), DriverError> {
@@ -322,7 +316,7 @@ impl ArmDriver<6> for ZenohArm {
                 reason: format!("no state for {age:.3} s (limit {} s)", self.stall_s),
             });
         }
-        if let Some(j) = command.velocity.iter().position(|v| !v.is_finite()) {
+        if let Some(j) = command.first_non_finite() {
             return Err(DriverError::Refused {
                 device: self.name.clone(),
                 reason: format!("joint {} velocity {}", j + 1, command.velocity[j]),

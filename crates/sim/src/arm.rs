@@ -144,7 +144,7 @@ impl<const N: usize> ArmDriver<N> for SimArm<N> {
                 reason: "simulated disconnect".into(),
             });
         }
-        if let Some(j) = command.velocity.iter().position(|v| !v.is_finite()) {
+        if let Some(j) = command.first_non_finite() {
             return Err(DriverError::Refused {
                 device: "sim arm".into(),
                 reason: format!("joint {} velocity {}", j + 1, command.velocity[j]),

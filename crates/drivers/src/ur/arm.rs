@@ -16,7 +16,6 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use gauntlet_core::{ArmDriver, DriverError, JointState, JointVelocityCommand, SharedValues};
-use nalgebra::SVector;
 
 use super::client::RtdeClient;
 use super::rtde::{Recipe, Reply, Value};
@@ -197,12 +196,7 @@ impl UrRtdeArm {
 
 impl ArmDriver<6> for UrRtdeArm {
     fn state(&self) -> JointState<6> {
-        let v = self.link.state.read();
-        JointState {
-            t: v[0],
-            position: SVector::from_fn(|j, _| v[1 + j]),
-            velocity: SVector::from_fn(|j, _| v[7 + j]),
-        }
+        JointState::from_packed(&self.link.state.read())
     }
 
     fn command(&mut self, command: &JointVelocityCommand<6>) -> Result<(), DriverError> {
@@ -222,7 +216,7 @@ impl ArmDriver<6> for UrRtdeArm {
                 reason: format!("no state for {age:.3} s (limit {} s)", self.stall_s),
             });
         }
-        if let Some(j) = command.velocity.iter().position(|v| !v.is_finite()) {
+        if let Some(j) = command.first_non_finite() {
             return Err(DriverError::Refused {
                 device: self.name.clone(),
                 reason: format!("joint {} velocity {}", j + 1, command.velocity[j]),
