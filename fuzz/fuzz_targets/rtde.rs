@@ -21,12 +21,13 @@ fuzz_target!(|data: &[u8]| {
     let mut values = Vec::new();
     while let Ok(Some((kind, body, used))) = split(rest) {
         if let Ok(r) = Request::decode(kind, body) {
+            // Compared as bytes: a NaN frequency decodes and re-encodes, but is not equal to itself.
             r.encode(&mut out);
             if let Ok(Some((k, b, _))) = split(&out) {
                 let again = Request::decode(k, b).expect("a request re-encodes to one");
-                if !matches!(r, Request::Text(_)) {
-                    assert_eq!(again, r);
-                }
+                let mut out2 = Vec::new();
+                again.encode(&mut out2);
+                assert_eq!(out2, out);
             }
         }
         if let Ok(r) = Reply::decode(kind, body) {

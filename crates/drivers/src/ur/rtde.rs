@@ -304,6 +304,16 @@ pub enum Reply {
     },
 }
 
+/// `t`'s first 255 bytes or fewer, ending on a character boundary (a text field's length is
+/// one byte).
+fn short(t: &str) -> &str {
+    let mut n = t.len().min(255);
+    while !t.is_char_boundary(n) {
+        n -= 1;
+    }
+    &t[..n]
+}
+
 fn frame(kind: u8, payload: &[u8], out: &mut Vec<u8>) {
     out.clear();
     let size = (HEADER + payload.len()) as u16;
@@ -381,8 +391,9 @@ impl Request {
                 kind::DATA
             }
             Self::Text(t) => {
-                p.push(t.len().min(255) as u8);
-                p.extend(&t.as_bytes()[..t.len().min(255)]);
+                let t = short(t);
+                p.push(t.len() as u8);
+                p.extend(t.as_bytes());
                 p.push(0);
                 p.push(3);
                 kind::TEXT_MESSAGE
@@ -476,10 +487,11 @@ impl Reply {
                 text,
                 source,
             } => {
-                p.push(text.len().min(255) as u8);
-                p.extend(&text.as_bytes()[..text.len().min(255)]);
-                p.push(source.len().min(255) as u8);
-                p.extend(&source.as_bytes()[..source.len().min(255)]);
+                let (text, source) = (short(text), short(source));
+                p.push(text.len() as u8);
+                p.extend(text.as_bytes());
+                p.push(source.len() as u8);
+                p.extend(source.as_bytes());
                 p.push(*level);
                 kind::TEXT_MESSAGE
             }
