@@ -383,7 +383,8 @@ fn run(cli: Cli) -> Result<Exit> {
                     "robot: {} steps, {} commands taken, {} dropped, {} malformed; {} halts, {} resumed; \
                      refused: {} messages (access control), {} peers (authentication)\n\
                      link (send → receipt)      p50 {:.0} us   p99 {:.0} us   max {:.0} us\n\
-                     input sample → applied     p50 {:.2} ms   p99 {:.2} ms   max {:.2} ms\n",
+                     receipt → applied          p50 {:.0} us   p99 {:.0} us   max {:.0} us\n\
+                     oldest input → applied     p50 {:.2} ms   p99 {:.2} ms   max {:.2} ms\n",
                     s.steps,
                     s.accepted,
                     s.dropped,
@@ -395,6 +396,9 @@ fn run(cli: Cli) -> Result<Exit> {
                     s.link_us.p50,
                     s.link_us.p99,
                     s.link_us.max,
+                    s.receipt_to_apply_us.p50,
+                    s.receipt_to_apply_us.p99,
+                    s.receipt_to_apply_us.max,
                     s.input_to_apply_ms.p50,
                     s.input_to_apply_ms.p99,
                     s.input_to_apply_ms.max

@@ -61,7 +61,10 @@ pub struct RobotNodeSummary {
     /// Operator's send → robot's receipt, µs (wall clocks: meaningful on one machine or with
     /// synchronised clocks).
     pub link_us: Percentiles,
-    /// Operator's oldest input sample → the command applied on the robot, ms.
+    /// Robot's receipt → the command applied (its control step), µs.
+    pub receipt_to_apply_us: Percentiles,
+    /// The operator's oldest input sample behind the command (the older glove's, what the
+    /// watchdog judges) → the command applied on the robot, ms.
     pub input_to_apply_ms: Percentiles,
     /// Control steps that started after the next was due.
     pub deadline_misses: u64,
@@ -131,10 +134,12 @@ pub fn robot_node(
         refused_unauthorized: 0,
         refused_unauthenticated: 0,
         link_us: Percentiles::of(&mut []),
+        receipt_to_apply_us: Percentiles::of(&mut []),
         input_to_apply_ms: Percentiles::of(&mut []),
         deadline_misses: 0,
     };
     let (mut link_us, mut input_ms) = (Distribution::new(), Distribution::new());
+    let mut apply_us = Distribution::new();
     let mut latest: Option<gauntlet_net::msg::CommandMsg> = None;
     let (mut last_seq, mut last_rx_t) = (None::<u32>, 0.0);
     let start = Instant::now();
@@ -159,8 +164,10 @@ pub fn robot_node(
                 s.dropped += 1;
                 continue;
             }
+            let now_ns = wall_ns();
             link_us.add(rx_ns.saturating_sub(c.sent_ns) as f64 * 1e-3, t);
-            input_ms.add(wall_ns().saturating_sub(c.input_ns) as f64 * 1e-6, t);
+            apply_us.add(now_ns.saturating_sub(rx_ns) as f64 * 1e-3, t);
+            input_ms.add(now_ns.saturating_sub(c.input_ns) as f64 * 1e-6, t);
             last_seq = Some(c.seq);
             last_rx_t = t;
             latest = Some(c);
@@ -250,6 +257,7 @@ pub fn robot_node(
         .unauthenticated
         .load(std::sync::atomic::Ordering::Relaxed);
     s.link_us = link_us.percentiles();
+    s.receipt_to_apply_us = apply_us.percentiles();
     s.input_to_apply_ms = input_ms.percentiles();
     Ok(s)
 }
