@@ -93,8 +93,7 @@ pub fn robot_node(
         ..
     } = robot_side(&loaded, &Faults::default(), target.as_ref())?;
     // The collision-check service answers with its own copy of the guard's collision model.
-    let checker = robot_side(&loaded, &Faults::default(), None)?.guard;
-    let checker = std::sync::Mutex::new(checker);
+    let checker = std::sync::Mutex::new(guard.clone());
     let mut link = RobotLink::open(&o.listen, &o.users, move |q| {
         let Ok(q) = <[f64; 6]>::try_from(q) else {
             return (false, format!("{} joint positions, expected 6", q.len()));
