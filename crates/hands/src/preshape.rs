@@ -1,0 +1,151 @@
+//! Seed 001's six preshapes as data (`assets/hands/*_preshapes.toml`): for each, the hand's
+//! open posture (where button 2 sends it) and the closing target of its autonomous grasp
+//! (button 3 closes toward it until contact). Degrees of freedom a preshape does not name are
+//! 0 in the posture and do not move when it closes.
+
+use serde::Deserialize;
+
+use crate::error::{HandError, config};
+use crate::model::HandModel;
+
+/// The six preshapes of seed 001 (its Fig. 5), in its order.
+pub const SEED001_PRESHAPES: [&str; 6] = [
+    "large-precision",
+    "small-precision",
+    "sphere-precision",
+    "sphere-power",
+    "cylinder-power",
+    "side-opposition",
+];
+
+/// One preshape.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Preshape {
+    /// Name.
+    pub name: String,
+    /// What it is for.
+    pub description: String,
+    /// The open posture, rad per degree of freedom.
+    pub open: Vec<f64>,
+    /// The closing target, rad per degree of freedom.
+    pub close: Vec<f64>,
+}
+
+impl Preshape {
+    /// Which way each degree of freedom closes: +1, −1, or 0 (it does not move).
+    pub fn closing_sign(&self, dof: usize) -> f64 {
+        let d = self.close[dof] - self.open[dof];
+        if d.abs() < 1e-9 { 0.0 } else { d.signum() }
+    }
+}
+
+/// A hand's preshapes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Preshapes {
+    /// The hand they are for.
+    pub hand: String,
+    /// The preshapes.
+    pub shapes: Vec<Preshape>,
+}
+
+/// The preshape files Gauntlet ships, by hand.
+pub const EMBEDDED: [(&str, &str); 1] = [(
+    "hit-dlr",
+    include_str!("../../../assets/hands/hit_dlr_preshapes.toml"),
+)];
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FilePreshapes {
+    hand: String,
+    preshapes: Vec<FilePreshape>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FilePreshape {
+    name: String,
+    description: String,
+    open_deg: toml::Table,
+    close_deg: toml::Table,
+}
+
+impl Preshapes {
+    /// The shipped preshapes of `hand`.
+    pub fn embedded(hand: &HandModel, name: &str) -> Result<Self, HandError> {
+        let (_, text) = EMBEDDED
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| config(name, "no preshapes shipped for this hand"))?;
+        Self::from_toml(text, &format!("embedded: {name} preshapes"), hand)
+    }
+
+    /// Parse preshapes for `hand`; `origin` names the file in errors. Every value must lie
+    /// within its joint's limits.
+    pub fn from_toml(text: &str, origin: &str, hand: &HandModel) -> Result<Self, HandError> {
+        let file: FilePreshapes =
+            toml::from_str(text).map_err(|e| config(origin, e.to_string()))?;
+        let mut shapes = Vec::new();
+        for p in file.preshapes {
+            let posture = |table: &toml::Table, what: &str| -> Result<Vec<f64>, HandError> {
+                let mut q = vec![0.0; hand.dofs()];
+                for (k, v) in table {
+                    let at = format!("preshape {:?} {what}.{k}", p.name);
+                    let d = hand.dof(k).ok_or_else(|| {
+                        config(
+                            origin,
+                            format!("{at}: not a degree of freedom of {}", hand.name),
+                        )
+                    })?;
+                    let deg = v
+                        .as_float()
+                        .or_else(|| v.as_integer().map(|i| i as f64))
+                        .ok_or_else(|| config(origin, format!("{at} = {v}: not a number")))?;
+                    let (lo, hi) = hand.dof_limits[d];
+                    let rad = deg.to_radians();
+                    if !(rad >= lo - 1e-9 && rad <= hi + 1e-9) {
+                        return Err(config(
+                            origin,
+                            format!(
+                                "{at} = {deg} deg is outside {:.1}…{:.1} deg",
+                                lo.to_degrees(),
+                                hi.to_degrees()
+                            ),
+                        ));
+                    }
+                    q[d] = rad.clamp(lo, hi);
+                }
+                Ok(q)
+            };
+            let open = posture(&p.open_deg, "open_deg")?;
+            let mut close = posture(&p.close_deg, "close_deg")?;
+            // A degree of freedom the closing target leaves out stays where the posture put it.
+            for (d, c) in close.iter_mut().enumerate() {
+                if !p.close_deg.contains_key(&hand.dof_names[d]) {
+                    *c = open[d];
+                }
+            }
+            if shapes.iter().any(|s: &Preshape| s.name == p.name) {
+                return Err(config(
+                    origin,
+                    format!("preshape {:?} is declared twice", p.name),
+                ));
+            }
+            shapes.push(Preshape {
+                name: p.name,
+                description: p.description,
+                open,
+                close,
+            });
+        }
+        Ok(Self {
+            hand: file.hand,
+            shapes,
+        })
+    }
+
+    /// The preshape named `name`.
+    pub fn get(&self, name: &str) -> Option<&Preshape> {
+        self.shapes.iter().find(|s| s.name == name)
+    }
+}

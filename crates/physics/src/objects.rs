@@ -1,0 +1,182 @@
+//! The seeds' objects (seed 001: a ball, a drawer with a handle, seven circular blocks for a
+//! tower; seed 002: a prism and a box; blocks and a cylinder for the preshapes) as data, and
+//! what happens to them in a hand: held, dropped, slipping.
+
+use nalgebra::Vector3;
+use serde::Deserialize;
+
+/// An object's shape.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case", tag = "shape")]
+pub enum Shape {
+    /// A ball.
+    Ball {
+        /// Radius, m.
+        radius: f64,
+    },
+    /// A box.
+    Cuboid {
+        /// Half extents, m.
+        half_extents: [f64; 3],
+    },
+    /// An upright cylinder (a circular block).
+    Cylinder {
+        /// Radius, m.
+        radius: f64,
+        /// Half height, m.
+        half_height: f64,
+    },
+    /// A triangular prism lying on a rectangular face (seed 002), its edges along y.
+    Prism {
+        /// Triangle side, m.
+        side: f64,
+        /// Half length, m.
+        half_length: f64,
+    },
+}
+
+impl Shape {
+    /// Height of the object's centre above its resting face, m.
+    pub fn rest_height(&self) -> f64 {
+        match *self {
+            Shape::Ball { radius } => radius,
+            Shape::Cuboid { half_extents } => half_extents[2],
+            Shape::Cylinder { half_height, .. } => half_height,
+            Shape::Prism { .. } => 0.0,
+        }
+    }
+}
+
+/// An object on the table.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// Name.
+    pub name: String,
+    /// Shape.
+    #[serde(flatten)]
+    pub shape: Shape,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Where it rests: x, y on the table (m); z is its resting height unless given.
+    pub at: [f64; 2],
+    /// Height of its base above the table top, m (0: on the table).
+    #[serde(default)]
+    pub base_z: f64,
+    /// Coulomb friction coefficient.
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Fixed in place (a wall, a cabinet) instead of free.
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+fn default_friction() -> f64 {
+    0.8
+}
+
+/// What happened to one object so far.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ObjectEvents {
+    /// Whether the hand holds it now (touched by two fingers or more, or a finger and the
+    /// palm, and off the table).
+    pub held: bool,
+    /// Times it fell from the hand: held, then touching no finger while off the table.
+    pub drops: u32,
+    /// Times it slipped: held, and moved more than [`SLIP_M`] relative to the palm while
+    /// still held.
+    pub slips: u32,
+    /// Longest time it was held without a break, s.
+    pub longest_hold_s: f64,
+    /// How long the current hold has lasted, s.
+    pub hold_s: f64,
+}
+
+/// A held object moving this far relative to the palm counts as a slip, m.
+pub const SLIP_M: f64 = 0.005;
+
+/// Tracks [`ObjectEvents`] from what touches the object each step.
+#[derive(Debug, Clone, Default)]
+pub struct GraspMonitor {
+    /// The events.
+    pub events: ObjectEvents,
+    /// The object's position in the palm frame when the hold began (or after the last slip).
+    anchor: Option<Vector3<f64>>,
+}
+
+impl GraspMonitor {
+    /// One step: which fingers touch it, whether the palm or the table does, where it is in
+    /// the palm frame, the step length.
+    pub fn update(
+        &mut self,
+        fingers_touching: usize,
+        palm_touching: bool,
+        on_table: bool,
+        in_palm: Vector3<f64>,
+        dt: f64,
+    ) {
+        let contacts = fingers_touching + usize::from(palm_touching);
+        let held = contacts >= 2 && fingers_touching >= 1 && !on_table;
+        let e = &mut self.events;
+        if held {
+            e.hold_s += dt;
+            e.longest_hold_s = e.longest_hold_s.max(e.hold_s);
+            match self.anchor {
+                None => self.anchor = Some(in_palm),
+                Some(a) if (in_palm - a).norm() > SLIP_M => {
+                    e.slips += 1;
+                    self.anchor = Some(in_palm);
+                }
+                Some(_) => {}
+            }
+        } else if e.held {
+            // The hold ended: on the table again is a release, anything else a drop — once it
+            // touches no finger.
+            if !on_table && fingers_touching == 0 {
+                e.drops += 1;
+            }
+            e.hold_s = 0.0;
+            self.anchor = None;
+        }
+        if !held && (on_table || fingers_touching == 0) {
+            e.held = false;
+        } else if held {
+            e.held = true;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_hold_that_ends_in_the_air_is_a_drop_and_on_the_table_is_not() {
+        let mut m = GraspMonitor::default();
+        let at = Vector3::zeros();
+        m.update(2, false, false, at, 0.01);
+        assert!(m.events.held);
+        m.update(0, false, false, at, 0.01);
+        assert_eq!(m.events.drops, 1);
+        assert!(!m.events.held);
+        let mut m = GraspMonitor::default();
+        m.update(3, true, false, at, 0.01);
+        m.update(3, true, true, at, 0.01);
+        assert_eq!(m.events.drops, 0);
+        // One finger alone never holds (it only pushes).
+        let mut m = GraspMonitor::default();
+        m.update(1, false, false, at, 0.01);
+        assert!(!m.events.held);
+    }
+
+    #[test]
+    fn moving_in_the_hand_is_a_slip() {
+        let mut m = GraspMonitor::default();
+        m.update(2, false, false, Vector3::zeros(), 0.01);
+        m.update(2, false, false, Vector3::new(0.0, 0.0, -0.004), 0.01);
+        assert_eq!(m.events.slips, 0);
+        m.update(2, false, false, Vector3::new(0.0, 0.0, -0.006), 0.01);
+        assert_eq!(m.events.slips, 1);
+        assert!((m.events.longest_hold_s - 0.03).abs() < 1e-12);
+    }
+}

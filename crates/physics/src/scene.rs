@@ -1,0 +1,363 @@
+//! A hand, a table and objects in one rapier world, stepped at the control period.
+
+use gauntlet_hands::HandModel;
+use nalgebra::{Isometry3, Vector3};
+use rapier3d_f64::prelude::*;
+
+use crate::convert::{isometry, na_vector};
+use crate::hand::SimHand;
+use crate::objects::{GraspMonitor, ObjectEvents, ObjectSpec, Shape};
+
+/// Gravity, m/s², along −z of the world.
+pub const GRAVITY: f64 = 9.81;
+
+/// rapier's length unit for a hand's scene, m.
+pub const LENGTH_UNIT_M: f64 = 0.02;
+
+/// What went wrong building a scene.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PhysicsError {
+    /// A bad value, named.
+    #[error("{what} = {value} {why}")]
+    Parameter {
+        /// Which value.
+        what: String,
+        /// The value.
+        value: f64,
+        /// The rule it breaks.
+        why: &'static str,
+    },
+    /// Slices of the wrong length.
+    #[error("{what}: {got} values where {expected} are needed")]
+    Length {
+        /// Which slice.
+        what: &'static str,
+        /// Needed.
+        expected: usize,
+        /// Given.
+        got: usize,
+    },
+}
+
+struct Object {
+    spec: ObjectSpec,
+    body: RigidBodyHandle,
+    collider: ColliderHandle,
+    monitor: GraspMonitor,
+}
+
+/// A hand, a table (its top at z = 0) and objects.
+pub struct Scene {
+    world: PhysicsWorld,
+    hand: SimHand,
+    table: ColliderHandle,
+    objects: Vec<Object>,
+    dt: f64,
+    angles: Vec<f64>,
+    velocities: Vec<f64>,
+    tau_ext: Vec<f64>,
+    finger_force: Vec<Vector3<f64>>,
+    steps: u64,
+}
+
+impl std::fmt::Debug for Scene {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Scene")
+            .field("hand", &self.hand.model().name)
+            .field("objects", &self.objects.len())
+            .field("dt", &self.dt)
+            .finish()
+    }
+}
+
+impl Scene {
+    /// A scene of `model` with its palm at `world_from_palm` and its degrees of freedom at
+    /// `dofs`, `objects` on the table, stepped every `dt` s.
+    pub fn new(
+        model: &HandModel,
+        world_from_palm: &Isometry3<f64>,
+        dofs: &[f64],
+        objects: &[ObjectSpec],
+        dt: f64,
+    ) -> Result<Self, PhysicsError> {
+        if !(dt.is_finite() && dt > 0.0 && dt <= 0.01) {
+            return Err(PhysicsError::Parameter {
+                what: "dt".into(),
+                value: dt,
+                why: "must be a period in (0, 0.01] s",
+            });
+        }
+        if dofs.len() != model.dofs() {
+            return Err(PhysicsError::Length {
+                what: "dofs",
+                expected: model.dofs(),
+                got: dofs.len(),
+            });
+        }
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -GRAVITY);
+        world.integration_parameters.dt = dt;
+        // Hands and their objects are centimetres across: rapier's allowed penetration and
+        // contact prediction distance scale with this (0.1 mm and 0.4 mm instead of 5 and 20).
+        world.integration_parameters.length_unit = LENGTH_UNIT_M;
+        let (_, table) = world.insert(
+            RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)),
+            ColliderBuilder::cuboid(0.8, 0.8, 0.05).friction(0.6),
+        );
+        let hand = SimHand::build(&mut world, model, world_from_palm, dofs, 1.0);
+        let mut out = Vec::new();
+        for spec in objects {
+            out.push(Self::insert_object(&mut world, spec)?);
+        }
+        let n = model.dofs();
+        let mut scene = Self {
+            world,
+            hand,
+            table,
+            objects: out,
+            dt,
+            angles: vec![0.0; n],
+            velocities: vec![0.0; n],
+            tau_ext: vec![0.0; n],
+            finger_force: vec![Vector3::zeros(); model.fingers.len()],
+            steps: 0,
+        };
+        scene
+            .hand
+            .read(&scene.world, &mut scene.angles, &mut scene.velocities);
+        Ok(scene)
+    }
+
+    fn insert_object(world: &mut PhysicsWorld, spec: &ObjectSpec) -> Result<Object, PhysicsError> {
+        let bad = |what: &str, value: f64| PhysicsError::Parameter {
+            what: format!("object {:?} {what}", spec.name),
+            value,
+            why: "must be a positive number",
+        };
+        let positive = |what: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(bad(what, v))
+            }
+        };
+        positive("mass", spec.mass)?;
+        positive("friction", spec.friction)?;
+        let (collider, z) = match spec.shape {
+            Shape::Ball { radius } => {
+                positive("radius", radius)?;
+                (ColliderBuilder::ball(radius), radius)
+            }
+            Shape::Cuboid {
+                half_extents: [x, y, h],
+            } => {
+                for (w, v) in [
+                    ("half_extents.x", x),
+                    ("half_extents.y", y),
+                    ("half_extents.z", h),
+                ] {
+                    positive(w, v)?;
+                }
+                (ColliderBuilder::cuboid(x, y, h), h)
+            }
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => {
+                positive("radius", radius)?;
+                positive("half_height", half_height)?;
+                // parry's cylinder stands along y; the block stands along z.
+                let c = ColliderBuilder::cylinder(half_height, radius).rotation(Vector::new(
+                    std::f64::consts::FRAC_PI_2,
+                    0.0,
+                    0.0,
+                ));
+                (c, half_height)
+            }
+            Shape::Prism { side, half_length } => {
+                positive("side", side)?;
+                positive("half_length", half_length)?;
+                let h = side * 3f64.sqrt() / 2.0;
+                let mut pts = Vec::new();
+                for y in [-half_length, half_length] {
+                    for (x, z) in [(-side / 2.0, 0.0), (side / 2.0, 0.0), (0.0, h)] {
+                        pts.push(Vector::new(x, y, z));
+                    }
+                }
+                let Some(c) = ColliderBuilder::convex_hull(&pts) else {
+                    return Err(bad("side", side));
+                };
+                (c, 0.0)
+            }
+        };
+        let [x, y] = spec.at;
+        if !(x.is_finite() && y.is_finite() && spec.base_z.is_finite()) {
+            return Err(PhysicsError::Parameter {
+                what: format!("object {:?} at", spec.name),
+                value: if x.is_finite() { y } else { x },
+                why: "must be finite",
+            });
+        }
+        let body = if spec.fixed {
+            RigidBodyBuilder::fixed()
+        } else {
+            RigidBodyBuilder::dynamic().ccd_enabled(true)
+        }
+        .translation(Vector::new(x, y, z + spec.base_z));
+        let (body, collider) = world.insert(body, collider.mass(spec.mass).friction(spec.friction));
+        Ok(Object {
+            spec: spec.clone(),
+            body,
+            collider,
+            monitor: GraspMonitor::default(),
+        })
+    }
+
+    /// One period: the palm moves to `world_from_palm`, the actuators apply `torque` (N·m per
+    /// degree of freedom; a non-finite one applies nothing), the world steps, the sensors read.
+    pub fn step(&mut self, world_from_palm: &Isometry3<f64>, torque: &[f64]) {
+        self.hand.set_palm(&mut self.world, world_from_palm);
+        self.hand.apply_torques(&mut self.world, torque);
+        self.world.step();
+        self.steps += 1;
+        self.hand
+            .read(&self.world, &mut self.angles, &mut self.velocities);
+        self.hand.sense(
+            &self.world,
+            self.dt,
+            &mut self.tau_ext,
+            &mut self.finger_force,
+        );
+        self.watch_objects();
+    }
+
+    fn watch_objects(&mut self) {
+        let palm = self.hand.palm(&self.world);
+        let fingers = self.hand.model().fingers.len();
+        for o in &mut self.objects {
+            let mut touched = vec![false; fingers];
+            let (mut palm_touch, mut table_touch) = (false, false);
+            for pair in self.world.narrow_phase.contact_pairs_with(o.collider) {
+                if !pair.has_any_active_contact() {
+                    continue;
+                }
+                let other = if pair.collider1 == o.collider {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                if other == self.table {
+                    table_touch = true;
+                    continue;
+                }
+                let Some(body) = self.world.colliders.get(other).and_then(|c| c.parent()) else {
+                    continue;
+                };
+                if body == self.hand.palm {
+                    palm_touch = true;
+                } else if let Some(li) = self.hand.link_of(body) {
+                    touched[self.hand.links[li].finger] = true;
+                }
+            }
+            let at = na_vector(self.world.bodies[o.body].translation());
+            let in_palm = palm
+                .inverse_transform_point(&nalgebra::Point3::from(at))
+                .coords;
+            let n = touched.iter().filter(|t| **t).count();
+            o.monitor
+                .update(n, palm_touch, table_touch, in_palm, self.dt);
+        }
+    }
+
+    /// The hand's model.
+    pub fn model(&self) -> &HandModel {
+        self.hand.model()
+    }
+
+    /// Angles of the degrees of freedom, rad.
+    pub fn angles(&self) -> &[f64] {
+        &self.angles
+    }
+
+    /// Velocities of the degrees of freedom, rad/s.
+    pub fn velocities(&self) -> &[f64] {
+        &self.velocities
+    }
+
+    /// External (contact) torque on each degree of freedom, N·m, in its positive sense.
+    pub fn tau_ext(&self) -> &[f64] {
+        &self.tau_ext
+    }
+
+    /// Contact force on each finger, N, world frame (what the finger receives).
+    pub fn finger_forces(&self) -> &[Vector3<f64>] {
+        &self.finger_force
+    }
+
+    /// Every joint's angle (actuated and coupled), rad, in model order.
+    pub fn joint_angles(&self, out: &mut Vec<f64>) {
+        self.hand.joint_angles(&self.world, out);
+    }
+
+    /// Gravity in the palm frame, m/s² (for feed-forward).
+    pub fn gravity_in_palm(&self) -> Vector3<f64> {
+        let palm = self.hand.palm(&self.world);
+        palm.rotation.inverse() * Vector3::new(0.0, 0.0, -GRAVITY)
+    }
+
+    /// Each finger's tip in the world, m (the model's tip point on the engine's last link).
+    pub fn fingertips_world(&self) -> Vec<Vector3<f64>> {
+        self.hand.fingertips(&self.world)
+    }
+
+    /// The palm's pose in the world.
+    pub fn palm(&self) -> Isometry3<f64> {
+        self.hand.palm(&self.world)
+    }
+
+    /// Object `i`'s pose in the world.
+    pub fn object_pose(&self, i: usize) -> Option<Isometry3<f64>> {
+        self.objects
+            .get(i)
+            .map(|o| isometry(self.world.bodies[o.body].position()))
+    }
+
+    /// What has happened to object `i`.
+    pub fn object_events(&self, i: usize) -> Option<ObjectEvents> {
+        self.objects.get(i).map(|o| o.monitor.events)
+    }
+
+    /// The objects' specifications.
+    pub fn objects(&self) -> impl Iterator<Item = &ObjectSpec> {
+        self.objects.iter().map(|o| &o.spec)
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Control period, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Bodies' positions as one vector (for determinism checks): every link and object.
+    pub fn snapshot(&self) -> Vec<f64> {
+        let mut out = Vec::new();
+        for (_, b) in self.world.bodies.iter() {
+            let p = b.position();
+            out.extend([
+                p.translation.x,
+                p.translation.y,
+                p.translation.z,
+                p.rotation.x,
+                p.rotation.y,
+                p.rotation.z,
+                p.rotation.w,
+            ]);
+        }
+        out
+    }
+}
