@@ -269,12 +269,23 @@ pub fn min_jerk(s: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::preshape::Preshapes;
 
+    /// A preshape that closes the index finger's flexions by 0.6 rad and nothing else.
     fn setup() -> (HandModel, Preshape, GraspParams) {
         let model = HandModel::embedded("hit-dlr").unwrap();
-        let shapes = Preshapes::embedded(&model, "hit-dlr").unwrap();
-        let p = shapes.get("small-precision").unwrap().clone();
+        let open = vec![0.2; model.dofs()];
+        let mut close = open.clone();
+        for name in ["index_proximal", "index_medial"] {
+            close[model.dof(name).unwrap()] += 0.6;
+        }
+        let p = Preshape {
+            name: "test".into(),
+            description: String::new(),
+            open,
+            close,
+            fingers: vec![model.finger("index").unwrap()],
+            centre: nalgebra::Vector3::zeros(),
+        };
         (model, p, GraspParams::embedded())
     }
 

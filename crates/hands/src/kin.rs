@@ -130,6 +130,45 @@ pub fn gravity_torques(model: &HandModel, dofs: &[f64], gravity: &Vector3<f64>, 
     }
 }
 
+/// Per-finger inverse kinematics: move `finger`'s degrees of freedom in `dofs` (the others are
+/// untouched) so its tip approaches `target` (palm frame, m), by damped least squares over its
+/// coupled Jacobian, within the joints' limits. Returns the remaining distance, m.
+pub fn reach(
+    model: &HandModel,
+    finger: usize,
+    target: &Vector3<f64>,
+    dofs: &mut [f64],
+    movable: &dyn Fn(usize) -> bool,
+    iterations: usize,
+) -> f64 {
+    let f = &model.fingers[finger];
+    let mut err = target - fingertip(f, dofs);
+    for _ in 0..iterations {
+        if err.norm() < 1e-5 {
+            break;
+        }
+        let mut jac = tip_jacobian(f, dofs);
+        for c in 0..jac.n {
+            if !movable(jac.dofs[c]) {
+                jac.m.column_mut(c).fill(0.0);
+            }
+        }
+        let jjt: Matrix3<f64> = jac.m * jac.m.transpose() + Matrix3::identity() * 1e-4;
+        let Some(y) = jjt.cholesky().map(|c| c.solve(&err)) else {
+            break;
+        };
+        for c in 0..jac.n {
+            let d = jac.dofs[c];
+            let (lo, hi) = model.dof_limits[d];
+            // A step of at most 0.2 rad keeps the linearisation honest.
+            let step = jac.m.column(c).dot(&y).clamp(-0.2, 0.2);
+            dofs[d] = (dofs[d] + step).clamp(lo, hi);
+        }
+        err = target - fingertip(f, dofs);
+    }
+    err.norm()
+}
+
 /// Every fingertip of `model` in the palm frame.
 pub fn fingertips(model: &HandModel, dofs: &[f64]) -> Vec<Vector3<f64>> {
     model.fingers.iter().map(|f| fingertip(f, dofs)).collect()
@@ -223,6 +262,25 @@ mod tests {
                 model.dof_names[d],
                 tau[d]
             );
+        }
+    }
+
+    #[test]
+    fn reach_puts_a_fingertip_on_a_reachable_target_within_limits() {
+        let model = HandModel::embedded("hit-dlr").unwrap();
+        let f = model.finger("index").unwrap();
+        let goal = pose(&model, |d| 0.3 + 0.1 * (d % 3) as f64);
+        let target = fingertip(&model.fingers[f], &goal);
+        let mut q = pose(&model, |_| 0.5);
+        let before = q.clone();
+        let left = reach(&model, f, &target, &mut q, &|_| true, 100);
+        assert!(left < 1e-4, "{left}");
+        for d in 0..model.dofs() {
+            let (lo, hi) = model.dof_limits[d];
+            assert!(q[d] >= lo && q[d] <= hi);
+            if !model.fingers[f].dofs().contains(&d) {
+                assert_eq!(q[d], before[d], "another finger moved");
+            }
         }
     }
 

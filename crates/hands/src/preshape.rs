@@ -1,7 +1,11 @@
 //! Seed 001's six preshapes as data (`assets/hands/*_preshapes.toml`): for each, the hand's
-//! open posture (where button 2 sends it) and the closing target of its autonomous grasp
-//! (button 3 closes toward it until contact). Degrees of freedom a preshape does not name are
-//! 0 in the posture and do not move when it closes.
+//! open posture (where button 2 sends it), the fingers its autonomous grasp closes (button 3)
+//! and the degrees of freedom that close them (flexions; abductions and the thumb's base keep
+//! the preshape). The closing target is computed, not listed: each closing finger's tip aimed
+//! through the centroid of the closing fingertips (the grasp centre) and [`OVERSHOOT`] beyond
+//! it, by per-finger inverse kinematics over its closing degrees of freedom with the couplings
+//! and limits — the tips converge on the object whatever its size, and contact stops them. Degrees of freedom a preshape does not
+//! name are 0 in the posture.
 
 use serde::Deserialize;
 
@@ -29,7 +33,16 @@ pub struct Preshape {
     pub open: Vec<f64>,
     /// The closing target, rad per degree of freedom.
     pub close: Vec<f64>,
+    /// The fingers that close.
+    pub fingers: Vec<usize>,
+    /// The grasp centre: the centroid of the closing fingertips in the open posture, palm
+    /// frame, m.
+    pub centre: nalgebra::Vector3<f64>,
 }
+
+/// How far past the grasp centre a closing fingertip is aimed, as a fraction of its distance
+/// to it.
+pub const OVERSHOOT: f64 = 0.3;
 
 impl Preshape {
     /// Which way each degree of freedom closes: +1, −1, or 0 (it does not move).
@@ -67,7 +80,8 @@ struct FilePreshape {
     name: String,
     description: String,
     open_deg: toml::Table,
-    close_deg: toml::Table,
+    fingers: Vec<String>,
+    closing: Vec<String>,
 }
 
 impl Preshapes {
@@ -118,12 +132,48 @@ impl Preshapes {
                 Ok(q)
             };
             let open = posture(&p.open_deg, "open_deg")?;
-            let mut close = posture(&p.close_deg, "close_deg")?;
-            // A degree of freedom the closing target leaves out stays where the posture put it.
-            for (d, c) in close.iter_mut().enumerate() {
-                if !p.close_deg.contains_key(&hand.dof_names[d]) {
-                    *c = open[d];
-                }
+            let mut fingers = Vec::new();
+            for name in &p.fingers {
+                let f = hand.finger(name).ok_or_else(|| {
+                    config(
+                        origin,
+                        format!(
+                            "preshape {:?} fingers: {name:?} is not a finger of {}",
+                            p.name, hand.name
+                        ),
+                    )
+                })?;
+                fingers.push(f);
+            }
+            if fingers.is_empty() {
+                return Err(config(
+                    origin,
+                    format!("preshape {:?} closes no finger", p.name),
+                ));
+            }
+            let tips: Vec<_> = fingers
+                .iter()
+                .map(|&f| crate::kin::fingertip(&hand.fingers[f], &open))
+                .collect();
+            let centre =
+                tips.iter().fold(nalgebra::Vector3::zeros(), |a, t| a + t) / tips.len() as f64;
+            let mut closing = vec![false; hand.dofs()];
+            for name in &p.closing {
+                let d = hand.dof(name).ok_or_else(|| {
+                    config(
+                        origin,
+                        format!(
+                            "preshape {:?} closing: {name:?} is not a degree of freedom of {}",
+                            p.name, hand.name
+                        ),
+                    )
+                })?;
+                closing[d] = true;
+            }
+            let mut close = open.clone();
+            for (&f, tip) in fingers.iter().zip(&tips) {
+                let target = centre + (centre - tip) * OVERSHOOT;
+                crate::kin::reach(hand, f, &target, &mut close, &|d| closing[d], 200);
             }
             if shapes.iter().any(|s: &Preshape| s.name == p.name) {
                 return Err(config(
@@ -136,6 +186,8 @@ impl Preshapes {
                 description: p.description,
                 open,
                 close,
+                fingers,
+                centre,
             });
         }
         Ok(Self {

@@ -208,9 +208,14 @@ impl SimHand {
         &self.model
     }
 
-    /// Move the palm to `world_from_palm` over the next step (the arm carries it).
+    /// Put the palm at `world_from_palm` for the next step (the arm carries it). rapier's
+    /// multibody takes its fixed root's pose from the body at the start of each step and
+    /// overwrites the body afterwards, so a kinematic target would never move it: the pose is
+    /// set directly and the fingers follow with their joint angles unchanged — the arm's motion
+    /// reaches objects through contact position correction, not as a velocity (fine at the
+    /// arm speeds teleoperation uses; a thrown object would not see it).
     pub(crate) fn set_palm(&self, world: &mut PhysicsWorld, world_from_palm: &Isometry3<f64>) {
-        world.bodies[self.palm].set_next_kinematic_position(pose(world_from_palm));
+        world.bodies[self.palm].set_position(pose(world_from_palm), true);
     }
 
     /// The palm's pose.
