@@ -6,7 +6,7 @@
 Connects `RTDEReceiveInterface(HOST)` with its default variable list and frequency (500 Hz on an
 e-Series), samples for SECONDS (default 2), and prints JSON: whether it connected, the robot,
 safety and runtime modes, how many distinct states its polling saw, and the first and last (timestamp, actual q).
-Used by crates/gauntlet/tests/ur_rtde.rs against `gauntlet fake-ur`.
+Used by crates/gauntlet/tests/it/ur_rtde.rs against `gauntlet fake-ur`.
 """
 import json
 import sys

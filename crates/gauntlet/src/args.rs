@@ -233,7 +233,7 @@ pub enum Command {
         out: Option<PathBuf>,
     },
     /// Experiments from the seeds, run in simulation: `tracking` is seed 003's PID-vs-fuzzy
-    /// comparison.
+    /// comparison, `autograsp` seed 001's autonomous grasps in contact physics.
     Experiment {
         #[command(subcommand)]
         command: ExperimentCommand,
@@ -289,6 +289,26 @@ pub enum ExperimentCommand {
         #[arg(long, value_name = "DIR", default_value = "runs/experiment-tracking")]
         out: PathBuf,
         /// Print the summary as JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Seed 001's three autonomous grasps (Fig. 10: a small cube by the fingertips, a bottle by
+    /// a cylindrical power grasp, a ball by the fingertips) with the HIT/DLR hand in contact
+    /// physics at 1 kHz: preshape, approach, close, lift 0.1 m, hold — each under seed 001's
+    /// parallel torque/position autograsp and under full teleoperation with hand tremor. Prints
+    /// held or not, rise, drops, slips, joint switches and the holding torque's mean and
+    /// standard deviation; writes Fig. 11's joint angles and torques as autograsp.csv.
+    Autograsp {
+        /// The operator's tremor under teleoperation (standard deviation, rad).
+        #[arg(long, default_value_t = 0.02)]
+        tremor: f64,
+        /// Seed of the tremor.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Where autograsp.csv goes.
+        #[arg(long, value_name = "DIR", default_value = "runs/experiment-autograsp")]
+        out: PathBuf,
+        /// Print the table as JSON.
         #[arg(long)]
         json: bool,
     },

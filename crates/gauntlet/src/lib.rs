@@ -4,6 +4,7 @@
 //! `gauntlet-*` crates (see the workspace README). [`scenarios`] holds the scenarios, one per file,
 //! [`pipeline::Pipeline`] is seed 000's operator-side pipeline.
 
+pub mod autograsp;
 pub mod calibrate;
 pub mod config;
 pub mod devices;

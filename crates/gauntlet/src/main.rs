@@ -505,6 +505,29 @@ fn run(cli: Cli) -> Result<Exit> {
             );
             return Ok(Exit::Success);
         }
+        Command::Experiment {
+            command:
+                ExperimentCommand::Autograsp {
+                    tremor,
+                    seed,
+                    out,
+                    json,
+                },
+        } => {
+            let o = gauntlet::autograsp::AutograspOptions {
+                tremor_rad: tremor,
+                seed,
+                out,
+            };
+            let rows = gauntlet::autograsp::autograsp(&o, |line| eprintln!("{line}"))?;
+            emit(&if json {
+                serde_json::to_string_pretty(&rows)? + "\n"
+            } else {
+                gauntlet::autograsp::table(&rows)
+            })?;
+            eprintln!("wrote {}/autograsp.csv", o.out.display());
+            return Ok(Exit::Success);
+        }
         Command::Mine { command } => {
             match command {
                 MineCommand::Grasps {

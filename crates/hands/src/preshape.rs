@@ -82,6 +82,9 @@ struct FilePreshape {
     open_deg: toml::Table,
     fingers: Vec<String>,
     closing: Vec<String>,
+    /// Where the object sits in the palm frame (m), for grasps against the palm; the
+    /// fingertips' centroid when absent.
+    centre: Option<[f64; 3]>,
 }
 
 impl Preshapes {
@@ -155,8 +158,20 @@ impl Preshapes {
                 .iter()
                 .map(|&f| crate::kin::fingertip(&hand.fingers[f], &open))
                 .collect();
-            let centre =
-                tips.iter().fold(nalgebra::Vector3::zeros(), |a, t| a + t) / tips.len() as f64;
+            let centre = match p.centre {
+                Some([x, y, z]) if x.is_finite() && y.is_finite() && z.is_finite() => {
+                    nalgebra::Vector3::new(x, y, z)
+                }
+                Some(c) => {
+                    return Err(config(
+                        origin,
+                        format!("preshape {:?} centre = {c:?} must be finite", p.name),
+                    ));
+                }
+                None => {
+                    tips.iter().fold(nalgebra::Vector3::zeros(), |a, t| a + t) / tips.len() as f64
+                }
+            };
             let mut closing = vec![false; hand.dofs()];
             for name in &p.closing {
                 let d = hand.dof(name).ok_or_else(|| {

@@ -36,6 +36,7 @@ pub(crate) struct LinkRef {
 pub struct SimHand {
     pub(crate) model: HandModel,
     pub(crate) palm: RigidBodyHandle,
+    wrist: RigidBodyHandle,
     pub(crate) links: Vec<LinkRef>,
     /// For each degree of freedom, the index in `links` of its actuated joint.
     dof_link: Vec<usize>,
@@ -56,7 +57,9 @@ impl SimHand {
     ) -> Self {
         let mut q = dofs.to_vec();
         model.clamp(&mut q);
-        let palm_body = RigidBodyBuilder::kinematic_position_based().pose(pose(world_from_palm));
+        let palm_body = RigidBodyBuilder::dynamic()
+            .pose(pose(world_from_palm))
+            .angular_damping(0.0);
         let palm_collider = ColliderBuilder::cuboid(
             model.palm.half_extents.x,
             model.palm.half_extents.y,
@@ -66,6 +69,13 @@ impl SimHand {
         .friction(friction)
         .mass(model.palm.mass);
         let (palm, _) = world.insert(palm_body, palm_collider);
+        // The arm's flange: a kinematic body the palm is welded to, so the hand moves with the
+        // velocity the arm gives it (contacts see it) rather than jumping to each pose.
+        let wrist = world
+            .insert_body(RigidBodyBuilder::kinematic_position_based().pose(pose(world_from_palm)));
+        world
+            .impulse_joints
+            .insert(wrist, palm, FixedJointBuilder::new().build(), true);
         let mut links = Vec::new();
         let mut dof_link = vec![usize::MAX; model.dofs()];
         let mut frames = [Isometry3::identity(); gauntlet_hands::kin::FINGER_JOINTS];
@@ -132,6 +142,7 @@ impl SimHand {
         let mut hand = Self {
             model: model.clone(),
             palm,
+            wrist,
             links,
             dof_link,
             multibody: index,
@@ -181,8 +192,8 @@ impl SimHand {
         for c in couplings {
             mb.add_dof_coupling(c);
         }
-        // The root is a kinematic body: the first forward kinematics makes it the multibody's
-        // fixed root (dropping its six free coordinates); then the joints take their angles.
+        // The root (the palm) is a dynamic body: the multibody's first six coordinates are its
+        // free motion; then the joints take their angles.
         mb.forward_kinematics(bodies, true);
         let mut disp = vec![0.0; mb.ndofs()];
         for (l, a) in self.links.iter().zip(&angles) {
@@ -208,14 +219,9 @@ impl SimHand {
         &self.model
     }
 
-    /// Put the palm at `world_from_palm` for the next step (the arm carries it). rapier's
-    /// multibody takes its fixed root's pose from the body at the start of each step and
-    /// overwrites the body afterwards, so a kinematic target would never move it: the pose is
-    /// set directly and the fingers follow with their joint angles unchanged — the arm's motion
-    /// reaches objects through contact position correction, not as a velocity (fine at the
-    /// arm speeds teleoperation uses; a thrown object would not see it).
+    /// Move the arm's flange, and the palm welded to it, to `world_from_palm` over the next step.
     pub(crate) fn set_palm(&self, world: &mut PhysicsWorld, world_from_palm: &Isometry3<f64>) {
-        world.bodies[self.palm].set_position(pose(world_from_palm), true);
+        world.bodies[self.wrist].set_next_kinematic_position(pose(world_from_palm));
     }
 
     /// The palm's pose.

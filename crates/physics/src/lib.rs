@@ -28,7 +28,9 @@ mod convert;
 mod hand;
 mod objects;
 mod scene;
+mod trial;
 
 pub use hand::SimHand;
 pub use objects::{GraspMonitor, ObjectEvents, ObjectSpec, SLIP_M, Shape};
-pub use scene::{GRAVITY, PhysicsError, Scene};
+pub use scene::{GRAVITY, LENGTH_UNIT_M, PhysicsError, Scene};
+pub use trial::{HandMode, Sample, TREMOR_HZ, TrialResult, TrialSpec, run_trial};

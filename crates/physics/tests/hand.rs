@@ -188,9 +188,10 @@ fn contact_torques_balance_the_actuator_and_give_the_contact_force_through_j_inv
     let from_torques = palm.rotation * kin::tip_force(&jac, &taus);
     let engine = scene.finger_forces()[index];
     assert!(engine.norm() > 0.3, "contact force {engine}");
-    // The contact point is on the capsule's surface near, not at, the tip point: a few percent.
+    // J_F⁻ᵀ takes the force at the tip point; the contact sits on the capsule's surface, up to
+    // its radius (9.5 mm) off it, on a lever of about 80 mm: some 12 % at most (measured 11 %).
     assert!(
-        (from_torques - engine).norm() < 0.1 * engine.norm(),
+        (from_torques - engine).norm() < 0.15 * engine.norm(),
         "J⁻ᵀτ {from_torques} vs engine {engine}"
     );
 }

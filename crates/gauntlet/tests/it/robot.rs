@@ -1,7 +1,7 @@
 //! `gauntlet fake-ur` and `gauntlet run --robot ur://…`: seed 000's scenario driving a UR over
 //! RTDE, end to end across two processes.
 
-mod common;
+use crate::common;
 
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};

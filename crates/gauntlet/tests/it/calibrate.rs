@@ -1,8 +1,6 @@
 //! `gauntlet calibrate` driven through its prompts, the glove a CyberGlove double whose posture
 //! changes pose by pose; the file it writes loads as a calibration.
 
-mod common;
-
 use std::io::{BufRead, BufReader, Write};
 use std::process::{Command, Stdio};
 

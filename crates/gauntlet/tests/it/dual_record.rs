@@ -12,7 +12,7 @@ use gauntlet::scenarios::RunOptions;
 use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO, DualSummary};
 use gauntlet_record::JointStateMsg;
 
-mod common;
+use crate::common;
 use common::{python, tool};
 
 fn temp(name: &str) -> PathBuf {

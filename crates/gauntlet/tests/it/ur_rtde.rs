@@ -2,7 +2,7 @@
 //! (`RTDEReceiveInterface`, PyPI `ur-rtde`, through `tools/check_ur_rtde.py`), while Gauntlet's
 //! own driver moves the arm.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 use std::time::{Duration, Instant};

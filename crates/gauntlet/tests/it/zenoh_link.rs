@@ -4,7 +4,7 @@
 //! scenario drives the robot from a second process (`gauntlet run --robot zenoh://…`) and the
 //! robot halts when the operator goes away.
 
-mod common;
+use crate::common;
 
 use std::process::{Child, Command, Stdio};
 

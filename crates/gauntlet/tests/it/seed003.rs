@@ -1,6 +1,6 @@
 //! Seed 003 through the binary: `gauntlet experiment tracking` and `gauntlet mine`.
 
-mod common;
+use crate::common;
 
 use common::gauntlet;
 

@@ -1,6 +1,6 @@
 //! The `gauntlet` binary as a user meets it.
 
-mod common;
+use crate::common;
 
 use common::gauntlet;
 

@@ -10,7 +10,7 @@ use gauntlet::replay::{Recording, replay};
 use gauntlet::scenarios::RunOptions;
 use gauntlet::scenarios::glove_fuzzy_ur3e::run;
 
-mod common;
+use crate::common;
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gauntlet-record-{}-{name}", std::process::id()));

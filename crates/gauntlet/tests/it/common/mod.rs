@@ -1,6 +1,6 @@
 //! What the integration tests share: running the binary, and the reference tools of `tools/`
 //! with the Python that `tools/setup.sh` made.
-#![allow(dead_code)] // each test binary uses some of these
+#![allow(dead_code)] // not every helper is used by every module
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -1,7 +1,7 @@
 //! `gauntlet devices`: the list, and a device streamed live — a CyberGlove double on a
 //! pseudo-terminal, a UDP glove stream.
 
-mod common;
+use crate::common;
 
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
