@@ -34,7 +34,7 @@ pub struct Row {
 pub struct JointMap {
     /// Name (which table of which seed).
     pub name: String,
-    /// The hand it drives (a name of [`crate::model::EMBEDDED`]).
+    /// The hand it drives (a name `HandModel::embedded` knows).
     pub hand: String,
     /// Sensors the glove gives.
     pub sensors: usize,
