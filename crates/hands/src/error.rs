@@ -62,3 +62,21 @@ pub(crate) fn check_finite(what: &'static str, values: &[f64]) -> Result<(), Han
         None => Ok(()),
     }
 }
+
+/// The text of the shipped file `name` in `table`, or an error listing what is shipped.
+pub(crate) fn shipped<'a>(
+    table: &[(&str, &'a str)],
+    name: &str,
+    what: &str,
+) -> Result<&'a str, HandError> {
+    match table.iter().find(|(n, _)| *n == name) {
+        Some((_, text)) => Ok(text),
+        None => {
+            let names: Vec<&str> = table.iter().map(|(n, _)| *n).collect();
+            Err(config(
+                name,
+                format!("no such {what} (shipped: {})", names.join(", ")),
+            ))
+        }
+    }
+}

@@ -96,13 +96,7 @@ fn one() -> f64 {
 impl JointMap {
     /// One of the shipped tables by name, checked against its hand.
     pub fn embedded(name: &str) -> Result<(Self, HandModel), HandError> {
-        let (_, text) = EMBEDDED.iter().find(|(n, _)| *n == name).ok_or_else(|| {
-            let names: Vec<&str> = EMBEDDED.iter().map(|(n, _)| *n).collect();
-            config(
-                name,
-                format!("no such mapping (shipped: {})", names.join(", ")),
-            )
-        })?;
+        let text = crate::error::shipped(&EMBEDDED, name, "mapping")?;
         let origin = format!("embedded: {name}");
         let hand_name: String = toml::from_str::<FileMap>(text)
             .map_err(|e| config(&origin, e.to_string()))?

@@ -186,13 +186,7 @@ fn vec3(v: [f64; 3]) -> Vector3<f64> {
 impl HandModel {
     /// One of the shipped hands by name (`hit-dlr`, `sah`, `sdh`).
     pub fn embedded(name: &str) -> Result<Self, HandError> {
-        let (_, text) = EMBEDDED.iter().find(|(n, _)| *n == name).ok_or_else(|| {
-            let names: Vec<&str> = EMBEDDED.iter().map(|(n, _)| *n).collect();
-            config(
-                name,
-                format!("no such hand (shipped: {})", names.join(", ")),
-            )
-        })?;
+        let text = crate::error::shipped(&EMBEDDED, name, "hand")?;
         Self::from_toml(text, &format!("embedded: {name}"))
     }
 

@@ -90,10 +90,7 @@ struct FilePreshape {
 impl Preshapes {
     /// The shipped preshapes of `hand`.
     pub fn embedded(hand: &HandModel, name: &str) -> Result<Self, HandError> {
-        let (_, text) = EMBEDDED
-            .iter()
-            .find(|(n, _)| *n == name)
-            .ok_or_else(|| config(name, "no preshapes shipped for this hand"))?;
+        let text = crate::error::shipped(&EMBEDDED, name, "preshapes")?;
         Self::from_toml(text, &format!("embedded: {name} preshapes"), hand)
     }
 
