@@ -58,6 +58,7 @@ impl SimHand {
         let mut q = dofs.to_vec();
         model.clamp(&mut q);
         let palm_body = RigidBodyBuilder::dynamic()
+            .can_sleep(false)
             .pose(pose(world_from_palm))
             .angular_damping(0.0);
         let palm_collider = ColliderBuilder::cuboid(
@@ -85,6 +86,7 @@ impl SimHand {
             let mut parent = palm;
             for (ji, j) in f.joints.iter().enumerate().take(n) {
                 let body = RigidBodyBuilder::dynamic()
+                    .can_sleep(false)
                     .pose(pose(&(world_from_palm * frames[ji])))
                     .angular_damping(0.0)
                     .linear_damping(0.0);

@@ -2,7 +2,9 @@
 //! `gauntlet-hands` model as a multibody on a kinematic palm the arm carries, torque-driven
 //! joints with limits, armature and damping, coupled joints as DoF coupling constraints,
 //! the joint torques that contacts cause (a joint torque sensor) and each finger's contact
-//! force; a table and the seeds' objects; drops and slips counted.
+//! force; a table and the seeds' objects; drops and slips counted. Nothing sleeps: a hand under
+//! control is never at rest in the solver's sense (rapier would freeze a resting body and ignore
+//! its motors until something woke it).
 //!
 //! Fingers do not collide with each other or with the palm (the multibody's self-contacts are
 //! off): the seeds' grasps do not rely on finger–finger contact, and overlapping capsules at

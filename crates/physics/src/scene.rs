@@ -202,7 +202,9 @@ impl Scene {
         let body = if spec.fixed {
             RigidBodyBuilder::fixed()
         } else {
-            RigidBodyBuilder::dynamic().ccd_enabled(true)
+            RigidBodyBuilder::dynamic()
+                .can_sleep(false)
+                .ccd_enabled(true)
         }
         .translation(Vector::new(x, y, z + spec.base_z));
         let (body, collider) = world.insert(body, collider.mass(spec.mass).friction(spec.friction));
