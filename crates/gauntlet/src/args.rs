@@ -292,7 +292,7 @@ pub enum ExperimentCommand {
         #[arg(long)]
         json: bool,
     },
-    /// Seed 001's three autonomous grasps (Fig. 10: a small cube by the fingertips, a bottle by
+    /// Seed 001's three autonomous grasps (Fig. 10: a small bar by the fingertips, a bottle by
     /// a cylindrical power grasp, a ball by the fingertips) with the HIT/DLR hand in contact
     /// physics at 1 kHz: preshape, approach, close, lift 0.1 m, hold — each under seed 001's
     /// parallel torque/position autograsp and under full teleoperation with hand tremor. Prints
