@@ -4,7 +4,7 @@
 
 use nalgebra::{Isometry3, Matrix3, SMatrix, Translation3, UnitQuaternion, Vector3};
 
-use crate::model::{Drive, Finger, HandModel, joint_angle};
+use crate::model::{Finger, HandModel, joint_angle};
 
 /// Most degrees of freedom one finger may follow (the thumb: base, abduction, two flexions).
 pub const FINGER_DOFS: usize = 4;
@@ -60,10 +60,7 @@ pub fn tip_jacobian(finger: &Finger, dofs: &[f64]) -> TipJacobian {
         m: SMatrix::zeros(),
     };
     for (k, j) in finger.joints.iter().enumerate().take(n) {
-        let (dof, ratio) = match j.drive {
-            Drive::Dof(d) => (d, 1.0),
-            Drive::Coupled { dof, ratio, .. } => (dof, ratio),
-        };
+        let (dof, ratio) = j.follows();
         let col = match jac.dofs[..jac.n].iter().position(|&d| d == dof) {
             Some(c) => c,
             None if jac.n < FINGER_DOFS => {
@@ -112,10 +109,7 @@ pub fn gravity_torques(model: &HandModel, dofs: &[f64], gravity: &Vector3<f64>, 
         let n = link_frames(f, dofs, &mut frames);
         for k in 0..n {
             let j = &f.joints[k];
-            let (dof, ratio) = match j.drive {
-                Drive::Dof(d) => (d, 1.0),
-                Drive::Coupled { dof, ratio, .. } => (dof, ratio),
-            };
+            let (dof, ratio) = j.follows();
             let axis = frames[k].rotation * j.axis.into_inner();
             let origin = frames[k].translation.vector;
             let mut tau = 0.0;

@@ -54,6 +54,17 @@ pub struct Joint {
     pub drive: Drive,
 }
 
+impl Joint {
+    /// The degree of freedom this joint follows and at what ratio (1 for an actuated joint):
+    /// its column in a Jacobian over degrees of freedom, its share of a torque by virtual work.
+    pub fn follows(&self) -> (usize, f64) {
+        match self.drive {
+            Drive::Dof(d) => (d, 1.0),
+            Drive::Coupled { dof, ratio, .. } => (dof, ratio),
+        }
+    }
+}
+
 /// One finger: a chain of joints from a base frame on the palm.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Finger {

@@ -111,12 +111,7 @@ fn a_bad_glove_reading_is_refused_and_the_hand_holds() {
 #[test]
 fn tables_that_name_a_missing_joint_or_sensor_are_refused() {
     let sah = HandModel::embedded("sah").unwrap();
-    let text = gauntlet_hands::JointMap::embedded("seed002-sah")
-        .map(|_| ())
-        .and(Ok(include_str!(
-            "../../../assets/mappings/seed002_table1_sah.toml"
-        )))
-        .unwrap();
+    let text = include_str!("../../../assets/mappings/seed002_table1_sah.toml");
     let bad = text.replacen("joint = \"index_medial\"", "joint = \"index_nothing\"", 1);
     assert!(
         JointMap::from_toml(&bad, "t.toml", &sah)

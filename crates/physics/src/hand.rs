@@ -1,5 +1,5 @@
-//! A hand from a [`HandModel`] as a rapier multibody: the palm a kinematic body the arm
-//! carries, each finger link a dynamic body on a revolute joint with its limits, armature and
+//! A hand from a [`HandModel`] as a rapier multibody: the palm a dynamic body welded to a
+//! kinematic flange the arm moves, each finger link a dynamic body on a revolute joint with its limits, armature and
 //! damping, coupled joints held to their degree of freedom by a DoF coupling constraint
 //! (`q = ratio · q_dof + offset`, solved with the contacts), actuators as torques the caller
 //! gives per degree of freedom. Sensing: angles and velocities per degree of freedom, and the
@@ -371,10 +371,7 @@ impl SimHand {
         }
         tau.iter_mut().for_each(|t| *t = 0.0);
         for (li, l) in self.links.iter().enumerate() {
-            let (dof, ratio) = match self.model.fingers[l.finger].joints[l.joint].drive {
-                Drive::Dof(d) => (d, 1.0),
-                Drive::Coupled { dof, ratio, .. } => (dof, ratio),
-            };
+            let (dof, ratio) = self.model.fingers[l.finger].joints[l.joint].follows();
             tau[dof] += ratio * self.joint_tau[li];
         }
     }

@@ -1,5 +1,5 @@
 //! Contact physics for Gauntlet's hands (rapier3d-f64, deterministic): a hand from a
-//! `gauntlet-hands` model as a multibody on a kinematic palm the arm carries, torque-driven
+//! `gauntlet-hands` model as a multibody whose palm is welded to the arm's flange, torque-driven
 //! joints with limits, armature and damping, coupled joints as DoF coupling constraints,
 //! the joint torques that contacts cause (a joint torque sensor) and each finger's contact
 //! force; a table and the seeds' objects; drops and slips counted. Nothing sleeps: a hand under

@@ -58,6 +58,8 @@ pub struct Scene {
     velocities: Vec<f64>,
     tau_ext: Vec<f64>,
     finger_force: Vec<Vector3<f64>>,
+    /// Scratch: which fingers touch the object being watched.
+    touched: Vec<bool>,
     steps: u64,
 }
 
@@ -121,6 +123,7 @@ impl Scene {
             velocities: vec![0.0; n],
             tau_ext: vec![0.0; n],
             finger_force: vec![Vector3::zeros(); model.fingers.len()],
+            touched: vec![false; model.fingers.len()],
             steps: 0,
         };
         scene
@@ -236,9 +239,9 @@ impl Scene {
 
     fn watch_objects(&mut self) {
         let palm = self.hand.palm(&self.world);
-        let fingers = self.hand.model().fingers.len();
+        let touched = &mut self.touched;
         for o in &mut self.objects {
-            let mut touched = vec![false; fingers];
+            touched.iter_mut().for_each(|t| *t = false);
             let (mut palm_touch, mut table_touch) = (false, false);
             for pair in self.world.narrow_phase.contact_pairs_with(o.collider) {
                 if !pair.has_any_active_contact() {

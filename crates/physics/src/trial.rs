@@ -315,7 +315,7 @@ pub fn run_trial(
                     let (lo, hi) = model.dof_limits[d];
                     let q = spec.preshape.open[d]
                         + s * (spec.preshape.close[d] - spec.preshape.open[d]);
-                    reference[d] = if closing.contains(&d) {
+                    reference[d] = if spec.preshape.closing_sign(d) != 0.0 {
                         (q + shake[d]).clamp(lo, hi)
                     } else {
                         q
