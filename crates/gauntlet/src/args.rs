@@ -23,6 +23,15 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// The hand's actions, as `gauntlet hand` names them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum HandActionArg {
+    /// Go to a preshape (SpaceMouse button 2).
+    Preshape,
+    /// Execute the autonomous grasp from the preshape (button 3).
+    Grasp,
+}
+
 #[derive(Subcommand)]
 pub enum Command {
     /// Run a scenario (default: the embedded `glove-fuzzy-ur3e`, seed 000's grasp experiment
@@ -110,7 +119,36 @@ pub enum Command {
         /// Print the joints every this many seconds (0: never).
         #[arg(long, value_name = "S", default_value_t = 1.0)]
         status_every: f64,
+        /// Also simulate this hand (`hit-dlr`: seed 001's, open around a bottle at its
+        /// workstation) and serve its actions — go to a preshape, execute the autonomous grasp
+        /// — to `gauntlet hand`.
+        #[arg(long, value_name = "HAND")]
+        hand: Option<String>,
         /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Send the hand of a `gauntlet robot --hand …` a goal — seed 001's buttons: (2) go to a
+    /// preshape, (3) execute the autonomous grasp — and print its feedback and its result.
+    Hand {
+        /// `preshape` (with the preshape's name) or `grasp`.
+        #[arg(value_enum)]
+        action: HandActionArg,
+        /// The preshape's name (for `preshape`), e.g. `cylinder-power`.
+        name: Option<String>,
+        /// Contact torque the grasp holds per joint, N·m (default: the robot's configured τ_d).
+        #[arg(long, value_name = "N·m")]
+        torque: Option<f64>,
+        /// The robot's Zenoh endpoint.
+        #[arg(long, value_name = "ENDPOINT", default_value = "tcp/127.0.0.1:7447")]
+        connect: String,
+        /// The operator's identity (a `user:password` file from `gauntlet keys`).
+        #[arg(long, value_name = "FILE", default_value = "keys/operator.cred")]
+        credentials: PathBuf,
+        /// Give up waiting for the result after this many seconds.
+        #[arg(long, value_name = "S", default_value_t = 30.0)]
+        timeout: f64,
+        /// Print the outcome as JSON.
         #[arg(long)]
         json: bool,
     },
@@ -249,7 +287,8 @@ pub enum Command {
         #[command(subcommand)]
         command: FuzzyCommand,
     },
-    /// Kinematics tools: forward and inverse kinematics of a URDF chain, CSV in and out.
+    /// Kinematics tools: forward and inverse kinematics of a URDF chain, CSV in and out; the
+    /// hands as URDF.
     Kin {
         #[command(subcommand)]
         command: KinCommand,
@@ -491,6 +530,13 @@ pub enum KinCommand {
         /// Add a `solve_us` column: each row's solve time, µs.
         #[arg(long)]
         time: bool,
+    },
+    /// Print one of the shipped hands (`hit-dlr`, `sah`, `sdh`) as URDF: a link per joint,
+    /// coupled joints as `<mimic>`, a `<finger>_tip` link per fingertip — for Pinocchio, RViz,
+    /// Foxglove or a retargeting library.
+    HandUrdf {
+        /// The hand.
+        hand: String,
     },
 }
 

@@ -5,7 +5,10 @@ mod args;
 use std::io::IsTerminal;
 
 use anyhow::{Context, Result};
-use args::{Cli, Command, ExperimentCommand, FuzzyCommand, KinCommand, MineCommand, SignalCommand};
+use args::{
+    Cli, Command, ExperimentCommand, FuzzyCommand, HandActionArg, KinCommand, MineCommand,
+    SignalCommand,
+};
 use clap::Parser;
 use gauntlet::config::{DEFAULT_SCENARIO, Loaded};
 use gauntlet::exit::{Exit, Internal, status_of, write_file};
@@ -350,12 +353,63 @@ fn run(cli: Cli) -> Result<Exit> {
             );
             return Ok(Exit::Success);
         }
+        Command::Hand {
+            action,
+            name,
+            torque,
+            connect,
+            credentials,
+            timeout,
+            json,
+        } => {
+            let goal = match (action, name) {
+                (HandActionArg::Preshape, Some(name)) if torque.is_none() => {
+                    gauntlet_net::HandGoal::Preshape { name }
+                }
+                (HandActionArg::Preshape, None) => {
+                    anyhow::bail!("`gauntlet hand preshape NAME`: which preshape?");
+                }
+                (HandActionArg::Grasp, None) => gauntlet_net::HandGoal::Grasp {
+                    torque_target: torque.unwrap_or(0.0),
+                },
+                _ => {
+                    anyhow::bail!(
+                        "`gauntlet hand preshape NAME` or `gauntlet hand grasp [--torque N·m]`"
+                    );
+                }
+            };
+            let o = gauntlet::remote::HandGoalOptions {
+                connect,
+                credentials,
+                goal,
+                timeout_s: timeout,
+            };
+            let r = gauntlet::remote::hand_goal(&o, &mut std::io::stderr())?;
+            if json {
+                emit(&format!("{}\n", serde_json::to_string(&r)?))?;
+            } else {
+                emit(&format!(
+                    "{}: {} ({} feedback messages, {:.2} s)\n",
+                    r.goal,
+                    if r.success { "succeeded" } else { "failed" },
+                    r.feedback,
+                    r.took_s
+                ))?;
+                emit(&format!("  {}\n", r.message))?;
+            }
+            return Ok(if r.success {
+                Exit::Success
+            } else {
+                Exit::Failed
+            });
+        }
         Command::Robot {
             listen,
             users,
             robot,
             duration,
             status_every,
+            hand,
             json,
         } => {
             if let Some(url) = &robot
@@ -373,6 +427,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 robot: robot.map(|u| u.to_owned()),
                 duration_s: duration,
                 status_every_s: status_every,
+                hand,
             };
             // Not a held lock on stderr: zenoh's threads may write to it.
             let s = gauntlet::remote::robot_node(&o, &stop, &mut std::io::stderr())?;
@@ -710,6 +765,11 @@ fn run(cli: Cli) -> Result<Exit> {
                     table.probes
                 );
             }
+        }
+        Command::Kin {
+            command: KinCommand::HandUrdf { hand },
+        } => {
+            emit(&gauntlet_hands::HandModel::embedded(&hand)?.to_urdf())?;
         }
         Command::Kin {
             command: KinCommand::Fk { chain },

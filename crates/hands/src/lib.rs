@@ -25,6 +25,8 @@ pub mod kin;
 mod mapping;
 mod model;
 mod preshape;
+mod retarget;
+mod urdf;
 
 pub use autograsp::{GraspParams, JointMode, ParallelControl, Pd, SEED001_TAU_TH, min_jerk};
 pub use error::HandError;
@@ -36,3 +38,4 @@ pub use impedance::{Impedance, ImpedanceParams};
 pub use mapping::{JointMap, Row};
 pub use model::{Drive, Finger, HandModel, Joint, Palm, joint_angle};
 pub use preshape::{Preshape, Preshapes, SEED001_PRESHAPES};
+pub use retarget::FingertipRetarget;

@@ -385,6 +385,27 @@ impl HandModel {
         })
     }
 
+    /// The same hand `k` times as large (every length, the palm and the capsules; masses by
+    /// k³): e.g. a human hand model from an anthropomorphic one, scaled to an operator.
+    pub fn scaled(&self, k: f64) -> Self {
+        let mut m = self.clone();
+        m.name = format!("{} × {k:.3}", self.name);
+        m.palm.half_extents *= k;
+        m.palm.centre *= k;
+        m.palm.mass *= k.powi(3);
+        for f in &mut m.fingers {
+            f.palm_from_base.translation.vector *= k;
+            f.tip *= k;
+            for j in &mut f.joints {
+                j.origin *= k;
+                j.length *= k;
+                j.radius *= k;
+                j.mass *= k.powi(3);
+            }
+        }
+        m
+    }
+
     /// Number of degrees of freedom.
     pub fn dofs(&self) -> usize {
         self.dof_names.len()

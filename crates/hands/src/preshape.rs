@@ -50,6 +50,13 @@ impl Preshape {
         let d = self.close[dof] - self.open[dof];
         if d.abs() < 1e-9 { 0.0 } else { d.signum() }
     }
+
+    /// How many degrees of freedom close.
+    pub fn closing_dofs(&self) -> usize {
+        (0..self.open.len())
+            .filter(|&d| self.closing_sign(d) != 0.0)
+            .count()
+    }
 }
 
 /// A hand's preshapes.

@@ -5,6 +5,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use crate::NetError;
+use crate::action::HandAction;
 use crate::keys;
 
 /// The identity allowed to command the robot.
@@ -124,20 +125,20 @@ fn quote(s: &str) -> String {
     serde_json::Value::String(s.to_owned()).to_string()
 }
 
+fn list(keys: impl Iterator<Item = String>) -> String {
+    keys.map(|k| quote(&k)).collect::<Vec<_>>().join(", ")
+}
+
 /// The robot's configuration: a router listening on `listen` (e.g. `tcp/0.0.0.0:7447`),
 /// every peer authenticated against `dictionary`, and access control that denies by default:
-/// the operator may publish commands, read states and ask checks; a viewer may only read and
-/// ask; anyone else, nothing. (A Zenoh 1.x client sends a publication only where it has
+/// the operator may publish commands, read states, ask checks and send the hand's goals; a
+/// viewer may only read (states, the goals' feedback) and ask checks; anyone else, nothing. (A Zenoh 1.x client sends a publication only where it has
 /// learnt of a subscriber, so the robot's command subscriber is announced to the operator
 /// alone: a viewer's commands are stopped on its own side, and by the ingress rule if sent
 /// anyway.)
 pub fn robot_config(listen: &str, dictionary: &Path) -> String {
     let state = [keys::joint_states(), keys::status()];
-    let state_keys = state
-        .iter()
-        .map(|k| quote(k))
-        .collect::<Vec<_>>()
-        .join(", ");
+    let state_keys = list(state.into_iter());
     format!(
         r#"{{
   mode: "router",
@@ -162,14 +163,24 @@ pub fn robot_config(listen: &str, dictionary: &Path) -> String {
          key_exprs: [{check}] }},
       {{ id: "answer_check", messages: ["reply"], flows: ["egress"], permission: "allow",
          key_exprs: [{check}] }},
+      {{ id: "send_goal", messages: ["query"], flows: ["ingress"], permission: "allow",
+         key_exprs: [{goal_keys}] }},
+      {{ id: "goal_route", messages: ["declare_queryable"], flows: ["egress"], permission: "allow",
+         key_exprs: [{goal_keys}] }},
+      {{ id: "answer_goal", messages: ["reply"], flows: ["egress"], permission: "allow",
+         key_exprs: [{goal_keys}] }},
+      {{ id: "read_feedback", messages: ["declare_subscriber"], flows: ["ingress"], permission: "allow",
+         key_exprs: [{feedback_keys}] }},
+      {{ id: "send_feedback", messages: ["put"], flows: ["egress"], permission: "allow",
+         key_exprs: [{feedback_keys}] }},
     ],
     subjects: [
       {{ id: "operator", usernames: [{op}] }},
       {{ id: "viewer", usernames: [{viewer}] }},
     ],
     policies: [
-      {{ rules: ["command", "command_route", "read_state", "send_state", "ask_check", "check_route", "answer_check"], subjects: ["operator"] }},
-      {{ rules: ["read_state", "send_state", "ask_check", "check_route", "answer_check"], subjects: ["viewer"] }},
+      {{ rules: ["command", "command_route", "read_state", "send_state", "ask_check", "check_route", "answer_check", "send_goal", "goal_route", "answer_goal", "read_feedback", "send_feedback"], subjects: ["operator"] }},
+      {{ rules: ["read_state", "send_state", "ask_check", "check_route", "answer_check", "read_feedback", "send_feedback"], subjects: ["viewer"] }},
     ],
   }},
 }}"#,
@@ -177,6 +188,12 @@ pub fn robot_config(listen: &str, dictionary: &Path) -> String {
         dict = quote(&dictionary.display().to_string()),
         command = quote(&keys::command()),
         check = quote(&keys::check()),
+        goal_keys = list(
+            HandAction::ALL
+                .iter()
+                .flat_map(|a| [a.key("send_goal"), a.key("get_result")])
+        ),
+        feedback_keys = list(HandAction::ALL.iter().map(|a| a.key("feedback"))),
         op = quote(OPERATOR),
         viewer = quote(VIEWER),
     )

@@ -59,11 +59,42 @@ struct RefusalLayer {
     counts: Arc<Denials>,
 }
 
+thread_local! {
+    /// The key expression whose permissions zenoh is computing in advance on this thread: it
+    /// does so for every kind of message when a peer first uses a key expression, logging each
+    /// denial as if it were one — those are not attempts, and are not counted.
+    static CACHING: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Whether `text` is one of the precomputed decisions for the key being cached on this thread
+/// (and keep track of which key that is).
+fn precomputed(text: &str) -> bool {
+    if let Some(key) = text
+        .strip_prefix("ACL (ingress): caching permissions for `")
+        .and_then(|r| r.split('`').next())
+    {
+        CACHING.set(Some(key.to_owned()));
+        return true;
+    }
+    let same = CACHING.with_borrow(|c| {
+        c.as_ref().is_some_and(|k| {
+            !text.starts_with("Using cached result") && text.ends_with(&format!(" on {k}"))
+        })
+    });
+    if !same {
+        CACHING.set(None);
+    }
+    same
+}
+
 impl<S: Subscriber> Layer<S> for RefusalLayer {
     fn on_event(&self, event: &Event<'_>, _ctx: Context<'_, S>) {
         let mut m = Message(String::new());
         event.record(&mut m);
         let text = m.0;
+        if precomputed(&text) {
+            return;
+        }
         // Egress denials are the robot not announcing what a peer may not use (routine, for
         // every peer); ingress ones are a peer trying something it may not.
         // Only what carries data or asks for it: a peer declaring interest in everything (as
@@ -107,4 +138,32 @@ pub fn install() -> Arc<Denials> {
             counts
         })
         .clone()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::precomputed;
+
+    #[test]
+    fn decisions_computed_in_advance_are_not_refusals() {
+        let k = "0/gauntlet/hand/grasp/_action/feedback/T/TypeHashNotSupported";
+        assert!(!precomputed("some other line"));
+        assert!(precomputed(&format!(
+            "ACL (ingress): caching permissions for `{k}` ..."
+        )));
+        assert!(precomputed(&format!(
+            "ab on Username(operator) is unauthorized to Put (ingress) on {k}"
+        )));
+        // A real attempt answered from the cache is one.
+        assert!(!precomputed(&format!(
+            "Using cached result: ab is unauthorized to Put (ingress) on {k}"
+        )));
+        // So is anything on another key, and the caching ends there.
+        assert!(!precomputed(
+            "ab on Username(viewer) is unauthorized to Put (ingress) on 0/gauntlet/command/X"
+        ));
+        assert!(!precomputed(&format!(
+            "ab on Username(operator) is unauthorized to Put (ingress) on {k}"
+        )));
+    }
 }

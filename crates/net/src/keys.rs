@@ -6,7 +6,7 @@
 pub const DOMAIN: u32 = 0;
 const NO_HASH: &str = "TypeHashNotSupported";
 
-fn key(topic: &str, dds_type: &str) -> String {
+pub(crate) fn key(topic: &str, dds_type: &str) -> String {
     format!("{DOMAIN}/{topic}/{dds_type}/{NO_HASH}")
 }
 

@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+pub mod action;
 pub mod config;
 pub mod denials;
 pub mod keys;
@@ -8,6 +9,7 @@ pub mod msg;
 
 use std::path::PathBuf;
 
+pub use action::{HandAction, HandClient, HandFeedback, HandGoal, HandResult, HandServer};
 pub use config::{Credentials, KeyFiles, OPERATOR, VIEWER, make_keys};
 pub use link::{Received, RobotLink, ZenohArm};
 

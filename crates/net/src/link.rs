@@ -164,6 +164,11 @@ impl RobotLink {
             .map_err(zerr("publishing the status"))
     }
 
+    /// Serve the hand's actions (preshape, grasp) on this link.
+    pub fn hand_server(&self) -> Result<crate::HandServer, NetError> {
+        crate::HandServer::declare(&self.session)
+    }
+
     /// The session's own id, for logs.
     pub fn id(&self) -> String {
         self.session.zid().to_string()

@@ -30,9 +30,11 @@ mod convert;
 mod hand;
 mod objects;
 mod scene;
+mod station;
 mod trial;
 
 pub use hand::SimHand;
 pub use objects::{GraspMonitor, ObjectEvents, ObjectSpec, SLIP_M, Shape};
 pub use scene::{GRAVITY, LENGTH_UNIT_M, PhysicsError, Scene};
+pub use station::{HandStation, TaskState};
 pub use trial::{HandMode, Sample, TREMOR_HZ, TrialResult, TrialSpec, run_trial};

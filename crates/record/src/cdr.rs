@@ -81,6 +81,12 @@ impl Writer {
         self
     }
 
+    /// A fixed-size `uint8[N]` (no length: e.g. `unique_identifier_msgs/UUID`).
+    pub fn u8_array(&mut self, v: &[u8]) -> &mut Self {
+        self.buf.extend_from_slice(v);
+        self
+    }
+
     /// A `uint8[]`.
     pub fn u8s(&mut self, v: &[u8]) -> &mut Self {
         self.u32(v.len() as u32);
@@ -202,6 +208,13 @@ impl<'a> Reader<'a> {
     pub fn f64s(&mut self) -> Result<Vec<f64>, DecodeError> {
         let n = self.len(8)?;
         (0..n).map(|_| self.f64()).collect()
+    }
+
+    /// A fixed-size `uint8[N]`.
+    pub fn u8_array<const N: usize>(&mut self) -> Result<[u8; N], DecodeError> {
+        let mut a = [0; N];
+        a.copy_from_slice(self.take(N, 1)?);
+        Ok(a)
     }
 
     /// A `uint8[]`.

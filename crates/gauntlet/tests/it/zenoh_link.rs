@@ -2,7 +2,8 @@
 //! (`tools/check_zenoh.py`, same Zenoh version). A viewer reads states and its commands never
 //! arrive; a wrong password is refused; the operator's commands are taken. Then seed 000's
 //! scenario drives the robot from a second process (`gauntlet run --robot zenoh://…`) and the
-//! robot halts when the operator goes away.
+//! robot halts when the operator goes away. The hand's actions: the operator's preshape and
+//! grasp goals run with feedback and end with their results; a viewer's goals never arrive.
 
 use crate::common;
 
@@ -18,6 +19,10 @@ fn port() -> u16 {
 }
 
 fn robot(users: &std::path::Path, listen: &str, seconds: &str) -> Child {
+    robot_with(users, listen, seconds, &[])
+}
+
+fn robot_with(users: &std::path::Path, listen: &str, seconds: &str, extra: &[&str]) -> Child {
     let child = Command::new(env!("CARGO_BIN_EXE_gauntlet"))
         .args([
             "robot",
@@ -27,6 +32,7 @@ fn robot(users: &std::path::Path, listen: &str, seconds: &str) -> Child {
             users.to_str().expect("utf-8"),
         ])
         .args(["--duration", seconds, "--status-every", "0", "--json"])
+        .args(extra)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -158,5 +164,79 @@ fn only_the_authorised_operator_commands_the_robot() {
     let (code, _, err) = gauntlet(&["run", "--robot", &url, "--no-record"], "");
     assert_ne!(code, 0);
     assert!(err.contains("--credentials"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_operator_preshapes_and_grasps_with_the_robots_hand_and_a_viewer_cannot() {
+    let dir = std::env::temp_dir().join(format!("gauntlet-hand-{}", std::process::id()));
+    let (code, _, err) = gauntlet(&["keys", "--dir", dir.to_str().expect("utf-8")], "");
+    assert_eq!(code, 0, "{err}");
+    let listen = format!("tcp/127.0.0.1:{}", port());
+    let r = robot_with(
+        &dir.join("users.txt"),
+        &listen,
+        "600",
+        &["--hand", "hit-dlr"],
+    );
+    let cred = |who: &str| dir.join(who).to_str().expect("utf-8").to_owned();
+    let hand = |args: &[&str], who: &str| {
+        let mut all = vec!["hand", "--connect", &listen, "--json"];
+        if !args.contains(&"--timeout") {
+            all.extend_from_slice(&["--timeout", "60"]);
+        }
+        all.extend_from_slice(args);
+        let c = cred(who);
+        all.extend_from_slice(&["--credentials", &c]);
+        let (code, out, err) = gauntlet(&all, "");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap_or_default();
+        (code, v, err)
+    };
+    // Seed 001's button 3 before button 2 is fine here (the hand starts in a preshape), but an
+    // unknown preshape is refused by name, with the ones there are.
+    let (code, v, err) = hand(&["preshape", "fist"], "operator.cred");
+    assert_eq!(code, 1, "{v} {err}");
+    assert_eq!(v["success"], false);
+    let why = v["message"].as_str().unwrap_or_default();
+    assert!(
+        why.contains("\"fist\"") && why.contains("cylinder-power"),
+        "{v}"
+    );
+    let (code, v, err) = hand(&["preshape", "cylinder-power"], "operator.cred");
+    assert_eq!(code, 0, "{v} {err}");
+    assert_eq!(v["status"], 4, "succeeded: {v}");
+    assert!(v["feedback"].as_u64().expect("count") > 10, "{v}");
+    // A viewer's goal never reaches the hand.
+    let (code, _, err) = hand(&["grasp", "--timeout", "2"], "viewer.cred");
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("may not send goals"), "{err}");
+    let (code, v, err) = hand(&["grasp"], "operator.cred");
+    assert_eq!(code, 0, "{v} {err}");
+    assert!(
+        v["message"]
+            .as_str()
+            .unwrap_or_default()
+            .starts_with("holding"),
+        "{v}"
+    );
+    let peak = v["contact_torque"]
+        .as_array()
+        .expect("torques")
+        .iter()
+        .filter_map(serde_json::Value::as_f64)
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(peak > gauntlet_hands::SEED001_TAU_TH, "{v}");
+    // SIGINT, as Ctrl-C sends it: the robot ends and counts the hand's goals.
+    let killed = Command::new("kill")
+        .args(["-INT", &r.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(killed.success());
+    let out = r.wait_with_output().expect("robot ends");
+    let log = String::from_utf8_lossy(&out.stderr);
+    let s: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON summary");
+    assert_eq!(s["hand"]["goals"], 3, "{s}\n{log}");
+    assert_eq!(s["hand"]["succeeded"], 2, "{s}\n{log}");
+    assert!(log.contains("refused: no preshape \"fist\""), "{log}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -11,12 +11,15 @@
 
 use std::io::Write;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use gauntlet_core::{ArmDriver, JointVelocityCommand, NullTap};
 use gauntlet_net::msg::{JointStateMsg, StatusMsg, wall_ns};
-use gauntlet_net::{RobotLink, denials};
+use gauntlet_net::{HandAction, RobotLink, denials};
+use gauntlet_physics::HandStation;
 use gauntlet_runtime::{Distribution, Faults, Percentiles};
 use nalgebra::SVector;
 use serde::Serialize;
@@ -24,6 +27,11 @@ use serde::Serialize;
 use crate::config::Loaded;
 use crate::scenarios::arm::RobotTarget;
 use crate::scenarios::glove_fuzzy_ur3e::{RobotSide, robot_side};
+
+mod hand;
+
+use hand::hand_loop;
+pub use hand::{GoalOutcome, HAND_PERIOD_S, HANDS, HandCounts, HandGoalOptions, hand_goal};
 
 /// How to run the robot node.
 pub struct RobotNodeOptions {
@@ -37,6 +45,8 @@ pub struct RobotNodeOptions {
     pub duration_s: Option<f64>,
     /// Print a status line this often, s (0: never).
     pub status_every_s: f64,
+    /// Simulate this hand and serve its actions (preshape, grasp): `hit-dlr`.
+    pub hand: Option<String>,
 }
 
 /// What the robot node saw.
@@ -68,6 +78,8 @@ pub struct RobotNodeSummary {
     pub input_to_apply_ms: Percentiles,
     /// Control steps that started after the next was due.
     pub deadline_misses: u64,
+    /// The hand's actions, with --hand.
+    pub hand: Option<HandCounts>,
 }
 
 struct Halt {
@@ -136,6 +148,33 @@ pub fn robot_node(
         receipt_to_apply_us: Percentiles::of(&mut []),
         input_to_apply_ms: Percentiles::of(&mut []),
         deadline_misses: 0,
+        hand: None,
+    };
+    let hand_stop = Arc::new(AtomicBool::new(false));
+    let (log_tx, log_rx) = mpsc::channel::<String>();
+    let hand = match &o.hand {
+        None => None,
+        Some(name) if HANDS.contains(&name.as_str()) => {
+            let station = HandStation::seed001(HAND_PERIOD_S)?;
+            let server = link.hand_server()?;
+            writeln!(
+                out,
+                "hand {name}: preshapes {}; goals on {} and {}",
+                station.preshape_names().join(", "),
+                HandAction::Preshape.key("send_goal"),
+                HandAction::Grasp.key("send_goal")
+            )?;
+            let stop = hand_stop.clone();
+            Some(
+                std::thread::Builder::new()
+                    .name("hand".into())
+                    .spawn(move || hand_loop(server, station, &stop, &log_tx))?,
+            )
+        }
+        Some(name) => anyhow::bail!(
+            "--hand {name}: the robot node simulates {} (seed 001's hand at its workstation)",
+            HANDS.join(", ")
+        ),
     };
     let (mut link_us, mut input_ms) = (Distribution::new(), Distribution::new());
     let mut apply_us = Distribution::new();
@@ -230,6 +269,9 @@ pub fn robot_node(
         for line in refusals.take() {
             writeln!(out, "[{t:8.3} s] {line}")?;
         }
+        for line in log_rx.try_iter() {
+            writeln!(out, "[{t:8.3} s] {line}")?;
+        }
         if o.status_every_s > 0.0 && t >= next_status {
             next_status += o.status_every_s;
             writeln!(
@@ -247,6 +289,16 @@ pub fn robot_node(
         }
         out.flush()?;
         s.steps += 1;
+    }
+    hand_stop.store(true, Ordering::Relaxed);
+    if let Some(h) = hand {
+        s.hand = Some(
+            h.join()
+                .map_err(|_| anyhow::anyhow!("the hand's thread panicked"))?,
+        );
+    }
+    for line in log_rx.try_iter() {
+        writeln!(out, "{line}")?;
     }
     s.malformed = link.malformed();
     s.refused_unauthorized = refusals
