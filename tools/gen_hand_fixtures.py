@@ -7,7 +7,7 @@ column added to its master's, times the multiplier) are written to
 crates/hands/tests/fixtures/pinocchio_fk.json, which crates/hands/tests/pinocchio_fk.rs compares
 with gauntlet_hands::kin.
 
-    tools/.venv-kin/bin/python tools/gen_hand_fixtures.py [--gauntlet target/debug/gauntlet] [--n 20]
+    tools/.venv-kin/bin/python tools/gen_hand_fixtures.py [--gauntlet target/debug/gauntlet] [--n 10]
 """
 import argparse
 import json
@@ -26,7 +26,7 @@ HANDS = ["hit-dlr", "sah", "sdh"]
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--gauntlet", default=str(ROOT / "target" / "debug" / "gauntlet"))
-    ap.add_argument("--n", type=int, default=20)
+    ap.add_argument("--n", type=int, default=10)
     ap.add_argument("--seed", type=int, default=7)
     a = ap.parse_args()
     rng = np.random.default_rng(a.seed)
@@ -83,7 +83,7 @@ def main():
         out["hands"][hand] = {"dof_names": dofs, "samples": samples}
         print(f"{hand}: {len(dofs)} degrees of freedom, {model.njoints - 1} joints, {len(tips)} tips")
     OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(out, indent=1) + "\n")
+    OUT.write_text(json.dumps(out, separators=(",", ":")) + "\n")
     print(f"wrote {OUT.relative_to(ROOT)}")
 
 

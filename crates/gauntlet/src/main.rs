@@ -458,6 +458,12 @@ fn run(cli: Cli) -> Result<Exit> {
                     s.input_to_apply_ms.p99,
                     s.input_to_apply_ms.max
                 ))?;
+                if let Some(h) = &s.hand {
+                    emit(&format!(
+                        "hand                       {} goals: {} succeeded, {} failed; {} physics steps, {} late\n",
+                        h.goals, h.succeeded, h.failed, h.steps, h.late_steps
+                    ))?;
+                }
             }
             return Ok(Exit::Success);
         }

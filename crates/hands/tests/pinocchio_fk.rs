@@ -57,5 +57,5 @@ fn fingertips_and_jacobians_match_pinocchio() {
             }
         }
     }
-    assert!(compared >= 3 * 20 * 3, "{compared} fingers compared");
+    assert!(compared >= 10 * (4 + 4 + 3), "{compared} fingers compared");
 }

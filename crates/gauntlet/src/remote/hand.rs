@@ -110,9 +110,17 @@ pub(super) fn hand_loop(
             continue;
         };
         let due = t0 + Duration::from_secs_f64((c.steps - k0) as f64 * HAND_PERIOD_S);
-        match due.checked_duration_since(Instant::now()) {
+        let now = Instant::now();
+        match due.checked_duration_since(now) {
             Some(wait) => std::thread::sleep(wait),
-            None => c.late_steps += 1,
+            None => {
+                c.late_steps += 1;
+                // Behind by more than 10 periods: the physics is slower than real time here.
+                // Go on from now rather than run flat out to catch up a backlog.
+                if now - due > Duration::from_secs_f64(10.0 * HAND_PERIOD_S) {
+                    paced = Some((now, c.steps));
+                }
+            }
         }
         let state = st.step();
         c.steps += 1;
