@@ -2,12 +2,20 @@
 """An outside peer of `gauntlet robot`: the PyPI `eclipse-zenoh` client (same Zenoh version).
 
     tools/check_zenoh.py ENDPOINT USER:PASSWORD|CREDENTIALS_FILE SECONDS [--command]
+    tools/check_zenoh.py ENDPOINT USER:PASSWORD|CREDENTIALS_FILE SECONDS --preshape NAME
 
 Connects as a Zenoh client with user/password authentication, subscribes to the robot's joint
 states (sensor_msgs/JointState, CDR) and status, and with --command publishes joint-velocity
 commands (gauntlet_msgs/JointVelocityCommand, CDR) carrying the robot's current epoch for
 SECONDS. Prints JSON: whether it connected (and zenoh's error if not), how many states it
 read, the first joint positions, and how many commands it sent.
+
+With --preshape it is a client of the hand's preshape action instead (`gauntlet robot --hand`),
+laid out as ROS 2 actions are on rmw_zenoh: it sends the goal (a UUID and the preshape's name)
+to `…/_action/send_goal`, counts the messages on `…/_action/feedback` for its goal, and asks
+`…/_action/get_result` (answered when the goal ends, within SECONDS); all payloads are encoded
+and decoded here, not by Gauntlet. Prints JSON: accepted, status, success, message, feedback
+count, the number of joint angles in the result.
 """
 import json
 import os
@@ -22,6 +30,11 @@ NO_HASH = "TypeHashNotSupported"
 STATES = f"{DOMAIN}/gauntlet/joint_states/sensor_msgs::msg::dds_::JointState_/{NO_HASH}"
 STATUS = f"{DOMAIN}/gauntlet/status/gauntlet_msgs::msg::dds_::RobotStatus_/{NO_HASH}"
 COMMAND = f"{DOMAIN}/gauntlet/command/gauntlet_msgs::msg::dds_::JointVelocityCommand_/{NO_HASH}"
+
+
+def action_key(part, dds):
+    return (f"{DOMAIN}/gauntlet/hand/preshape/_action/{part}/"
+            f"gauntlet_msgs::action::dds_::Preshape_{dds}_/{NO_HASH}")
 
 
 class Cdr:
@@ -50,6 +63,54 @@ class Cdr:
         s = self.b[self.at:self.at + n - 1].decode()
         self.at += n
         return s
+
+    def u8(self):
+        v = self.b[self.at]
+        self.at += 1
+        return v
+
+    def f64s(self):
+        return [self.f64() for _ in range(self.u32())]
+
+
+def cdr_string(s):
+    b = s.encode() + b"\x00"
+    return struct.pack("<I", len(b)) + b
+
+
+def preshape_goal(session, name, seconds):
+    goal_id = os.urandom(16)
+    header = b"\x00\x01\x00\x00"
+    feedback = {"n": 0}
+
+    def on_feedback(sample):
+        if sample.payload.to_bytes()[4:20] == goal_id:
+            feedback["n"] += 1
+
+    sub = session.declare_subscriber(action_key("feedback", "FeedbackMessage"), on_feedback)
+    out = {"connected": True, "accepted": False}
+    deadline = time.monotonic() + 5.0
+    while not out["accepted"] and time.monotonic() < deadline:
+        for reply in session.get(action_key("send_goal", "SendGoal"),
+                                 payload=header + goal_id + cdr_string(name), timeout=2.0):
+            if reply.ok is not None:
+                r = Cdr(reply.ok.payload.to_bytes())
+                out["accepted"] = r.u8() == 1
+        if not out["accepted"]:
+            time.sleep(0.5)
+    if out["accepted"]:
+        for reply in session.get(action_key("get_result", "GetResult"),
+                                 payload=header + goal_id, timeout=seconds):
+            if reply.ok is not None:
+                r = Cdr(reply.ok.payload.to_bytes())
+                out["status"] = struct.unpack("<b", bytes([r.u8()]))[0]
+                out["success"] = r.u8() == 1
+                out["message"] = r.string()
+                out["positions"] = len(r.f64s())
+    time.sleep(0.1)
+    out["feedback"] = feedback["n"]
+    sub.undeclare()
+    return out
 
 
 def joint_positions(b):
@@ -82,6 +143,11 @@ def main():
         session = zenoh.open(conf)
     except Exception as e:  # zenoh raises its own ZError
         print(json.dumps({"connected": False, "error": str(e)}))
+        return
+    if "--preshape" in sys.argv[4:]:
+        name = sys.argv[sys.argv.index("--preshape") + 1]
+        print(json.dumps(preshape_goal(session, name, seconds)))
+        session.close()
         return
     seen = {"states": 0, "first": None, "epoch": None}
 

@@ -90,17 +90,8 @@ impl HandStation {
         spec: &TrialSpec,
         dt: f64,
     ) -> Result<Self, PhysicsError> {
-        let start = Isometry3::from_parts(
-            (spec.grasp_pose.translation.vector + spec.approach_from).into(),
-            spec.grasp_pose.rotation,
-        );
-        let scene = Scene::new(
-            model,
-            &start,
-            &spec.preshape.open,
-            std::slice::from_ref(&spec.object),
-            dt,
-        )?;
+        let start = spec.approach_start();
+        let scene = spec.scene(model, dt)?;
         let n = model.dofs();
         Ok(Self {
             scene,

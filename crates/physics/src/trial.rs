@@ -154,6 +154,28 @@ impl TrialSpec {
     }
 }
 
+impl TrialSpec {
+    /// Where the approach starts: the grasp pose moved by `approach_from`.
+    pub fn approach_start(&self) -> Isometry3<f64> {
+        Isometry3::from_parts(
+            (self.grasp_pose.translation.vector + self.approach_from).into(),
+            self.grasp_pose.rotation,
+        )
+    }
+
+    /// The trial's scene: `model` open in the preshape at the approach's start, the object on
+    /// the table, stepped every `dt` s.
+    pub fn scene(&self, model: &HandModel, dt: f64) -> Result<Scene, PhysicsError> {
+        Scene::new(
+            model,
+            &self.approach_start(),
+            &self.preshape.open,
+            std::slice::from_ref(&self.object),
+            dt,
+        )
+    }
+}
+
 /// The phases, with their durations, s.
 const SETTLE_S: f64 = 0.3;
 const APPROACH_S: f64 = 0.8;
@@ -212,17 +234,8 @@ pub fn run_trial(
     mode: HandMode,
     dt: f64,
 ) -> Result<TrialResult, PhysicsError> {
-    let start = Isometry3::from_parts(
-        (spec.grasp_pose.translation.vector + spec.approach_from).into(),
-        spec.grasp_pose.rotation,
-    );
-    let mut scene = Scene::new(
-        model,
-        &start,
-        &spec.preshape.open,
-        std::slice::from_ref(&spec.object),
-        dt,
-    )?;
+    let start = spec.approach_start();
+    let mut scene = spec.scene(model, dt)?;
     let n = model.dofs();
     let mut ctl = ParallelControl::new(model, *params, dt, &spec.preshape).map_err(|e| {
         PhysicsError::Parameter {

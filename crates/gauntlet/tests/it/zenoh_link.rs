@@ -37,8 +37,21 @@ fn robot_with(users: &std::path::Path, listen: &str, seconds: &str, extra: &[&st
         .stderr(Stdio::piped())
         .spawn()
         .expect("robot starts");
-    // Listening before the first peer dials.
-    std::thread::sleep(std::time::Duration::from_millis(800));
+    // Listening before the first peer dials (a loaded machine may take seconds to start it).
+    let addr: std::net::SocketAddr = listen
+        .trim_start_matches("tcp/")
+        .parse()
+        .expect("tcp/IP:PORT");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    while std::net::TcpStream::connect_timeout(&addr, std::time::Duration::from_millis(200))
+        .is_err()
+    {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the robot never listened on {listen}"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
     child
 }
 
@@ -226,6 +239,40 @@ fn the_operator_preshapes_and_grasps_with_the_robots_hand_and_a_viewer_cannot() 
         .filter_map(serde_json::Value::as_f64)
         .fold(0.0f64, |m, x| m.max(x.abs()));
     assert!(peak > gauntlet_hands::SEED001_TAU_TH, "{v}");
+    // An outside client of the action (the PyPI eclipse-zenoh client, its own CDR): the
+    // operator's preshape goal — opening the grasp back to the preshape it closed from, which
+    // the bottle does not block — runs with feedback to its result; a viewer's is not accepted.
+    let mut goals = 3;
+    if let Some(python) = common::python("the eclipse-zenoh action client") {
+        let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tools/check_zenoh.py");
+        let run = |who: &str, seconds: &str| -> serde_json::Value {
+            let out = Command::new(&python)
+                .args([
+                    script,
+                    &listen,
+                    &cred(who),
+                    seconds,
+                    "--preshape",
+                    "cylinder-power",
+                ])
+                .output()
+                .expect("python runs");
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            serde_json::from_slice(&out.stdout).expect("JSON")
+        };
+        let op = run("operator.cred", "60");
+        assert_eq!(op["status"], 4, "{op}");
+        assert_eq!(op["message"], "reached \"cylinder-power\"", "{op}");
+        assert!(op["feedback"].as_u64().expect("count") > 10, "{op}");
+        assert_eq!(op["positions"], 13, "{op}");
+        let viewer = run("viewer.cred", "2");
+        assert_eq!(viewer["accepted"], false, "{viewer}");
+        goals += 1;
+    }
     // SIGINT, as Ctrl-C sends it: the robot ends and counts the hand's goals.
     let killed = Command::new("kill")
         .args(["-INT", &r.id().to_string()])
@@ -235,8 +282,8 @@ fn the_operator_preshapes_and_grasps_with_the_robots_hand_and_a_viewer_cannot() 
     let out = r.wait_with_output().expect("robot ends");
     let log = String::from_utf8_lossy(&out.stderr);
     let s: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON summary");
-    assert_eq!(s["hand"]["goals"], 3, "{s}\n{log}");
-    assert_eq!(s["hand"]["succeeded"], 2, "{s}\n{log}");
+    assert_eq!(s["hand"]["goals"], goals, "{s}\n{log}");
+    assert_eq!(s["hand"]["succeeded"], goals - 1, "{s}\n{log}");
     assert!(log.contains("refused: no preshape \"fist\""), "{log}");
     let _ = std::fs::remove_dir_all(&dir);
 }
