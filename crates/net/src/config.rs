@@ -132,10 +132,10 @@ fn list(keys: impl Iterator<Item = String>) -> String {
 /// The robot's configuration: a router listening on `listen` (e.g. `tcp/0.0.0.0:7447`),
 /// every peer authenticated against `dictionary`, and access control that denies by default:
 /// the operator may publish commands, read states, ask checks and send the hand's goals; a
-/// viewer may only read (states, the goals' feedback) and ask checks; anyone else, nothing. (A Zenoh 1.x client sends a publication only where it has
-/// learnt of a subscriber, so the robot's command subscriber is announced to the operator
-/// alone: a viewer's commands are stopped on its own side, and by the ingress rule if sent
-/// anyway.)
+/// viewer may only read (states, the goals' feedback) and ask checks; anyone else, nothing.
+/// (A Zenoh 1.x client sends a publication only where it has learnt of a subscriber, so the
+/// robot's command subscriber is announced to the operator alone: a viewer's commands are
+/// stopped on its own side, and by the ingress rule if sent anyway.)
 pub fn robot_config(listen: &str, dictionary: &Path) -> String {
     let state = [keys::joint_states(), keys::status()];
     let state_keys = list(state.into_iter());

@@ -76,6 +76,8 @@ pub struct HandStation {
     task: Task,
     grav: Vec<f64>,
     torque: Vec<f64>,
+    /// Scratch: the preshape motion's reference (no allocation per step).
+    reference: Vec<f64>,
     t: f64,
 }
 
@@ -105,6 +107,7 @@ impl HandStation {
             task: Task::Idle,
             grav: vec![0.0; n],
             torque: vec![0.0; n],
+            reference: vec![0.0; n],
             t: 0.0,
         })
     }
@@ -207,13 +210,11 @@ impl HandStation {
             Task::Preshape { from, to, t0 } => {
                 let s = (t - *t0) / PRESHAPE_S;
                 let m = min_jerk(s);
-                let reference: Vec<f64> = from
-                    .iter()
-                    .zip(to.iter())
-                    .map(|(a, b)| a + m * (b - a))
-                    .collect();
+                for ((r, a), b) in self.reference.iter_mut().zip(from.iter()).zip(to.iter()) {
+                    *r = a + m * (b - a);
+                }
                 let (q, qd) = (scene.angles(), scene.velocities());
-                pd.torques(model, &reference, q, qd, &self.grav, &mut self.torque);
+                pd.torques(model, &self.reference, q, qd, &self.grav, &mut self.torque);
                 let (worst, err) = q
                     .iter()
                     .zip(to.iter())

@@ -67,13 +67,24 @@ fn summary(child: Child) -> (serde_json::Value, String) {
 }
 
 fn peer(python: &std::path::Path, listen: &str, who: &str, command: bool) -> serde_json::Value {
+    let extra: &[&str] = if command { &["--command"] } else { &[] };
+    outside(python, listen, who, "1.0", extra)
+}
+
+/// `tools/check_zenoh.py LISTEN WHO SECONDS EXTRA…`, its JSON.
+fn outside(
+    python: &std::path::Path,
+    listen: &str,
+    who: &str,
+    seconds: &str,
+    extra: &[&str],
+) -> serde_json::Value {
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tools/check_zenoh.py");
-    let mut c = Command::new(python);
-    c.args([script, listen, who, "1.0"]);
-    if command {
-        c.arg("--command");
-    }
-    let out = c.output().expect("python runs");
+    let out = Command::new(python)
+        .args([script, listen, who, seconds])
+        .args(extra)
+        .output()
+        .expect("python runs");
     assert!(
         out.status.success(),
         "{}",
@@ -244,25 +255,14 @@ fn the_operator_preshapes_and_grasps_with_the_robots_hand_and_a_viewer_cannot() 
     // the bottle does not block — runs with feedback to its result; a viewer's is not accepted.
     let mut goals = 3;
     if let Some(python) = common::python("the eclipse-zenoh action client") {
-        let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tools/check_zenoh.py");
-        let run = |who: &str, seconds: &str| -> serde_json::Value {
-            let out = Command::new(&python)
-                .args([
-                    script,
-                    &listen,
-                    &cred(who),
-                    seconds,
-                    "--preshape",
-                    "cylinder-power",
-                ])
-                .output()
-                .expect("python runs");
-            assert!(
-                out.status.success(),
-                "{}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-            serde_json::from_slice(&out.stdout).expect("JSON")
+        let run = |who: &str, seconds: &str| {
+            outside(
+                &python,
+                &listen,
+                &cred(who),
+                seconds,
+                &["--preshape", "cylinder-power"],
+            )
         };
         let op = run("operator.cred", "60");
         assert_eq!(op["status"], 4, "{op}");
