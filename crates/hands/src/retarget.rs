@@ -69,10 +69,9 @@ impl FingertipRetarget {
             });
         }
         let mut pairs = Vec::new();
+        let (zero_h, zero_r) = (vec![0.0; human.dofs()], vec![0.0; robot.dofs()]);
         for (r, rf) in robot.fingers.iter().enumerate() {
             if let Some(h) = human.fingers.iter().position(|hf| hf.name == rf.name) {
-                let zero_h = vec![0.0; human.dofs()];
-                let zero_r = vec![0.0; robot.dofs()];
                 // Lengths from the straight finger: base to tip.
                 let lh = (kin::fingertip(&human.fingers[h], &zero_h)
                     - human.fingers[h].palm_from_base.translation.vector)
@@ -131,25 +130,13 @@ impl FingertipRetarget {
         for p in &self.pairs {
             let tip = kin::fingertip(&self.human.fingers[p.human], human_dofs);
             let target = Self::target(p, &tip);
-            let own: [usize; kin::FINGER_DOFS] = {
-                let mut d = [usize::MAX; kin::FINGER_DOFS];
-                for (k, x) in self.robot.fingers[p.robot]
-                    .joints
-                    .iter()
-                    .map(|j| j.follows().0)
-                    .take(kin::FINGER_DOFS)
-                    .enumerate()
-                {
-                    d[k] = x;
-                }
-                d
-            };
             self.errors[p.robot] = kin::reach(
                 &self.robot,
                 p.robot,
                 &target,
                 &mut self.solved,
-                &|d| own.contains(&d),
+                // `reach` moves only this finger's degrees of freedom (its Jacobian's columns).
+                &|_| true,
                 ITERATIONS,
             );
         }
