@@ -44,6 +44,25 @@ pub enum Stage {
     GuardVerdict(u8),
     /// A servo event of robot `k`: event code, reason code, camera yaw (deg), scale.
     ServoEvent(u8),
+    /// A SpaceMouse reading: its six axes, −1…1 of full scale (x y z, rx ry rz).
+    SpaceMouseAxes,
+    /// The SpaceMouse's buttons with each reading (1 pressed, 0 released).
+    SpaceMouseButtons,
+    /// A data glove's calibrated joint angles, rad (the CyberGlove's 22 sensors), of operator
+    /// hand `k`.
+    GloveAngles(u8),
+    /// Actuator torques commanded to dexterous hand `k`, N·m, one per degree of freedom.
+    HandCommand(u8),
+    /// Measured state of dexterous hand `k`: angles (rad), velocities (rad/s), then the joint
+    /// torques its sensors read from contact (N·m), one each per degree of freedom.
+    HandState(u8),
+    /// Hand `k`'s control: mode code (0 full teleoperation, 1 autonomous hold, 2 preshape,
+    /// 3 grasp), then 1 per degree of freedom in torque (impedance) control, else 0.
+    HandMode(u8),
+    /// Forces sent to operator hand `k`'s force-feedback device, N, one per finger.
+    HapticForces(u8),
+    /// Pose of object `k` in the world, `x y z qx qy qz qw`.
+    ObjectPose(u8),
 }
 
 /// Receives each stage's output as it is produced.

@@ -18,6 +18,7 @@
 //! ```
 
 mod autograsp;
+mod control;
 mod error;
 mod feedback;
 mod impedance;
@@ -29,6 +30,7 @@ mod retarget;
 mod urdf;
 
 pub use autograsp::{GraspParams, JointMode, ParallelControl, Pd, SEED001_TAU_TH, min_jerk};
+pub use control::{GRASP_SLACK_S, HandControl, Mode, PRESHAPE_S, REACHED_RAD, SETTLE_S, TaskState};
 pub use error::HandError;
 pub use feedback::{
     CYBERGRASP_FINGERS, CYBERGRASP_MAX_N, CyberGraspDouble, Haptics, OPERATOR_FINGERS,

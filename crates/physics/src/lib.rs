@@ -36,5 +36,6 @@ mod trial;
 pub use hand::SimHand;
 pub use objects::{GraspMonitor, ObjectEvents, ObjectSpec, SLIP_M, Shape};
 pub use scene::{GRAVITY, LENGTH_UNIT_M, PhysicsError, Scene};
-pub use station::{HandStation, TaskState};
+pub use gauntlet_hands::TaskState;
+pub use station::HandStation;
 pub use trial::{HandMode, Sample, TREMOR_HZ, TrialResult, TrialSpec, run_trial};

@@ -7,77 +7,39 @@
 //! feed-forward); after a grasp it keeps regulating the grasp torque.
 
 use gauntlet_hands::{
-    GraspParams, HandModel, JointMode, ParallelControl, Pd, Preshape, Preshapes, kin, min_jerk,
+    GraspParams, HandControl, HandModel, Preshape, Preshapes, TaskState, kin, min_jerk,
 };
 use nalgebra::Isometry3;
 
 use crate::scene::{PhysicsError, Scene};
 use crate::trial::TrialSpec;
 
-/// How long going to a preshape takes (a minimum-jerk motion from the current posture), s.
-pub const PRESHAPE_S: f64 = 1.0;
-/// A preshape has been reached when every degree of freedom is within this of it, rad.
-pub const REACHED_RAD: f64 = 0.05;
-/// A grasp holds once every closing degree of freedom has been in torque control this long, s.
-pub const SETTLE_S: f64 = 0.2;
-/// How long after its closing trajectory a grasp may take to enclose the object, s.
-pub const GRASP_SLACK_S: f64 = 1.0;
+pub use gauntlet_hands::{GRASP_SLACK_S, PRESHAPE_S, REACHED_RAD, SETTLE_S};
+
 /// How long bringing the palm to the object takes at the start of a grasp, s.
 pub const APPROACH_S: f64 = 0.8;
 
-/// Where a task is.
-#[derive(Debug, Clone, PartialEq)]
-pub enum TaskState {
-    /// Under way; progress 0…1.
-    Running {
-        /// Fraction done.
-        progress: f64,
-    },
-    /// Over (reported once).
-    Done {
-        /// Reached the preshape, or the grasp holds.
-        success: bool,
-        /// What happened, for the operator.
-        message: String,
-    },
-}
-
+/// A grasp waiting for the palm to reach the object.
 #[derive(Debug, Clone)]
-enum Task {
-    Idle,
-    Preshape {
-        from: Vec<f64>,
-        to: Vec<f64>,
-        t0: f64,
-    },
-    Grasp {
-        ctl: Box<ParallelControl>,
-        /// When the palm set off, and from where.
-        t0: f64,
-        from: Isometry3<f64>,
-        /// When closing began (after the approach).
-        closing_t0: f64,
-        settled_since: Option<f64>,
-        reported: bool,
-    },
+struct Approach {
+    /// When the palm set off, and from where.
+    t0: f64,
+    from: Isometry3<f64>,
+    tau_d: Option<f64>,
 }
 
 /// The hand, its scene and the task it is doing.
 #[derive(Debug)]
 pub struct HandStation {
     scene: Scene,
-    model: HandModel,
-    params: GraspParams,
+    control: HandControl,
     preshapes: Preshapes,
     palm: Isometry3<f64>,
     grasp_pose: Isometry3<f64>,
-    hold: Vec<f64>,
     selected: Preshape,
-    task: Task,
+    approach: Option<Approach>,
     grav: Vec<f64>,
     torque: Vec<f64>,
-    /// Scratch: the preshape motion's reference (no allocation per step).
-    reference: Vec<f64>,
     t: f64,
 }
 
@@ -97,17 +59,15 @@ impl HandStation {
         let n = model.dofs();
         Ok(Self {
             scene,
-            model: model.clone(),
-            params,
+            control: HandControl::new(model, params, dt, &spec.preshape.open)
+                .map_err(hand_error)?,
             preshapes,
             palm: start,
             grasp_pose: spec.grasp_pose,
-            hold: spec.preshape.open.clone(),
             selected: spec.preshape.clone(),
-            task: Task::Idle,
+            approach: None,
             grav: vec![0.0; n],
             torque: vec![0.0; n],
-            reference: vec![0.0; n],
             t: 0.0,
         })
     }
@@ -140,16 +100,13 @@ impl HandStation {
                 .collect();
             return Err(format!(
                 "no preshape {name:?} for the {} hand (it has: {})",
-                self.model.name,
+                self.control.model().name,
                 names.join(", ")
             ));
         };
         self.selected = p.clone();
-        self.task = Task::Preshape {
-            from: self.scene.angles().to_vec(),
-            to: p.open.clone(),
-            t0: self.t,
-        };
+        self.approach = None;
+        self.control.preshape(p, self.scene.angles());
         Ok(())
     }
 
@@ -158,169 +115,71 @@ impl HandStation {
     /// (if it is not there), then the hand closes. Refused for a τ_d that is not above τ_th or
     /// beyond what the weakest closing actuator can give.
     pub fn grasp(&mut self, tau_d: Option<f64>) -> Result<(), String> {
-        let mut params = self.params;
-        if let Some(v) = tau_d {
-            let weakest = (0..self.model.dofs())
-                .filter(|&d| self.selected.closing_sign(d) != 0.0)
-                .map(|d| self.model.dof_max_torque[d])
-                .fold(f64::INFINITY, f64::min);
-            if !(v.is_finite() && v > params.tau_th && v < weakest) {
-                return Err(format!(
-                    "torque target {v} N·m: must be above τ_th = {} N·m and below the weakest closing actuator's {weakest} N·m",
-                    params.tau_th
-                ));
-            }
-            params.tau_d = v;
-        }
-        let ctl = ParallelControl::new(&self.model, params, self.scene.dt(), &self.selected)
-            .map_err(|e| e.to_string())?;
+        self.control.grasp_params(&self.selected, tau_d)?;
         let far = (self.palm.translation.vector - self.grasp_pose.translation.vector).norm() > 1e-6;
-        self.task = Task::Grasp {
-            ctl: Box::new(ctl),
-            t0: self.t,
-            from: self.palm,
-            closing_t0: self.t + if far { APPROACH_S } else { 0.0 },
-            settled_since: None,
-            reported: false,
-        };
-        Ok(())
+        if far {
+            // Hold the posture the hand is in while the palm travels.
+            self.control.hold(self.scene.angles());
+            self.approach = Some(Approach {
+                t0: self.t,
+                from: self.palm,
+                tau_d,
+            });
+            Ok(())
+        } else {
+            self.control.grasp(&self.selected, tau_d)
+        }
     }
 
     /// One period: the task's control, then the physics. The task's state while it runs, once
     /// when it ends, and None after that (or with no task).
     pub fn step(&mut self) -> Option<TaskState> {
-        let (model, scene) = (&self.model, &mut self.scene);
+        let t = self.t;
+        let mut state = None;
+        if let Some(a) = &self.approach {
+            let s = (t - a.t0) / APPROACH_S;
+            let p = a
+                .from
+                .translation
+                .vector
+                .lerp(&self.grasp_pose.translation.vector, min_jerk(s));
+            self.palm = Isometry3::from_parts(p.into(), self.grasp_pose.rotation);
+            if s >= 1.0 {
+                let tau_d = a.tau_d;
+                self.approach = None;
+                self.palm = self.grasp_pose;
+                if let Err(message) = self.control.grasp(&self.selected, tau_d) {
+                    state = Some(TaskState::Done {
+                        success: false,
+                        message,
+                    });
+                }
+            } else {
+                state = Some(TaskState::Running { progress: 0.0 });
+            }
+        }
+        let (model, scene) = (self.control.model(), &self.scene);
         kin::gravity_torques(
             model,
             scene.angles(),
             &scene.gravity_in_palm(),
             &mut self.grav,
         );
-        let pd = Pd {
-            kp: self.params.kp,
-            kd: self.params.kd,
-        };
-        let t = self.t;
-        let state = match &mut self.task {
-            Task::Idle => {
-                let (q, qd) = (scene.angles(), scene.velocities());
-                pd.torques(model, &self.hold, q, qd, &self.grav, &mut self.torque);
-                None
-            }
-            Task::Preshape { from, to, t0 } => {
-                let s = (t - *t0) / PRESHAPE_S;
-                let m = min_jerk(s);
-                for ((r, a), b) in self.reference.iter_mut().zip(from.iter()).zip(to.iter()) {
-                    *r = a + m * (b - a);
-                }
-                let (q, qd) = (scene.angles(), scene.velocities());
-                pd.torques(model, &self.reference, q, qd, &self.grav, &mut self.torque);
-                let (worst, err) = q
-                    .iter()
-                    .zip(to.iter())
-                    .map(|(a, b)| (a - b).abs())
-                    .enumerate()
-                    .fold((0, 0.0), |w, (d, e)| if e > w.1 { (d, e) } else { w });
-                if s >= 1.0 && (err < REACHED_RAD || s >= 1.5) {
-                    let message = if err < REACHED_RAD {
-                        format!("reached {:?}", self.selected.name)
-                    } else {
-                        format!(
-                            "{:?} not reached: {} is {:.3} rad from it (blocked?)",
-                            self.selected.name, model.dof_names[worst], err
-                        )
-                    };
-                    self.hold = to.clone();
-                    self.task = Task::Idle;
-                    Some(TaskState::Done {
-                        success: err < REACHED_RAD,
-                        message,
-                    })
-                } else {
-                    Some(TaskState::Running {
-                        progress: s.min(1.0),
-                    })
-                }
-            }
-            Task::Grasp {
-                t0,
-                from,
-                closing_t0,
-                ..
-            } if t < *closing_t0 => {
-                let s = min_jerk((t - *t0) / (*closing_t0 - *t0));
-                let p = from
-                    .translation
-                    .vector
-                    .lerp(&self.grasp_pose.translation.vector, s);
-                self.palm = Isometry3::from_parts(p.into(), self.grasp_pose.rotation);
-                let (q, qd) = (scene.angles(), scene.velocities());
-                pd.torques(model, &self.hold, q, qd, &self.grav, &mut self.torque);
-                Some(TaskState::Running { progress: 0.0 })
-            }
-            Task::Grasp {
-                ctl,
-                closing_t0,
-                settled_since,
-                reported,
-                ..
-            } => {
-                self.palm = self.grasp_pose;
-                let (q, qd, tau) = (scene.angles(), scene.velocities(), scene.tau_ext());
-                if let Err(e) = ctl.step(model, q, qd, tau, &self.grav, &mut self.torque) {
-                    self.hold = q.to_vec();
-                    self.task = Task::Idle;
-                    Some(TaskState::Done {
-                        success: false,
-                        message: format!("grasp stopped: {e}"),
-                    })
-                } else {
-                    let elapsed = t - *closing_t0;
-                    if ctl.enclosed() {
-                        settled_since.get_or_insert(t);
-                    } else {
-                        *settled_since = None;
-                    }
-                    let (closing, torque_joints) =
-                        (self.selected.closing_dofs(), count_torque(ctl.modes()));
-                    let done = if settled_since.is_some_and(|s| t - s >= SETTLE_S) {
-                        Some((
-                            true,
-                            format!(
-                                "holding: {torque_joints} of {closing} closing joints regulate their contact torque"
-                            ),
-                        ))
-                    } else if elapsed > self.params.close_time_s + GRASP_SLACK_S {
-                        Some((
-                            false,
-                            format!(
-                                "not enclosed: {torque_joints} of {closing} closing joints made contact"
-                            ),
-                        ))
-                    } else {
-                        None
-                    };
-                    match (done, *reported) {
-                        (Some((success, message)), false) => {
-                            *reported = true;
-                            Some(TaskState::Done { success, message })
-                        }
-                        (_, true) => None,
-                        (None, false) => Some(TaskState::Running {
-                            progress: (elapsed / self.params.close_time_s).min(1.0),
-                        }),
-                    }
-                }
-            }
-        };
+        let task = self.control.step(
+            scene.angles(),
+            scene.velocities(),
+            scene.tau_ext(),
+            &self.grav,
+            &mut self.torque,
+        );
         self.scene.step(&self.palm, &self.torque);
         self.t += self.scene.dt();
-        state
+        state.or(task)
     }
 
     /// The hand.
     pub fn model(&self) -> &HandModel {
-        &self.model
+        self.control.model()
     }
 
     /// The preshapes' names.
@@ -345,10 +204,7 @@ impl HandStation {
     /// How many degrees of freedom are in torque control (0 unless a grasp is under way or
     /// holding).
     pub fn torque_joints(&self) -> usize {
-        match &self.task {
-            Task::Grasp { ctl, .. } => count_torque(ctl.modes()),
-            _ => 0,
-        }
+        self.control.torque_joints()
     }
 
     /// The scene (object poses, drops).
@@ -360,10 +216,6 @@ impl HandStation {
     pub fn t(&self) -> f64 {
         self.t
     }
-}
-
-fn count_torque(modes: &[JointMode]) -> usize {
-    modes.iter().filter(|m| **m == JointMode::Torque).count()
 }
 
 fn hand_error(e: gauntlet_hands::HandError) -> PhysicsError {

@@ -271,14 +271,16 @@ impl Output {
         ns: u64,
         position: &[f64],
         velocity: &[f64],
+        effort: &[f64],
     ) {
+        let n = position.len().max(velocity.len()).max(effort.len());
         c.start()
             .stamp(ns)
             .string("")
-            .strings(&names[..position.len().max(velocity.len()).min(names.len())])
+            .strings(&names[..n.min(names.len())])
             .f64s(position)
             .f64s(velocity)
-            .f64s(&[]);
+            .f64s(effort);
     }
 
     fn transform(
@@ -338,12 +340,21 @@ impl Output {
                 field,
                 links,
             } => {
-                let (position, velocity) = match field {
-                    JointField::Position => (v, &[][..]),
-                    JointField::Velocity => (&[][..], v),
-                    JointField::PositionVelocity => v.split_at(v.len() / 2),
+                let none = &[][..];
+                let (position, velocity, effort) = match field {
+                    JointField::Position => (v, none, none),
+                    JointField::Velocity => (none, v, none),
+                    JointField::PositionVelocity => {
+                        let (p, w) = v.split_at(v.len() / 2);
+                        (p, w, none)
+                    }
+                    JointField::Effort => (none, none, v),
+                    JointField::PositionVelocityEffort => {
+                        let n = v.len() / 3;
+                        (&v[..n], &v[n..2 * n], &v[2 * n..])
+                    }
                 };
-                Self::joint_message(c, names, ns, position, velocity);
+                Self::joint_message(c, names, ns, position, velocity, effort);
                 if links.is_some() && !position.is_empty() {
                     links_at = Some(position.len());
                 }

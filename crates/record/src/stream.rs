@@ -17,6 +17,11 @@ pub enum JointField {
     Velocity,
     /// The first half `position`, the second `velocity` (a robot's measured state).
     PositionVelocity,
+    /// `effort` (torques or forces).
+    Effort,
+    /// Thirds: `position`, `velocity`, `effort` (a hand's measured state with its joint
+    /// torque sensors).
+    PositionVelocityEffort,
 }
 
 /// Link poses on `/tf` drawn from a joint stream's positions.
