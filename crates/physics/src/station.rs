@@ -14,8 +14,6 @@ use nalgebra::Isometry3;
 use crate::scene::{PhysicsError, Scene};
 use crate::trial::TrialSpec;
 
-pub use gauntlet_hands::{GRASP_SLACK_S, PRESHAPE_S, REACHED_RAD, SETTLE_S};
-
 /// How long bringing the palm to the object takes at the start of a grasp, s.
 pub const APPROACH_S: f64 = 0.8;
 
