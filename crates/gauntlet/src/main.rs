@@ -12,7 +12,9 @@ use args::{
 use clap::Parser;
 use gauntlet::config::{DEFAULT_SCENARIO, Loaded};
 use gauntlet::exit::{Exit, Internal, status_of, write_file};
-use gauntlet::scenarios::{self, DUAL_ARM, RunOptions, dual_arm, glove_fuzzy_ur3e};
+use gauntlet::scenarios::{
+    self, ARM_HAND, DUAL_ARM, RunOptions, arm_hand, dual_arm, glove_fuzzy_ur3e,
+};
 use gauntlet::text;
 use gauntlet_runtime::{Progress, RecordingSummary};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -177,10 +179,10 @@ fn run(cli: Cli) -> Result<Exit> {
                 );
             }
             if show_default_config {
-                emit(if scenario == DUAL_ARM {
-                    dual_arm::DUAL_SCENARIO
-                } else {
-                    DEFAULT_SCENARIO
+                emit(match scenario.as_str() {
+                    DUAL_ARM => dual_arm::DUAL_SCENARIO,
+                    ARM_HAND => arm_hand::ARM_HAND_SCENARIO,
+                    _ => DEFAULT_SCENARIO,
                 })?;
                 return Ok(Exit::Success);
             }
@@ -209,7 +211,36 @@ fn run(cli: Cli) -> Result<Exit> {
                 credentials: credentials.clone(),
             };
             let mut bar = Bar(None);
-            let (printed, recording, recording_error, status) = if scenario == DUAL_ARM {
+            let (printed, recording, recording_error, status) = if scenario == ARM_HAND {
+                if robot.is_some() {
+                    anyhow::bail!(
+                        "--robot drives one UR arm with seed 000's controller; `arm-hand` runs its Staubli arm and hand in simulation only"
+                    );
+                }
+                if controller.is_some() {
+                    anyhow::bail!(
+                        "--controller chooses seed 000's joint-velocity controller; `arm-hand` servos the SpaceMouse's TCP target through IK and has none"
+                    );
+                }
+                let (text_, origin) = match &config {
+                    Some(p) => (
+                        gauntlet::exit::read_text(p).context("reading the scenario")?,
+                        p.display().to_string(),
+                    ),
+                    None => (
+                        arm_hand::ARM_HAND_SCENARIO.to_owned(),
+                        "embedded arm-hand".to_owned(),
+                    ),
+                };
+                let s = arm_hand::run(&text_, &origin, opts(ARM_HAND), &mut bar)?;
+                let printed = if json {
+                    serde_json::to_string_pretty(&s)? + "\n"
+                } else {
+                    text::arm_hand_summary(&s)
+                };
+                let status = run_status(s.task_success, s.interrupted);
+                (printed, s.recording, s.recording_error, status)
+            } else if scenario == DUAL_ARM {
                 if robot.is_some() {
                     anyhow::bail!(
                         "--robot drives one UR arm; `dual-arm` drives two and runs in simulation only"

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use crate::inspect::Inspection;
 use crate::replay::ReplayReport;
+use crate::scenarios::arm_hand::ArmHandSummary;
 use crate::scenarios::dual_arm::DualSummary;
 use crate::scenarios::glove_fuzzy_ur3e::Summary;
 
@@ -158,6 +159,105 @@ pub fn dual_summary(s: &DualSummary) -> String {
     );
     let pairs = format!(" (two arms, {} collision pairs)", s.collision_pairs);
     control_step(t, &s.control_step_us, &pairs, s.deadline_misses);
+    text
+}
+
+/// What `gauntlet run arm-hand` prints.
+pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
+    let mut text = String::new();
+    let t = &mut text;
+    out!(t, "scenario            {} (seed {})", s.scenario, s.seed);
+    task_line(t, &s.failure, s.interrupted, s.halted_in_s);
+    out!(
+        t,
+        "placement error     {:.1} mm from the mark, {:.1} deg from upright",
+        s.placement_error_mm,
+        s.tilt_deg
+    );
+    out!(
+        t,
+        "task time           {:.1} s (simulated; {} control steps in {:.2} s wall)",
+        s.task_time_s,
+        s.steps,
+        s.wall_time_s
+    );
+    out!(
+        t,
+        "object              {} drops, {} slips, held {:.1} s at most",
+        s.drops,
+        s.slips,
+        s.longest_hold_s
+    );
+    for (at, what, ok, message) in &s.hand_results {
+        out!(
+            t,
+            "hand {what:<14} at {at:.2} s: {} ({message})",
+            if *ok { "done" } else { "failed" }
+        );
+    }
+    if !s.switched_to_torque.is_empty() {
+        let list: Vec<String> = s
+            .switched_to_torque
+            .iter()
+            .map(|(j, at)| format!("{j} {:.0} ms", at * 1e3))
+            .collect();
+        out!(t, "torque control      {}", list.join(", "));
+    }
+    let std =
+        |v: Option<f64>| v.map_or("not held so".to_owned(), |x| format!("{:.2} N·mm", x * 1e3));
+    out!(
+        t,
+        "holding torque SD   autonomous grasp {}, full teleoperation {}",
+        std(s.hold_torque_std_auto_nm),
+        std(s.hold_torque_std_teleop_nm)
+    );
+    out!(
+        t,
+        "force feedback      {} CyberGrasp commands; peak N (thumb..little) {:.2} {:.2} {:.2} {:.2} {:.2}",
+        s.haptic_commands,
+        s.peak_haptic_n[0],
+        s.peak_haptic_n[1],
+        s.peak_haptic_n[2],
+        s.peak_haptic_n[3],
+        s.peak_haptic_n[4]
+    );
+    let h = &s.hand;
+    out!(
+        t,
+        "buttons             pressed {} / {} / {} (1 mode, 2 preshape, 3 grasp); {} ignored under full teleoperation",
+        h.presses[0],
+        h.presses[1],
+        h.presses[2],
+        h.ignored_presses
+    );
+    let holds: Vec<String> = s
+        .arm
+        .holds
+        .iter()
+        .filter(|(_, v)| **v > 0)
+        .map(|(k, v)| format!("{k} {v}"))
+        .collect();
+    out!(
+        t,
+        "arm                 holds: {}; {} re-syncs; {} limiter clamps; {} invalid configurations sent",
+        if holds.is_empty() {
+            "none".to_owned()
+        } else {
+            holds.join(", ")
+        },
+        s.arm.automatic_resyncs,
+        s.arm.limiter_clamps,
+        s.invalid_configurations_sent
+    );
+    let p = &s.physics_step_us;
+    out!(
+        t,
+        "physics step        p50 {:.0} us   p99 {:.0} us   max {:.0} us (hand + object, rapier)",
+        p.p50,
+        p.p99,
+        p.max
+    );
+    control_step(t, &s.control_step_us, "", s.deadline_misses);
     text
 }
 

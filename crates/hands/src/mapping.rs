@@ -45,7 +45,11 @@ pub struct JointMap {
 }
 
 /// The tables Gauntlet ships.
-pub const EMBEDDED: [(&str, &str); 2] = [
+pub const EMBEDDED: [(&str, &str); 3] = [
+    (
+        "seed001-hit-dlr",
+        include_str!("../../../assets/mappings/seed001_joint_hit_dlr.toml"),
+    ),
     (
         "seed002-sah",
         include_str!("../../../assets/mappings/seed002_table1_sah.toml"),
@@ -219,6 +223,28 @@ impl JointMap {
             Some(entry) => entry.1 = value,
             None => self.fixed.push((dof, value)),
         }
+    }
+
+    /// Glove readings (rad) that the table maps to `dofs` — what an operator looking at the
+    /// robot hand does with their own to make it take a posture (the simulated operators use
+    /// it). A sensor that several rows read takes the first row's; sensors no row reads, and
+    /// rows of gain 0, leave `sensors` as it was. Clamping is not undone: a posture outside a
+    /// row's limits maps back to the limit.
+    pub fn sensors_for(&self, dofs: &[f64], sensors: &mut [f64]) -> Result<(), HandError> {
+        if sensors.len() != self.sensors {
+            return Err(HandError::Length {
+                what: "glove sensors",
+                expected: self.sensors,
+                got: sensors.len(),
+            });
+        }
+        for (i, r) in self.rows.iter().enumerate() {
+            let first = !self.rows[..i].iter().any(|x| x.sensor == r.sensor);
+            if first && r.gain != 0.0 {
+                sensors[r.sensor] = (dofs[r.dof].clamp(r.lower, r.upper) - r.offset) / r.gain;
+            }
+        }
+        Ok(())
     }
 
     /// The sensors the table reads, each once, in order.

@@ -193,3 +193,44 @@ fn preshapes_outside_the_limits_or_with_unknown_names_are_refused() {
             .contains("pinky")
     );
 }
+
+#[test]
+fn seed001_joint_map_drives_every_hit_dlr_dof_and_its_inverse_reproduces_postures() {
+    let (map, hand) = JointMap::embedded("seed001-hit-dlr").unwrap();
+    // 12 rows and the middle abduction fixed: all 13 degrees of freedom are set.
+    assert_eq!(map.rows.len(), 12);
+    assert_eq!(map.sensors_used().len(), 12);
+    let mut set: Vec<usize> = map.rows.iter().map(|r| r.dof).collect();
+    set.extend(map.fixed.iter().map(|f| f.0));
+    set.sort_unstable();
+    assert_eq!(set, (0..hand.dofs()).collect::<Vec<_>>());
+    // A posture inside every limit maps back to itself through the glove readings that the
+    // inverse gives.
+    let shapes = Preshapes::embedded(&hand, "hit-dlr").unwrap();
+    for p in &shapes.shapes {
+        let mut sensors = vec![0.0; 22];
+        map.sensors_for(&p.open, &mut sensors).unwrap();
+        let mut dofs = vec![f64::NAN; hand.dofs()];
+        map.apply(&sensors, &mut dofs).unwrap();
+        for d in 0..hand.dofs() {
+            if map.fixed.iter().any(|f| f.0 == d) {
+                continue;
+            }
+            assert!(
+                (dofs[d] - p.open[d]).abs() < 1e-12,
+                "{} {}",
+                p.name,
+                hand.dof_names[d]
+            );
+        }
+    }
+    // Sensors 15–18 (the little finger) are not read: the hand has none.
+    let mut sensors = vec![0.1; 22];
+    let mut a = vec![0.0; hand.dofs()];
+    map.apply(&sensors, &mut a).unwrap();
+    sensors[15..19].iter_mut().for_each(|s| *s = f64::NAN);
+    let mut b = vec![0.0; hand.dofs()];
+    map.apply(&sensors, &mut b).unwrap();
+    assert_eq!(a, b);
+    assert!(map.sensors_for(&a, &mut [0.0; 5]).is_err());
+}

@@ -223,7 +223,17 @@ impl SimHand {
 
     /// Move the arm's flange, and the palm welded to it, to `world_from_palm` over the next step.
     pub(crate) fn set_palm(&self, world: &mut PhysicsWorld, world_from_palm: &Isometry3<f64>) {
-        world.bodies[self.wrist].set_next_kinematic_position(pose(world_from_palm));
+        // q and −q are the same rotation, but the solver takes the kinematic body's angular
+        // velocity from the quaternions as given: a target in the other hemisphere from where
+        // the wrist is would be a full turn in one step (the hand explodes). Keep it in the
+        // wrist's hemisphere.
+        let now = isometry(world.bodies[self.wrist].position()).rotation;
+        let mut target = *world_from_palm;
+        if now.coords.dot(&target.rotation.coords) < 0.0 {
+            target.rotation =
+                nalgebra::UnitQuaternion::new_unchecked(-target.rotation.into_inner());
+        }
+        world.bodies[self.wrist].set_next_kinematic_position(pose(&target));
     }
 
     /// The palm's pose.

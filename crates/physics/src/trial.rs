@@ -76,24 +76,9 @@ impl TrialSpec {
                     why: "is not in the hand's preshapes",
                 })
         };
-        // From above: the grasp side (palm −y) faces down, the fingers point along world +x.
-        let top = nalgebra::UnitQuaternion::from_rotation_matrix(
-            &nalgebra::Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_columns(&[
-                Vector3::y(),
-                Vector3::z(),
-                Vector3::x(),
-            ])),
-        );
-        // From the side: the grasp side faces +x, the flexion axis is vertical.
-        let side = nalgebra::UnitQuaternion::from_rotation_matrix(
-            &nalgebra::Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_columns(&[
-                Vector3::z(),
-                -Vector3::x(),
-                -Vector3::y(),
-            ])),
-        );
+        let (top, side) = (from_above(), from_the_side());
         let place = |p: &Preshape, rot: nalgebra::UnitQuaternion<f64>, centre: Vector3<f64>| {
-            Isometry3::from_parts((centre - rot * p.centre).into(), rot)
+            grasp_pose(p, rot, centre)
         };
         let object = |name: &str, shape: crate::Shape, mass: f64| ObjectSpec {
             name: name.into(),
@@ -152,6 +137,32 @@ impl TrialSpec {
             },
         ])
     }
+}
+
+/// A palm orientation for grasping from above: the grasp side (palm −y) faces down, the
+/// fingers point along world +x.
+pub fn from_above() -> nalgebra::UnitQuaternion<f64> {
+    nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(
+        nalgebra::Matrix3::from_columns(&[Vector3::y(), Vector3::z(), Vector3::x()]),
+    ))
+}
+
+/// A palm orientation for grasping from the side: the grasp side faces world +x, the flexion
+/// axis is vertical, the fingers point along world −y.
+pub fn from_the_side() -> nalgebra::UnitQuaternion<f64> {
+    nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(
+        nalgebra::Matrix3::from_columns(&[Vector3::z(), -Vector3::x(), -Vector3::y()]),
+    ))
+}
+
+/// The palm pose that puts `preshape`'s grasp centre on `centre` (world) with the palm turned
+/// `rotation`: where seed 001's operator places the hand before pressing the grasp button.
+pub fn grasp_pose(
+    preshape: &Preshape,
+    rotation: nalgebra::UnitQuaternion<f64>,
+    centre: Vector3<f64>,
+) -> Isometry3<f64> {
+    Isometry3::from_parts((centre - rotation * preshape.centre).into(), rotation)
 }
 
 impl TrialSpec {

@@ -2,6 +2,7 @@
 //! streams it records to the runtime (`gauntlet-runtime`), which runs the loop.
 
 pub mod arm;
+pub mod arm_hand;
 pub mod dual_arm;
 pub mod glove_fuzzy_ur3e;
 
@@ -19,9 +20,11 @@ use crate::live::Scene;
 pub const GLOVE_FUZZY_UR3E: &str = "glove-fuzzy-ur3e";
 /// Name of seed 002's scenario.
 pub const DUAL_ARM: &str = "dual-arm";
+/// Name of seed 001's scenario.
+pub const ARM_HAND: &str = "arm-hand";
 
 /// Every scenario: its name and one line on what it is.
-pub const LIST: [(&str, &str); 2] = [
+pub const LIST: [(&str, &str); 3] = [
     (
         GLOVE_FUZZY_UR3E,
         "seed 000: two data gloves -> Butterworth -> Eq. 1-2 -> Table 1 gestures -> fuzzy (Table 2) or piecewise (Eq. 4) joint velocities -> guarded UR3e; pick and place (default)",
@@ -29,6 +32,10 @@ pub const LIST: [(&str, &str); 2] = [
     (
         DUAL_ARM,
         "seed 002: two wrist trackers -> virtual coupling (Eqs. 1-2) -> IK -> guarded servo of two arms (collision, workspace, singularity; holds, re-sync, clutch, camera and scale changes)",
+    ),
+    (
+        ARM_HAND,
+        "seed 001: SpaceMouse -> TCP velocity -> guarded servo of a Staubli arm; CyberGlove -> joint map -> HIT/DLR hand in contact physics; buttons: teleoperation/autonomous, preshape, autograsp; CyberGrasp force feedback; pick and place a bottle",
     ),
 ];
 

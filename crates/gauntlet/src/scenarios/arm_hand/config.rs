@@ -1,0 +1,308 @@
+//! The arm-hand scenario file (`assets/scenarios/arm-hand.toml`): every key checked, unknown
+//! keys refused by name.
+
+use anyhow::{Context, Result, bail};
+use gauntlet_hands::{HandModel, JointMap, Preshapes};
+use gauntlet_physics::{ObjectSpec, Shape};
+use serde::Deserialize;
+
+use crate::config::{Loop, check_loop, non_negative, positive, within};
+
+/// The embedded arm-hand scenario.
+pub const ARM_HAND_SCENARIO: &str = include_str!("../../../../../assets/scenarios/arm-hand.toml");
+
+/// The arm-hand scenario file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmHandScenario {
+    /// Scenario name.
+    pub name: String,
+    /// Simulation seed.
+    pub seed: u64,
+    /// Simulated-time limit, s.
+    pub time_limit_s: f64,
+    /// Control loop.
+    #[serde(rename = "loop")]
+    pub control: Loop,
+    /// The arm.
+    pub arm: ArmSettings,
+    /// The SpaceMouse.
+    pub spacemouse: SpaceMouseSettings,
+    /// The glove.
+    pub glove: GloveSettings,
+    /// The hand.
+    pub hand: HandSettings,
+    /// The object and the place mark.
+    pub task: TaskSettings,
+    /// The simulated operator.
+    pub operator: OperatorSettings,
+}
+
+/// `[arm]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmSettings {
+    /// Base position in the world, m.
+    pub base: [f64; 3],
+    /// Where the start pose's IK begins, deg.
+    pub ik_start_deg: [f64; 6],
+    /// Teleoperation joint speed limit, deg/s.
+    pub speed_deg_s: f64,
+    /// Acceleration limits, deg/s².
+    pub acceleration_limit_deg_s2: [f64; 6],
+    /// Workspace box of the palm, lower corner, m.
+    pub workspace_min: [f64; 3],
+    /// Upper corner, m.
+    pub workspace_max: [f64; 3],
+    /// Link–table clearance, m.
+    pub collision_margin_m: f64,
+}
+
+/// `[spacemouse]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpaceMouseSettings {
+    /// Readings per second.
+    pub rate_hz: f64,
+    /// Dead band, fraction of full scale.
+    pub dead_band: f64,
+    /// TCP speed at full deflection, m/s.
+    pub translation_m_s: f64,
+    /// TCP turn rate at full deflection, rad/s.
+    pub rotation_rad_s: f64,
+    /// Only the dominant axis moves.
+    pub dominant_axis: bool,
+    /// Butterworth order on the TCP target.
+    pub filter_order: usize,
+    /// Its cut-off, Hz.
+    pub cutoff_hz: f64,
+}
+
+/// `[glove]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GloveSettings {
+    /// Readings per second.
+    pub rate_hz: f64,
+    /// Noise of a calibrated joint angle, deg.
+    pub noise_deg: f64,
+}
+
+/// `[hand]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HandSettings {
+    /// A shipped hand model.
+    pub model: String,
+    /// A shipped joint-space map for it.
+    pub mapping: String,
+    /// The selected preshape.
+    pub preshape: String,
+}
+
+/// `[task.object]` (the physics' object spec, every key checked).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSettings {
+    /// Name.
+    pub name: String,
+    /// `ball`, `cuboid`, `cylinder` or `prism`.
+    pub shape: String,
+    /// Ball or cylinder radius, m.
+    pub radius: Option<f64>,
+    /// Cylinder half height, m.
+    pub half_height: Option<f64>,
+    /// Cuboid half extents, m.
+    pub half_extents: Option<[f64; 3]>,
+    /// Prism triangle side, m.
+    pub side: Option<f64>,
+    /// Prism half length, m.
+    pub half_length: Option<f64>,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Where it rests on the table, m.
+    pub at: [f64; 2],
+    /// Coulomb friction.
+    pub friction: f64,
+}
+
+impl ObjectSettings {
+    /// The physics' object.
+    pub fn spec(&self) -> Result<ObjectSpec> {
+        let need = |v: Option<f64>, key: &str| {
+            let v =
+                v.with_context(|| format!("`task.object.{key}` is needed for a {}", self.shape))?;
+            positive(&format!("task.object.{key}"), v)?;
+            Ok::<f64, anyhow::Error>(v)
+        };
+        let shape = match self.shape.as_str() {
+            "ball" => Shape::Ball {
+                radius: need(self.radius, "radius")?,
+            },
+            "cylinder" => Shape::Cylinder {
+                radius: need(self.radius, "radius")?,
+                half_height: need(self.half_height, "half_height")?,
+            },
+            "cuboid" => {
+                let h = self
+                    .half_extents
+                    .context("`task.object.half_extents` is needed for a cuboid")?;
+                for (i, v) in h.iter().enumerate() {
+                    positive(&format!("task.object.half_extents[{i}]"), *v)?;
+                }
+                Shape::Cuboid { half_extents: h }
+            }
+            "prism" => Shape::Prism {
+                side: need(self.side, "side")?,
+                half_length: need(self.half_length, "half_length")?,
+            },
+            other => {
+                bail!("`task.object.shape` = {other:?}: expected ball, cuboid, cylinder or prism")
+            }
+        };
+        positive("task.object.mass", self.mass)?;
+        non_negative("task.object.friction", self.friction)?;
+        Ok(ObjectSpec {
+            name: self.name.clone(),
+            shape,
+            mass: self.mass,
+            at: self.at,
+            base_z: 0.0,
+            friction: self.friction,
+            fixed: false,
+        })
+    }
+}
+
+/// `[task]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSettings {
+    /// The object.
+    pub object: ObjectSettings,
+    /// Where it should end, m (x, y on the table).
+    pub place_at: [f64; 2],
+    /// Height of the grasp centre, m.
+    pub grasp_height_m: f64,
+    /// Approach distance along −x, m.
+    pub approach_m: f64,
+    /// How far short of the grasp pose the operator stops the palm, m.
+    pub standoff_m: f64,
+    /// How much deeper in the hand than the preshape's grasp centre the object sits, m.
+    pub depth_m: f64,
+    /// Carrying height above the grasp, m.
+    pub lift_m: f64,
+    /// Start height above the approach, m.
+    pub start_above_m: f64,
+    /// Success radius around the mark, m.
+    pub place_tolerance_m: f64,
+}
+
+/// `[operator]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatorSettings {
+    /// Steering gain, 1/s.
+    pub gain_per_s: f64,
+    /// Arrival tolerance, m.
+    pub tolerance_m: f64,
+    /// Pause after a button or an arrival, s.
+    pub pause_s: f64,
+    /// Time given to the autonomous grasp, s.
+    pub grasp_wait_s: f64,
+}
+
+/// What the file names, loaded: the hand, its map and preshapes.
+pub struct HandParts {
+    /// The hand.
+    pub model: HandModel,
+    /// Full teleoperation's map.
+    pub map: JointMap,
+    /// Its preshapes.
+    pub preshapes: Preshapes,
+}
+
+impl ArmHandScenario {
+    /// Parse and range-check; `origin` names the text in errors.
+    pub fn parse(text: &str, origin: &str) -> Result<Self> {
+        let s: Self = toml::from_str(text).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
+        s.check()
+            .with_context(|| format!("{origin}: invalid scenario"))?;
+        Ok(s)
+    }
+
+    fn check(&self) -> Result<()> {
+        check_loop(
+            &self.name,
+            self.time_limit_s,
+            self.control.rate_hz,
+            self.control.watchdog_s,
+        )?;
+        let a = &self.arm;
+        positive("arm.speed_deg_s", a.speed_deg_s)?;
+        for (j, v) in a.acceleration_limit_deg_s2.iter().enumerate() {
+            positive(&format!("arm.acceleration_limit_deg_s2[{j}]"), *v)?;
+        }
+        for i in 0..3 {
+            if !(a.workspace_min[i] < a.workspace_max[i]) {
+                bail!("`arm.workspace_min[{i}]` must be below `arm.workspace_max[{i}]`");
+            }
+        }
+        non_negative("arm.collision_margin_m", a.collision_margin_m)?;
+        let m = &self.spacemouse;
+        positive("spacemouse.rate_hz", m.rate_hz)?;
+        within("spacemouse.dead_band", m.dead_band, (0.0, 0.5), "")?;
+        positive("spacemouse.translation_m_s", m.translation_m_s)?;
+        positive("spacemouse.rotation_rad_s", m.rotation_rad_s)?;
+        positive("spacemouse.cutoff_hz", m.cutoff_hz)?;
+        positive("glove.rate_hz", self.glove.rate_hz)?;
+        non_negative("glove.noise_deg", self.glove.noise_deg)?;
+        let t = &self.task;
+        positive("task.grasp_height_m", t.grasp_height_m)?;
+        positive("task.approach_m", t.approach_m)?;
+        non_negative("task.standoff_m", t.standoff_m)?;
+        non_negative("task.depth_m", t.depth_m)?;
+        positive("task.lift_m", t.lift_m)?;
+        positive("task.start_above_m", t.start_above_m)?;
+        positive("task.place_tolerance_m", t.place_tolerance_m)?;
+        t.object.spec()?;
+        let o = &self.operator;
+        positive("operator.gain_per_s", o.gain_per_s)?;
+        positive("operator.tolerance_m", o.tolerance_m)?;
+        non_negative("operator.pause_s", o.pause_s)?;
+        positive("operator.grasp_wait_s", o.grasp_wait_s)?;
+        self.hand_parts()?;
+        Ok(())
+    }
+
+    /// The hand, its map and preshapes the file names, checked against each other.
+    pub fn hand_parts(&self) -> Result<HandParts> {
+        let h = &self.hand;
+        let model = HandModel::embedded(&h.model).context("`hand.model`")?;
+        let (map, for_hand) = JointMap::embedded(&h.mapping).context("`hand.mapping`")?;
+        if for_hand.name != model.name {
+            bail!(
+                "`hand.mapping` = {:?} drives the {}, not the {}",
+                h.mapping,
+                for_hand.name,
+                model.name
+            );
+        }
+        let preshapes =
+            Preshapes::embedded(&model, &h.model).context("`hand.model`'s preshapes")?;
+        if preshapes.get(&h.preshape).is_none() {
+            let names: Vec<&str> = preshapes.shapes.iter().map(|p| p.name.as_str()).collect();
+            bail!(
+                "`hand.preshape` = {:?}: the {} has {}",
+                h.preshape,
+                model.name,
+                names.join(", ")
+            );
+        }
+        Ok(HandParts {
+            model,
+            map,
+            preshapes,
+        })
+    }
+}

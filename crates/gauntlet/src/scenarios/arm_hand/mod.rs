@@ -1,0 +1,844 @@
+//! The `arm-hand` scenario (seed 001): a Stäubli arm carrying the HIT/DLR hand in contact
+//! physics, teleoperated from a SpaceMouse (TCP velocity, through the same guarded pose servo
+//! as seed 002's trackers) and a CyberGlove (the hand under full teleoperation, joint to joint),
+//! the hand's modes switched by the SpaceMouse's three buttons as the seed sets them: (1) full
+//! teleoperation ↔ autonomous, (2) go to the selected preshape, (3) execute the parallel
+//! torque/position grasp. The contact forces go back to a simulated CyberGrasp at the control
+//! rate (F = J_F⁻ᵀ τ per finger). This file assembles it and runs its pipeline; the loop is the
+//! runtime's.
+
+mod config;
+mod operator;
+mod replay;
+mod streams;
+
+use anyhow::{Context, Result, bail};
+use gauntlet_core::{ArmDriver, Stage, Tap, TrackerSample};
+use gauntlet_hands::{
+    CyberGraspDouble, GraspParams, HandControl, HandModel, Haptics, JointMap, JointMode, Mode,
+    Preshape, TaskState, cybergrasp_forces, kin,
+};
+use gauntlet_kinematics::{Chain, DlsIk};
+use gauntlet_mapping::{PuckParams, TcpTarget};
+use gauntlet_physics::{ObjectSpec, Scene, from_the_side, grasp_pose};
+use gauntlet_runtime::{
+    Distribution, Faults, FaultyArm, Percentiles, Progress, RecordingSummary, RunStats,
+};
+use gauntlet_safety::collision::{CollisionChecker, SceneBox};
+use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
+use gauntlet_safety::{ArmLimits, Supervisor};
+use gauntlet_servo::{PoseServo, PoseServoConfig, ServoCounts};
+use gauntlet_signal::Butterworth;
+use gauntlet_sim::{JointDrive, SimArm};
+use nalgebra::{Isometry3, SVector, Vector3};
+use serde::Serialize;
+
+pub use config::{ARM_HAND_SCENARIO, ArmHandScenario};
+pub use replay::replay;
+pub use streams::{live_scene, recording_info};
+
+use super::{RunOptions, run_on_runtime};
+use operator::{Action, BUTTONS, Operator, Readings, View, Wait};
+
+/// The arm (seed 001's RX60; the TX60 is the nearest published model).
+pub const URDF: &str = include_str!("../../../../../assets/robots/staubli_tx60.urdf");
+/// The arm's chain: base to flange. The palm's frame is the flange's (the hand is mounted on
+/// it without an adapter).
+const BASE: &str = "base_link";
+const TIP: &str = "tool0";
+
+/// The arm, the only robot with a fault plan (`--fault arm:…`).
+pub const DEVICES: ([&str; 0], [&str; 1]) = ([], ["arm"]);
+
+/// One arm's servo: a simulated TX60 behind its fault plan.
+pub type Servo = PoseServo<FaultyArm<SimArm>>;
+
+/// Where the operator's inputs come from.
+enum Inputs {
+    /// The simulated operator.
+    Operator(Box<Operator>),
+    /// A recording: its device readings, and the commands to compare.
+    Recorded(Box<replay::Recorded>),
+}
+
+/// Counts of the hand's inputs and modes.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct HandCounts {
+    /// Button presses, per button (1, 2, 3).
+    pub presses: [u64; BUTTONS],
+    /// Presses of buttons 2 and 3 under full teleoperation (the seed's buttons act in the
+    /// autonomous mode only): ignored.
+    pub ignored_presses: u64,
+    /// Glove readings refused (non-finite): the hand kept its last reference.
+    pub rejected_glove: u64,
+    /// SpaceMouse readings refused (non-finite): the arm's target stood still.
+    pub rejected_puck: u64,
+    /// Control steps under full teleoperation whose newest glove reading was older than the
+    /// watchdog: the hand held its reference.
+    pub stale_glove_steps: u64,
+}
+
+/// The arm, the hand in its scene, the devices' pipeline and the operator.
+pub struct ArmHand {
+    servo: Servo,
+    guard: ConfigurationGuard<6>,
+    chain: Chain,
+    scene: Scene,
+    control: HandControl,
+    map: JointMap,
+    preshape: Preshape,
+    puck: PuckParams,
+    target: TcpTarget,
+    inputs: Inputs,
+    pending: Readings,
+    haptics: CyberGraspDouble,
+    /// Scratch, per degree of freedom.
+    follow: Vec<f64>,
+    grav: Vec<f64>,
+    torque: Vec<f64>,
+    buttons: [bool; BUTTONS],
+    axes: [f64; 6],
+    glove_t: f64,
+    counts: HandCounts,
+    /// Every preshape and grasp result: (t, what, success, message).
+    results: Vec<(f64, &'static str, bool, String)>,
+    /// Actuator torques of the closing joints while the object is held off the table, per mode
+    /// (autonomous, full teleoperation): for their standard deviation.
+    hold: [Vec<Vec<f64>>; 2],
+    switched: Vec<(String, f64)>,
+    peak_haptic: [f64; 5],
+    physics_us: Distribution,
+    /// Scratch: the hand's state as recorded.
+    state: Vec<f64>,
+    plan: Vec<&'static str>,
+    dt: f64,
+    watchdog_s: f64,
+    time_limit_s: f64,
+    place: Vector3<f64>,
+    place_tolerance: f64,
+}
+
+/// The guard over the arm and the table.
+fn guard(s: &ArmHandScenario, home: SVector<f64, 6>) -> Result<ConfigurationGuard<6>> {
+    let a = &s.arm;
+    let mut checker = CollisionChecker::new(a.collision_margin_m);
+    checker
+        .add_robot("arm", URDF, BASE, TIP, base_in_world(s))
+        .context("robot model")?;
+    for b in scene_boxes() {
+        checker.add_box(b)?;
+    }
+    if let Some(c) = checker.check(&[home.as_slice()]) {
+        bail!("the start configuration collides: {}", checker.describe(&c));
+    }
+    Ok(ConfigurationGuard::new(
+        checker,
+        vec![Workspace {
+            min: a.workspace_min,
+            max: a.workspace_max,
+        }],
+        vec![home],
+        GuardConfig {
+            joint_margin_rad: 3f64.to_radians(),
+            max_pose_error_m: 0.03,
+            ..GuardConfig::default()
+        },
+    ))
+}
+
+/// The table the hand works on (its top at z = 0), for the arm's collision guard. The hand and
+/// the objects are the physics' business.
+pub(super) fn scene_boxes() -> Vec<SceneBox> {
+    vec![SceneBox {
+        name: "table",
+        center: [0.0, 0.0, -0.02],
+        size: [0.8, 0.6, 0.04],
+    }]
+}
+
+fn base_in_world(s: &ArmHandScenario) -> Isometry3<f64> {
+    let [x, y, z] = s.arm.base;
+    Isometry3::translation(x, y, z)
+}
+
+fn deg6(v: [f64; 6]) -> SVector<f64, 6> {
+    SVector::from(v.map(f64::to_radians))
+}
+
+/// A TX60's joint drives: the published torque limits where REFERENCES.md has them (the URDF's
+/// `effort`s, the rest assumed there), inertias assumed.
+fn tx60(q: SVector<f64, 6>, chain: &Chain) -> SimArm {
+    let inertia = [0.6, 0.6, 0.2, 0.02, 0.02, 0.01];
+    let effort = [150.0, 150.0, 60.0, 20.0, 20.0, 10.0];
+    let drives = std::array::from_fn(|j| {
+        JointDrive::tuned(
+            inertia[j],
+            inertia[j] * 4.0,
+            effort[j] * 0.02,
+            effort[j],
+            15.0,
+        )
+    });
+    let lim = chain.limits();
+    SimArm::new(
+        q,
+        drives,
+        SVector::from_fn(|j, _| lim[j].lower),
+        SVector::from_fn(|j, _| lim[j].upper),
+    )
+}
+
+/// The task's waypoints and the plan the operator follows.
+struct Waypoints {
+    start: Isometry3<f64>,
+    plan: Vec<(&'static str, Action)>,
+}
+
+fn waypoints(s: &ArmHandScenario, preshape: &Preshape, object: &ObjectSpec) -> Waypoints {
+    let t = &s.task;
+    let [ox, oy] = t.object.at;
+    let rot = from_the_side();
+    // The object sits `depth_m` deeper in the hand than the preshape's grasp centre (the
+    // centroid of the open fingertips): a power grasp wraps it with the fingers' length.
+    let deeper = rot * Vector3::new(0.0, 0.0, t.depth_m);
+    let at = |x: f64, y: f64, z: f64| {
+        let mut p = grasp_pose(preshape, rot, Vector3::new(x, y, z));
+        p.translation.vector += deeper;
+        p
+    };
+    let grasp = at(ox, oy, t.grasp_height_m).translation.vector;
+    let back = Vector3::new(-t.approach_m, 0.0, 0.0);
+    let up = Vector3::new(0.0, 0.0, t.lift_m);
+    let [px, py] = t.place_at;
+    // The object's centre over the mark, then a millimetre above its resting height.
+    let rest = object.shape.rest_height();
+    let mark = Vector3::new(px, py, rest + 0.001);
+    let approach = grasp + back;
+    // The operator stops the palm short of the object (pressing it would push it away).
+    let grasp = grasp - Vector3::new(t.standoff_m, 0.0, 0.0);
+    let start = approach + Vector3::new(0.0, 0.0, t.start_above_m);
+    let plan = vec![
+        ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
+        ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
+        ("descend", Action::Steer(approach)),
+        ("approach", Action::Steer(grasp)),
+        ("autonomous grasp (button 3)", Action::Press(2, Wait::Grasp)),
+        ("lift", Action::Steer(grasp + up)),
+        ("carry", Action::Carry(mark + up)),
+        ("set down", Action::Carry(mark)),
+        (
+            "let go: full teleoperation (button 1)",
+            Action::Press(0, Wait::Open),
+        ),
+        ("withdraw", Action::Withdraw(back)),
+        ("clear", Action::Withdraw(up)),
+    ];
+    Waypoints {
+        start: Isometry3::from_parts(start.into(), rot),
+        plan,
+    }
+}
+
+/// Assemble the scenario for `seed`, its arm failing as `faults` say; `recorded` replaces the
+/// simulated operator with a recording's device readings.
+fn assemble(
+    s: &ArmHandScenario,
+    seed: u64,
+    faults: &Faults,
+    recorded: Option<Box<replay::Recorded>>,
+) -> Result<ArmHand> {
+    faults
+        .check(&DEVICES.0, &DEVICES.1)
+        .map_err(anyhow::Error::msg)?;
+    let dt = 1.0 / s.control.rate_hz;
+    let parts = s.hand_parts()?;
+    let model: HandModel = parts.model;
+    let preshape = parts
+        .preshapes
+        .get(&s.hand.preshape)
+        .cloned()
+        .context("`hand.preshape`")?;
+    let chain = Chain::from_urdf(URDF, BASE, TIP)?;
+    let object = s.task.object.spec()?;
+    let w = waypoints(s, &preshape, &object);
+    let base = base_in_world(s);
+    // The start configuration: the palm at the start pose.
+    let ik = DlsIk::default().solve_multi(
+        &chain,
+        &(base.inverse() * w.start),
+        &[deg6(s.arm.ik_start_deg)],
+        0,
+        seed,
+    );
+    if !ik.converged {
+        bail!(
+            "the arm cannot reach the start pose above the object ({:.1} mm, {:.2} deg off): move `arm.base` or the object",
+            ik.residual_m * 1e3,
+            ik.residual_rad.to_degrees()
+        );
+    }
+    let home = ik.q;
+    let guard = guard(s, home)?;
+    let lim = chain.limits().to_vec();
+    let a = &s.arm;
+    let limits = ArmLimits::new(
+        SVector::from_fn(|j, _| lim[j].lower),
+        SVector::from_fn(|j, _| lim[j].upper),
+        SVector::from_fn(|j, _| lim[j].velocity),
+        deg6(a.acceleration_limit_deg_s2),
+    )?;
+    let driver = FaultyArm::new(tx60(home, &chain), faults.plan("arm"));
+    let arm = Supervisor::new(driver, limits, dt, s.control.watchdog_s)?;
+    let m = &s.spacemouse;
+    let filter = Butterworth::lowpass(m.filter_order, m.cutoff_hz, s.control.rate_hz)
+        .context("`[spacemouse]`")?;
+    let servo = PoseServo::new(
+        0,
+        chain.clone(),
+        arm,
+        &PoseServoConfig {
+            base_in_world: base,
+            camera_yaw_deg: 0.0,
+            scale: 1.0,
+            speed_rad_s: a.speed_deg_s.to_radians(),
+            acceleration: deg6(a.acceleration_limit_deg_s2),
+            dt,
+            filter,
+            ik_iterations: 8,
+            trace: std::env::var_os("GAUNTLET_TRACE").is_some(),
+        },
+    );
+    let puck = PuckParams {
+        deadband: m.dead_band,
+        max_linear_m_s: m.translation_m_s,
+        max_angular_rad_s: m.rotation_rad_s,
+        dominant_axis: m.dominant_axis,
+        ..PuckParams::default()
+    };
+    puck.check()
+        .map_err(|e| anyhow::anyhow!("`[spacemouse]`: {e}"))?;
+    let operator = Operator::new(s, w.plan.clone(), &parts.map, &preshape.open, puck, seed)?;
+    // The hand starts under full teleoperation, following the operator's open hand.
+    let mut start_posture = vec![0.0; model.dofs()];
+    parts.map.apply(operator.relaxed(), &mut start_posture)?;
+    let scene = Scene::new(
+        &model,
+        &w.start,
+        &start_posture,
+        std::slice::from_ref(&object),
+        dt,
+    )?;
+    let mut control = HandControl::new(&model, GraspParams::embedded(), dt, &start_posture)?;
+    control.set_follow(&start_posture)?;
+    control.teleoperate();
+    let n = model.dofs();
+    let [px, py] = s.task.place_at;
+    let inputs = match recorded {
+        Some(r) => Inputs::Recorded(r),
+        None => Inputs::Operator(Box::new(operator)),
+    };
+    Ok(ArmHand {
+        servo,
+        guard,
+        chain,
+        scene,
+        control,
+        map: parts.map,
+        preshape,
+        puck,
+        target: TcpTarget::new(w.start),
+        inputs,
+        pending: Readings {
+            puck: None,
+            glove: None,
+        },
+        haptics: CyberGraspDouble::default(),
+        follow: vec![0.0; n],
+        grav: vec![0.0; n],
+        torque: vec![0.0; n],
+        buttons: [false; BUTTONS],
+        axes: [0.0; 6],
+        glove_t: 0.0,
+        counts: HandCounts::default(),
+        results: Vec::new(),
+        hold: [vec![Vec::new(); n], vec![Vec::new(); n]],
+        switched: Vec::new(),
+        peak_haptic: [0.0; 5],
+        physics_us: Distribution::new(),
+        plan: w.plan.iter().map(|p| p.0).collect(),
+        state: Vec::with_capacity(3 * n),
+        dt,
+        watchdog_s: s.control.watchdog_s,
+        time_limit_s: s.time_limit_s,
+        place: Vector3::new(px, py, 0.0),
+        place_tolerance: s.task.place_tolerance_m,
+    })
+}
+
+impl ArmHand {
+    /// The palm in the world from the arm's measured joints.
+    fn palm(&self) -> Isometry3<f64> {
+        let q = self.servo.arm().state().position;
+        self.servo.base_in_world() * self.chain.forward(q.as_slice())
+    }
+
+    fn view(&self) -> View {
+        View {
+            palm: self.palm(),
+            object: self
+                .scene
+                .object_pose(0)
+                .map_or(Vector3::zeros(), |p| p.translation.vector),
+            mode: self.control.mode(),
+            torque_joints: self.control.torque_joints(),
+            closing: self.preshape.closing_dofs(),
+        }
+    }
+
+    /// The SpaceMouse's buttons: act on each press (a released → pressed edge).
+    fn on_buttons(&mut self, t: f64, now: [bool; BUTTONS]) {
+        for (k, (&was, &is)) in self.buttons.iter().zip(now.iter()).enumerate() {
+            if was || !is {
+                continue;
+            }
+            self.counts.presses[k] += 1;
+            let teleop = self.control.mode() == Mode::Teleoperation;
+            match k {
+                0 if teleop => self.control.hold(self.scene.angles()),
+                0 => self.control.teleoperate(),
+                _ if teleop => self.counts.ignored_presses += 1,
+                1 => self.control.preshape(&self.preshape, self.scene.angles()),
+                _ => {
+                    if let Err(e) = self.control.grasp(&self.preshape, None) {
+                        self.results.push((t, "grasp", false, e));
+                    }
+                }
+            }
+        }
+        self.buttons = now;
+    }
+
+    fn hand_step(&mut self, t: f64, tap: &mut impl Tap) {
+        let (model, scene) = (self.control.model(), &self.scene);
+        kin::gravity_torques(
+            model,
+            scene.angles(),
+            &scene.gravity_in_palm(),
+            &mut self.grav,
+        );
+        let state = self.control.step(
+            scene.angles(),
+            scene.velocities(),
+            scene.tau_ext(),
+            &self.grav,
+            &mut self.torque,
+        );
+        if let Some(TaskState::Done { success, message }) = state {
+            let what = if self.control.mode() == Mode::Grasp {
+                "grasp"
+            } else {
+                "preshape"
+            };
+            if what == "grasp"
+                && let Some(at) = self.control.switched_at()
+            {
+                let names = &self.control.model().dof_names;
+                self.switched = at
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(d, s)| s.map(|s| (names[d].clone(), s)))
+                    .collect();
+            }
+            self.results.push((t, what, success, message));
+        }
+        tap.record(Stage::HandCommand(0), t, &self.torque);
+        self.state.clear();
+        self.state.push(f64::from(self.control.mode() as u8));
+        match self.control.joint_modes() {
+            Some(modes) => self.state.extend(
+                modes
+                    .iter()
+                    .map(|j| f64::from(u8::from(*j == JointMode::Torque))),
+            ),
+            None => self.state.extend(self.torque.iter().map(|_| 0.0)),
+        }
+        tap.record(Stage::HandMode(0), t, &self.state);
+        // Force feedback at the control rate: the contact torques as fingertip forces.
+        let forces = cybergrasp_forces(self.control.model(), scene.angles(), scene.tau_ext());
+        // The double only records; it cannot fail.
+        let _ = self.haptics.send(t, &forces);
+        let rendered = self.haptics.received.last().map_or([0.0; 5], |r| r.1);
+        for (p, f) in self.peak_haptic.iter_mut().zip(rendered) {
+            *p = p.max(f);
+        }
+        tap.record(Stage::HapticForces(0), t, &rendered);
+    }
+}
+
+impl ArmHand {
+    /// One control step: the devices' readings, the hand, the arm.
+    fn teleoperate(&mut self, t: f64, tap: &mut impl Tap) -> Result<(), String> {
+        if let Some(g) = self.pending.glove.take() {
+            tap.record(Stage::GloveAngles(0), t, &g);
+            match self.map.apply(&g, &mut self.follow) {
+                Ok(()) => {
+                    self.glove_t = t;
+                    self.control
+                        .set_follow(&self.follow)
+                        .map_err(|e| format!("glove → hand map: {e}"))?;
+                }
+                Err(_) => self.counts.rejected_glove += 1,
+            }
+        }
+        if self.control.mode() == Mode::Teleoperation && t - self.glove_t > self.watchdog_s {
+            // No fresh glove reading: the reference stays where it was.
+            self.counts.stale_glove_steps += 1;
+        }
+        if let Some((axes, buttons)) = self.pending.puck.take() {
+            tap.record(Stage::SpaceMouseAxes, t, &axes);
+            tap.record(
+                Stage::SpaceMouseButtons,
+                t,
+                &buttons.map(|b| f64::from(u8::from(b))),
+            );
+            if axes.iter().all(|a| a.is_finite()) {
+                self.axes = axes;
+            } else {
+                self.counts.rejected_puck += 1;
+                self.axes = [0.0; 6];
+            }
+            self.on_buttons(t, buttons);
+        }
+        self.hand_step(t, tap);
+        // The puck's twist moves the TCP target; the servo follows it as it follows a tracker.
+        let twist = self.puck.twist(&self.axes).unwrap_or([0.0; 6]);
+        let pose = self.target.step(&twist, self.dt);
+        let sample = TrackerSample {
+            t,
+            pose,
+            clutch: false,
+        };
+        self.servo
+            .step(t, Some(sample), &mut self.guard, tap)
+            .map_err(|e| format!("the arm refused a command: {e}"))
+    }
+
+    /// The hand holds what it has (a grasp goes on regulating); the arm brakes.
+    fn brake(&mut self, t: f64, tap: &mut impl Tap) -> Result<bool, String> {
+        self.hand_step(t, tap);
+        self.servo
+            .brake(t, &mut self.guard, tap)
+            .map_err(|e| format!("the arm refused a command: {e}"))
+    }
+
+    /// A replay: this step's commands against the recorded ones.
+    fn compare(&mut self, t: f64) {
+        if let Inputs::Recorded(r) = &mut self.inputs {
+            let arm = self.servo.arm().inner().last_command();
+            r.compare(t, arm.as_slice(), &self.torque);
+        }
+    }
+}
+
+impl gauntlet_runtime::Scenario for ArmHand {
+    fn period_s(&self) -> f64 {
+        self.dt
+    }
+
+    fn time_limit_s(&self) -> f64 {
+        self.time_limit_s
+    }
+
+    fn plan(&self) -> Vec<&'static str> {
+        self.plan.clone()
+    }
+
+    fn world(&mut self, t: f64, _tap: &mut impl Tap) {
+        let view = self.view();
+        self.pending = match &mut self.inputs {
+            Inputs::Operator(op) => op.advance(t, &view),
+            Inputs::Recorded(r) => r.readings_at(t),
+        };
+    }
+
+    fn control(&mut self, t: f64, tap: &mut impl Tap) -> Result<(), String> {
+        let out = match &self.inputs {
+            // The recorded run was braking from here on: so is its replay.
+            Inputs::Recorded(r) if r.halted_by(t) => self.brake(t, tap).map(drop),
+            _ => self.teleoperate(t, tap),
+        };
+        self.compare(t);
+        out
+    }
+
+    fn halt(&mut self, t: f64, tap: &mut impl Tap) -> Result<bool, String> {
+        let rest = self.brake(t, tap);
+        self.compare(t);
+        rest
+    }
+
+    fn physics(&mut self, t: f64, tap: &mut impl Tap) {
+        self.servo
+            .arm_mut()
+            .inner_mut()
+            .inner_mut()
+            .advance(self.dt);
+        let arm = self.servo.arm().state();
+        tap.record(Stage::JointStates(0), t, arm.values(&mut [0.0; 12]));
+        let palm = self.palm();
+        let began = std::time::Instant::now();
+        self.scene.step(&palm, &self.torque);
+        self.physics_us.add(began.elapsed().as_secs_f64() * 1e6, t);
+        let sc = &self.scene;
+        let n = sc.angles().len();
+        self.state.clear();
+        self.state.extend_from_slice(sc.angles());
+        self.state.extend_from_slice(sc.velocities());
+        self.state.extend_from_slice(sc.tau_ext());
+        tap.record(Stage::HandState(0), t, &self.state);
+        if let Some(p) = sc.object_pose(0) {
+            let (v, q) = (p.translation.vector, p.rotation);
+            tap.record(
+                Stage::ObjectPose(0),
+                t,
+                &[v.x, v.y, v.z, q.i, q.j, q.k, q.w],
+            );
+        }
+        // The torques of a hold: closing joints, object off the table in the hand.
+        let held = sc.object_events(0).is_some_and(|e| e.held);
+        let k = match self.control.mode() {
+            Mode::Grasp => Some(0),
+            Mode::Teleoperation => Some(1),
+            _ => None,
+        };
+        if let (true, Some(k)) = (held, k) {
+            for d in 0..n {
+                if self.preshape.closing_sign(d) != 0.0 {
+                    self.hold[k][d].push(self.torque[d]);
+                }
+            }
+        }
+    }
+
+    fn input_age(&self, t: f64) -> Option<f64> {
+        Some(t - self.servo.input_t()).filter(|a| a.is_finite())
+    }
+
+    fn plan_step(&self) -> usize {
+        match &self.inputs {
+            Inputs::Operator(op) => op.at,
+            Inputs::Recorded(_) => 0,
+        }
+    }
+
+    fn finished(&self) -> bool {
+        match &self.inputs {
+            Inputs::Operator(op) => op.finished_at.is_some(),
+            Inputs::Recorded(r) => r.done(),
+        }
+    }
+}
+
+/// What an arm-hand run measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct ArmHandSummary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Simulation seed.
+    pub seed: u64,
+    /// The object ended upright within tolerance of the mark, released, nothing dropped,
+    /// nothing invalid sent.
+    pub task_success: bool,
+    /// Why not, if not.
+    pub failure: Option<String>,
+    /// The run was stopped on request (Ctrl-C).
+    pub interrupted: bool,
+    /// A run stopped early: when the arm began to be braked, s.
+    pub halt_started_s: Option<f64>,
+    /// A run stopped early: how long the arm took to come to rest, s.
+    pub halted_in_s: Option<f64>,
+    /// Simulated time until the operator finished, s.
+    pub task_time_s: f64,
+    /// Distance from the object to the mark, mm.
+    pub placement_error_mm: f64,
+    /// The object's tilt from upright, deg.
+    pub tilt_deg: f64,
+    /// Times the object fell from the hand.
+    pub drops: u32,
+    /// Times it slipped in the hand (moved more than 5 mm relative to the palm while held).
+    pub slips: u32,
+    /// Longest hold, s.
+    pub longest_hold_s: f64,
+    /// Every preshape and grasp the hand finished: time (s), which, success, what happened.
+    pub hand_results: Vec<(f64, String, bool, String)>,
+    /// When each joint of the grasp switched from position to torque control, s after the
+    /// grasp began (seed 001 Fig. 11).
+    pub switched_to_torque: Vec<(String, f64)>,
+    /// Standard deviation of the closing joints' actuator torques while the object was held
+    /// off the table under the autonomous grasp, mean over the joints, N·m (None: not held so).
+    pub hold_torque_std_auto_nm: Option<f64>,
+    /// The same under full teleoperation (None: not held so).
+    pub hold_torque_std_teleop_nm: Option<f64>,
+    /// Largest force rendered on each finger of the CyberGrasp (thumb … little), N.
+    pub peak_haptic_n: [f64; 5],
+    /// Force-feedback commands sent (one per control step).
+    pub haptic_commands: usize,
+    /// The hand's inputs and modes.
+    pub hand: HandCounts,
+    /// The arm's supervision.
+    pub arm: ServoCounts,
+    /// Commands sent in collision or outside the workspace. Must be 0.
+    pub invalid_configurations_sent: u64,
+    /// Commands the watchdog replaced by a stop.
+    pub stale_commands: u64,
+    /// Wall-clock time of one control step (devices, hand control, force feedback, servo with
+    /// IK, guard and supervisor), µs.
+    pub control_step_us: Percentiles,
+    /// Wall-clock time of one physics step of the hand and the object, µs.
+    pub physics_step_us: Percentiles,
+    /// Age of the newest SpaceMouse input when the command leaves, plus the step, ms.
+    pub sample_to_command_latency_ms: Option<Percentiles>,
+    /// Control steps simulated.
+    pub steps: u64,
+    /// Wall-clock duration, s.
+    pub wall_time_s: f64,
+    /// Control steps that ended after the next was due (real-time runs only).
+    pub deadline_misses: u64,
+    /// Wall-clock time of handing one step's records to the recorder, µs.
+    pub recording_handoff_us: Option<Percentiles>,
+    /// The recording, if the run was recorded.
+    pub recording: Option<RecordingSummary>,
+    /// The recording could not be completed: why.
+    pub recording_error: Option<String>,
+}
+
+/// Run the arm-hand scenario from `text` (named `origin` in errors).
+pub fn run(
+    text: &str,
+    origin: &str,
+    opts: RunOptions,
+    progress: &mut dyn Progress,
+) -> Result<ArmHandSummary> {
+    let s = ArmHandScenario::parse(text, origin)?;
+    let seed = opts.seed.unwrap_or(s.seed);
+    let mut a = assemble(&s, seed, &opts.faults, None)?;
+    let info = recording_info(&a, text, origin, &s.name, seed);
+    let out = run_on_runtime(
+        &mut a,
+        &opts,
+        info,
+        || Ok(live_scene(&s)),
+        progress,
+        |a, run| summarise(&s, a, seed, run),
+    )?;
+    Ok(ArmHandSummary {
+        recording: out.recording,
+        recording_error: out.recording_error,
+        ..out.summary
+    })
+}
+
+fn std_mean(per_joint: &[Vec<f64>]) -> Option<f64> {
+    let joints: Vec<&Vec<f64>> = per_joint.iter().filter(|v| v.len() > 1).collect();
+    if joints.is_empty() {
+        return None;
+    }
+    let sum: f64 = joints
+        .iter()
+        .map(|v| {
+            let m = v.iter().sum::<f64>() / v.len() as f64;
+            (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+        })
+        .sum();
+    Some(sum / joints.len() as f64)
+}
+
+fn summarise(s: &ArmHandScenario, a: &ArmHand, seed: u64, run: &RunStats) -> ArmHandSummary {
+    let pose = a.scene.object_pose(0).unwrap_or_else(Isometry3::identity);
+    let events = a.scene.object_events(0).unwrap_or_default();
+    let off = pose.translation.vector - a.place;
+    let placement_error_mm = (off.x.powi(2) + off.y.powi(2)).sqrt() * 1e3;
+    let tilt_deg = (pose.rotation * Vector3::z())
+        .dot(&Vector3::z())
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees();
+    let counts = a.servo.counts().clone();
+    let invalid = counts.invalid_configurations_sent;
+    let finished_at = match &a.inputs {
+        Inputs::Operator(op) => op.finished_at,
+        Inputs::Recorded(_) => Some(run.end_s),
+    };
+    let step_name = match &a.inputs {
+        Inputs::Operator(op) => op.step_name(),
+        Inputs::Recorded(_) => "replay",
+    };
+    let failure = if let Some(f) = &run.failure {
+        Some(f.clone())
+    } else if run.interrupted {
+        Some(format!("stopped on request at t = {:.3} s", run.end_s))
+    } else if finished_at.is_none() {
+        Some(format!(
+            "time limit {} s reached at `{step_name}`",
+            s.time_limit_s
+        ))
+    } else if invalid > 0 {
+        Some(format!("{invalid} invalid configurations were sent"))
+    } else if events.drops > 0 {
+        Some(format!("the object was dropped {} times", events.drops))
+    } else if events.held {
+        Some("the object is still in the hand".into())
+    } else if placement_error_mm > s.task.place_tolerance_m * 1e3 {
+        Some(format!(
+            "the object rests {placement_error_mm:.1} mm from the mark (tolerance {:.0} mm)",
+            a.place_tolerance * 1e3
+        ))
+    } else if tilt_deg > 10.0 {
+        Some(format!(
+            "the object fell over ({tilt_deg:.0} deg from upright)"
+        ))
+    } else {
+        None
+    };
+    ArmHandSummary {
+        scenario: s.name.clone(),
+        seed,
+        task_success: failure.is_none(),
+        failure,
+        interrupted: run.interrupted,
+        halt_started_s: run.halt_started_s,
+        halted_in_s: run.halted_in_s,
+        task_time_s: finished_at.unwrap_or(run.end_s),
+        placement_error_mm,
+        tilt_deg,
+        drops: events.drops,
+        slips: events.slips,
+        longest_hold_s: events.longest_hold_s,
+        hand_results: a
+            .results
+            .iter()
+            .map(|(t, w, ok, m)| (*t, (*w).to_owned(), *ok, m.clone()))
+            .collect(),
+        switched_to_torque: a.switched.clone(),
+        hold_torque_std_auto_nm: std_mean(&a.hold[0]),
+        hold_torque_std_teleop_nm: std_mean(&a.hold[1]),
+        peak_haptic_n: a.peak_haptic,
+        haptic_commands: a.haptics.received.len(),
+        hand: a.counts.clone(),
+        arm: counts,
+        invalid_configurations_sent: invalid,
+        stale_commands: a.servo.arm().stale_commands(),
+        control_step_us: run.control_step_us,
+        physics_step_us: a.physics_us.percentiles(),
+        sample_to_command_latency_ms: run.sample_to_command_latency_ms,
+        steps: run.steps,
+        wall_time_s: run.wall_time_s,
+        deadline_misses: run.deadline_misses,
+        recording_handoff_us: run.recording_handoff_us,
+        recording: None,
+        recording_error: None,
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,262 @@
+//! The simulated operator of seed 001's arm-hand station: one hand on the SpaceMouse (the arm's
+//! TCP velocity and the three mode buttons), the other in the CyberGlove (the robot hand under
+//! full teleoperation). It watches the palm and the hand as the world and hand-eye cameras
+//! would show them and works through the task's plan: steer the palm to each waypoint, press a
+//! button and wait for the hand.
+
+use gauntlet_hands::{JointMap, Mode};
+use gauntlet_mapping::PuckParams;
+use nalgebra::{Isometry3, Vector3};
+use rand::SeedableRng;
+use rand::rngs::SmallRng;
+use rand_distr::{Distribution, Normal};
+
+use super::config::ArmHandScenario;
+
+/// SpaceMouse buttons the seed uses: (1) mode switch, (2) preshape, (3) grasp.
+pub const BUTTONS: usize = 3;
+/// Sensors of a CyberGlove (22-sensor model).
+pub const GLOVE_SENSORS: usize = 22;
+/// How long a button is held down, s.
+const PRESS_S: f64 = 0.1;
+/// Tremor on each SpaceMouse axis, counts (inside the dead band: it moves nothing at rest).
+const TREMOR_COUNTS: f64 = 3.0;
+
+/// What the operator does at one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    /// Steer the palm to this position (world, m).
+    Steer(Vector3<f64>),
+    /// Steer the object in the hand to this position (world, m): the operator watches where
+    /// the object is, not where the palm is.
+    Carry(Vector3<f64>),
+    /// Move the palm by this much from where it is when the step begins (world, m).
+    Withdraw(Vector3<f64>),
+    /// Press SpaceMouse button `k` (0-based) and wait for the hand as `Wait` says.
+    Press(usize, Wait),
+}
+
+/// What the operator waits for after pressing a button.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Wait {
+    /// A pause.
+    Pause,
+    /// The hand to finish its preshape (its mode back to holding).
+    Preshape,
+    /// The autonomous grasp to enclose the object (every closing joint in torque control), or
+    /// the operator's patience to run out.
+    Grasp,
+    /// The hand to open after returning to full teleoperation.
+    Open,
+}
+
+/// What the operator sees of the robot at a step.
+#[derive(Debug, Clone, Copy)]
+pub struct View {
+    /// The palm (world).
+    pub palm: Isometry3<f64>,
+    /// The object's centre (world).
+    pub object: Vector3<f64>,
+    /// The hand's mode.
+    pub mode: Mode,
+    /// Joints in torque control, and how many the grasp closes.
+    pub torque_joints: usize,
+    /// Degrees of freedom the selected preshape closes.
+    pub closing: usize,
+}
+
+/// The devices' readings the operator produced at a step (each only when the device reports).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Readings {
+    /// SpaceMouse axes (counts) and buttons, when it reported.
+    pub puck: Option<([f64; 6], [bool; BUTTONS])>,
+    /// Glove angles (rad), when it reported.
+    pub glove: Option<Vec<f64>>,
+}
+
+/// The operator.
+pub struct Operator {
+    /// The plan: a name per step and what to do.
+    pub plan: Vec<(&'static str, Action)>,
+    /// Which step.
+    pub at: usize,
+    /// When the operator finished, s.
+    pub finished_at: Option<f64>,
+    puck: PuckParams,
+    gain: f64,
+    tolerance: f64,
+    pause: f64,
+    grasp_wait: f64,
+    /// When the current step began, and when its condition was first met.
+    since: f64,
+    met_at: Option<f64>,
+    pressed_at: Option<f64>,
+    /// Where a withdrawal goes, set when it begins.
+    from: Option<Vector3<f64>>,
+    puck_period: f64,
+    glove_period: f64,
+    next_puck: u64,
+    next_glove: u64,
+    axes: [f64; 6],
+    relaxed: Vec<f64>,
+    rng: SmallRng,
+    glove_noise: Normal<f64>,
+    tremor: Normal<f64>,
+}
+
+impl Operator {
+    /// The operator for `s` with its `plan`, the glove's `map` and the robot hand's `open`
+    /// posture (the operator holds their own hand so that the robot's takes it: open, ready to
+    /// let go) and the devices' parameters.
+    pub fn new(
+        s: &ArmHandScenario,
+        plan: Vec<(&'static str, Action)>,
+        map: &JointMap,
+        open: &[f64],
+        puck: PuckParams,
+        seed: u64,
+    ) -> anyhow::Result<Self> {
+        let o = &s.operator;
+        let mut relaxed = vec![0.0; GLOVE_SENSORS];
+        map.sensors_for(open, &mut relaxed)?;
+        Ok(Self {
+            plan,
+            at: 0,
+            finished_at: None,
+            puck,
+            gain: o.gain_per_s,
+            tolerance: o.tolerance_m,
+            pause: o.pause_s,
+            grasp_wait: o.grasp_wait_s,
+            since: 0.0,
+            met_at: None,
+            pressed_at: None,
+            from: None,
+            puck_period: 1.0 / s.spacemouse.rate_hz,
+            glove_period: 1.0 / s.glove.rate_hz,
+            next_puck: 0,
+            next_glove: 0,
+            axes: [0.0; 6],
+            relaxed,
+            rng: SmallRng::seed_from_u64(seed ^ 0x5eed_0001),
+            glove_noise: Normal::new(0.0, s.glove.noise_deg.to_radians())?,
+            tremor: Normal::new(0.0, TREMOR_COUNTS)?,
+        })
+    }
+
+    /// The name of the step the operator is at.
+    pub fn step_name(&self) -> &'static str {
+        self.plan.get(self.at).map_or("done", |p| p.0)
+    }
+
+    /// The operator's open hand's glove reading (rad), without noise.
+    pub fn relaxed(&self) -> &[f64] {
+        &self.relaxed
+    }
+
+    fn due(next: &mut u64, period: f64, t: f64) -> bool {
+        let k = ((t + 1e-9) / period).floor();
+        if k >= *next as f64 {
+            *next = k as u64 + 1;
+            true
+        } else {
+            false
+        }
+    }
+
+    fn next_step(&mut self, t: f64) {
+        self.at += 1;
+        self.since = t;
+        self.met_at = None;
+        self.pressed_at = None;
+        self.from = None;
+        if self.at >= self.plan.len() {
+            self.finished_at = Some(t);
+        }
+    }
+
+    /// Step at `t` seeing `view`: decide, and read out the devices that report now.
+    pub fn advance(&mut self, t: f64, view: &View) -> Readings {
+        let mut buttons = [false; BUTTONS];
+        let mut steer = None;
+        if let Some(&(_, action)) = self.plan.get(self.at) {
+            match action {
+                Action::Steer(_) | Action::Carry(_) | Action::Withdraw(_) => {
+                    let palm = view.palm.translation.vector;
+                    let e = match action {
+                        Action::Carry(goal) => goal - view.object,
+                        Action::Steer(goal) => goal - palm,
+                        Action::Withdraw(by) => *self.from.get_or_insert(palm + by) - palm,
+                        Action::Press(..) => unreachable!("a press is not steered"),
+                    };
+                    steer = Some(e);
+                    if e.norm() < self.tolerance {
+                        let met = *self.met_at.get_or_insert(t);
+                        if t - met >= self.pause {
+                            self.next_step(t);
+                        }
+                    } else {
+                        self.met_at = None;
+                    }
+                }
+                Action::Press(k, wait) => {
+                    let pressed = *self.pressed_at.get_or_insert(t);
+                    buttons[k] = t - pressed < PRESS_S;
+                    let after = t - pressed;
+                    let ready = after >= PRESS_S.max(self.pause)
+                        && match wait {
+                            Wait::Pause => true,
+                            Wait::Preshape => view.mode == Mode::Hold,
+                            Wait::Grasp => {
+                                view.torque_joints >= view.closing || after >= self.grasp_wait
+                            }
+                            Wait::Open => view.mode == Mode::Teleoperation && after >= 0.8,
+                        };
+                    if ready {
+                        let met = *self.met_at.get_or_insert(t);
+                        if t - met >= self.pause {
+                            self.next_step(t);
+                        }
+                    }
+                }
+            }
+        }
+        let puck = Self::due(&mut self.next_puck, self.puck_period, t).then(|| {
+            // Deflect so that the puck's dead-banded, scaled twist is gain × error, capped at
+            // 90 % of full speed: the operator has learnt the puck.
+            let v = steer.map_or(Vector3::zeros(), |e| {
+                let v = e * self.gain;
+                let cap = 0.9 * self.puck.max_linear_m_s;
+                if v.norm() > cap {
+                    v * (cap / v.norm())
+                } else {
+                    v
+                }
+            });
+            let p = &self.puck;
+            for k in 0..6 {
+                let want = if k < 3 {
+                    v[k] / (p.max_linear_m_s * p.axis_scale[k])
+                } else {
+                    0.0
+                };
+                let deflection = if want.abs() > 1e-9 {
+                    (p.deadband + (1.0 - p.deadband) * want.abs().min(1.0)).copysign(want)
+                } else {
+                    0.0
+                };
+                let counts = deflection * p.full_scale + self.tremor.sample(&mut self.rng);
+                // spacenavd reports whole counts.
+                self.axes[k] = counts.round();
+            }
+            (self.axes, buttons)
+        });
+        let glove = Self::due(&mut self.next_glove, self.glove_period, t).then(|| {
+            self.relaxed
+                .iter()
+                .map(|v| v + self.glove_noise.sample(&mut self.rng))
+                .collect()
+        });
+        Readings { puck, glove }
+    }
+}
