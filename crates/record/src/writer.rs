@@ -14,8 +14,10 @@ use crate::RecordError;
 use crate::output::Output;
 use crate::stream::StreamSpec;
 
-/// Values per record, at most: a glove sample is 20, a robot's joint state twice its joints.
-pub const WIDTH: usize = 32;
+/// Values per record, at most: a glove sample is 20, a robot's joint state twice its joints, a
+/// dexterous hand's state three values per degree of freedom (39 for the 13-DOF HIT/DLR hand;
+/// at 32 it was cut to 10 angles, 10 velocities and 12 torques without a word).
+pub const WIDTH: usize = 64;
 /// Ring capacity in `f64` words (512 KiB): a record takes two words (stage and count, time)
 /// plus its values, so this is about 1.5 s of every stream of a 500 Hz loop.
 const RING: usize = 1 << 16;

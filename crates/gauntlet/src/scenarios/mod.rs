@@ -35,7 +35,7 @@ pub const LIST: [(&str, &str); 3] = [
     ),
     (
         ARM_HAND,
-        "seed 001: SpaceMouse -> TCP velocity -> guarded servo of a Staubli arm; CyberGlove -> joint map -> HIT/DLR hand in contact physics; buttons: teleoperation/autonomous, preshape, autograsp; CyberGrasp force feedback; pick and place a bottle",
+        "seed 001: SpaceMouse -> TCP velocity -> guarded servo of a Staubli arm; CyberGlove -> joint map -> HIT/DLR hand in contact physics; buttons: teleoperation/autonomous, preshape, autograsp; CyberGrasp force feedback; pick and place a can",
     ),
 ];
 

@@ -4,6 +4,7 @@
 
 mod common;
 
+mod arm_hand;
 mod calibrate;
 mod cli;
 mod devices;

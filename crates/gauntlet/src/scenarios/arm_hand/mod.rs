@@ -777,6 +777,12 @@ fn summarise(s: &ArmHandScenario, a: &ArmHand, seed: u64, run: &RunStats) -> Arm
         Some(f.clone())
     } else if run.interrupted {
         Some(format!("stopped on request at t = {:.3} s", run.end_s))
+    } else if finished_at.is_none() && events.longest_hold_s < 0.5 {
+        let p = pose.translation.vector;
+        Some(format!(
+            "the hand never took the object (it lies at {:.3}, {:.3}, {:.3}); time limit {} s reached at `{step_name}`",
+            p.x, p.y, p.z, s.time_limit_s
+        ))
     } else if finished_at.is_none() {
         Some(format!(
             "time limit {} s reached at `{step_name}`",

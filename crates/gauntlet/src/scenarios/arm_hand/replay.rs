@@ -58,9 +58,10 @@ impl Recorded {
         }
     }
 
-    /// Every recorded command has been compared.
+    /// Every recorded command has been compared, or one differed (the runs have parted: the
+    /// rest is not worth simulating; it counts as not reproduced).
     pub(super) fn done(&self) -> bool {
-        self.arm.is_empty() && self.hand.is_empty()
+        (self.arm.is_empty() && self.hand.is_empty()) || self.report.first_mismatch.is_some()
     }
 }
 

@@ -1,0 +1,191 @@
+//! Seed 001's arm-hand scenario: the pick and place succeeds through the seed's buttons and
+//! autograsp, is recorded and replays bit for bit (a changed scenario does not), the same seed
+//! records the same messages, two independent readers decode the hand's streams, and bad input
+//! is refused by name.
+
+use std::path::{Path, PathBuf};
+
+use gauntlet::replay::{Recording, replay};
+use gauntlet::scenarios::RunOptions;
+use gauntlet::scenarios::arm_hand::{self, ARM_HAND_SCENARIO, ArmHandSummary};
+use gauntlet_record::JointStateMsg;
+
+use crate::common;
+use common::{gauntlet, python, tool};
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gauntlet-arm-hand-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+fn record(text: &str, path: &Path) -> ArmHandSummary {
+    let opts = RunOptions {
+        record: Some(path.to_owned()),
+        ..RunOptions::default()
+    };
+    arm_hand::run(text, "test", opts, &mut ()).expect("runs")
+}
+
+/// Every message of a file: topic, log time, bytes.
+fn messages(path: &Path) -> Vec<(String, u64, Vec<u8>)> {
+    let bytes = std::fs::read(path).expect("reads");
+    let mut out = Vec::new();
+    gauntlet_record::walk(&bytes, |m| {
+        out.push((m.channel.topic.clone(), m.log_time, m.data.to_vec()));
+    })
+    .expect("walks");
+    out
+}
+
+#[test]
+fn the_can_is_picked_by_the_autograsp_and_placed_and_the_run_replays_bit_for_bit() {
+    let dir = temp("replay");
+    let path = dir.join("run.mcap");
+    let s = record(ARM_HAND_SCENARIO, &path);
+    assert!(s.task_success, "{:?}", s.failure);
+    assert!(s.placement_error_mm < 20.0 && s.tilt_deg < 10.0, "{s:?}");
+    assert_eq!((s.drops, s.invalid_configurations_sent), (0, 0));
+    // The seed's buttons: 1 to the autonomous mode and back, 2 once, 3 once.
+    assert_eq!(s.hand.presses, [2, 1, 1]);
+    assert!(
+        s.hand_results
+            .iter()
+            .any(|(_, what, ok, _)| what == "preshape" && *ok),
+        "{:?}",
+        s.hand_results
+    );
+    // The autograsp took the object: joints switched to torque control, and it was held off
+    // the table under it while it was carried.
+    assert!(
+        s.switched_to_torque.len() >= 4,
+        "{:?}",
+        s.switched_to_torque
+    );
+    assert!(s.longest_hold_s > 2.0);
+    assert!(s.hold_torque_std_auto_nm.is_some());
+    // Force feedback at the control rate, and the fingers that held the object felt it.
+    assert_eq!(s.haptic_commands as u64, s.steps);
+    assert!(s.peak_haptic_n[2] > 0.5, "{:?}", s.peak_haptic_n);
+    let r = s.recording.as_ref().expect("recorded");
+    assert_eq!(r.dropped, 0);
+
+    let rec = Recording::open(&path).expect("opens");
+    let report = replay(&rec).expect("replays");
+    assert_eq!(report.scenario, "arm-hand");
+    // Every step's arm command and hand torques.
+    assert_eq!(report.commands, 2 * s.steps);
+    assert!(report.reproduced(), "{:?}", report.first_mismatch);
+
+    // The same readings through a SpaceMouse of another speed give other commands: the
+    // check can fail.
+    let mut other = Recording::open(&path).expect("opens");
+    let meta = other
+        .contents
+        .metadata
+        .get_mut("gauntlet")
+        .expect("metadata");
+    let toml = meta["scenario_toml"].replace("translation_m_s = 0.12", "translation_m_s = 0.11");
+    meta.insert("scenario_toml".into(), toml);
+    let report = replay(&other).expect("replays");
+    assert!(!report.reproduced());
+    let m = report.first_mismatch.expect("a mismatch");
+    assert_eq!(m.topic, "/arm/command", "{m:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_same_seed_records_the_same_arm_hand_run_and_outside_readers_decode_it() {
+    // Three seconds: the mode switch and the preshape, every stream written.
+    let short = ARM_HAND_SCENARIO.replace("time_limit_s = 40.0", "time_limit_s = 3.0");
+    assert_ne!(short, ARM_HAND_SCENARIO);
+    let dir = temp("same");
+    let (a, b) = (dir.join("a.mcap"), dir.join("b.mcap"));
+    let s = record(&short, &a);
+    assert!(!s.task_success);
+    record(&short, &b);
+    let (ma, mb) = (messages(&a), messages(&b));
+    assert!(!ma.is_empty());
+    assert!(ma == mb, "two runs of one seed recorded different messages");
+    // The hand's torques are `effort`s, its state is positions, velocities and efforts.
+    let first = |topic: &str| {
+        let (_, _, d) = ma.iter().find(|(t, _, _)| t == topic).expect(topic);
+        JointStateMsg::decode(d).expect("decodes")
+    };
+    let cmd = first("/hand/command");
+    assert_eq!((cmd.name.len(), cmd.effort.len()), (13, 13));
+    assert!(cmd.position.is_empty() && cmd.velocity.is_empty());
+    let state = first("/hand/joint_states");
+    assert_eq!(
+        (
+            state.position.len(),
+            state.velocity.len(),
+            state.effort.len()
+        ),
+        (13, 13, 13)
+    );
+    assert_eq!(first("/glove/angles").position.len(), 22);
+    assert_eq!(first("/spacemouse/axes").position.len(), 6);
+    assert_eq!(first("/cybergrasp/forces").effort.len(), 5);
+    let Some(python) = python("reference reader checks of an arm-hand recording") else {
+        return;
+    };
+    for script in ["check_mcap.py", "check_rosbags.py"] {
+        let j = tool(&python, script, &a);
+        let count = |topic: &str| ma.iter().filter(|(t, _, _)| t == topic).count() as u64;
+        for topic in [
+            "/hand/command",
+            "/hand/joint_states",
+            "/hand/mode",
+            "/glove/angles",
+            "/spacemouse/axes",
+            "/spacemouse/buttons",
+            "/cybergrasp/forces",
+            "/object/pose",
+            "/arm/command",
+        ] {
+            assert_eq!(
+                j["topics"][topic]["count"].as_u64(),
+                Some(count(topic)),
+                "{script}: {topic}"
+            );
+        }
+        let theirs = &j["topics"]["/hand/command"]["first"]["effort"];
+        let theirs: Vec<f64> = theirs
+            .as_array()
+            .unwrap_or_else(|| panic!("{script}: {theirs}"))
+            .iter()
+            .map(|v| v.as_f64().expect("number"))
+            .collect();
+        assert_eq!(theirs, cmd.effort, "{script}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn arm_hand_refuses_what_it_cannot_use_by_name() {
+    let (code, _, err) = gauntlet(
+        &[
+            "run",
+            "arm-hand",
+            "--fault",
+            "a-tracker:nan@1",
+            "--no-record",
+        ],
+        "",
+    );
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("a-tracker"), "{err}");
+    let (code, _, err) = gauntlet(&["run", "arm-hand", "--controller", "fuzzy"], "");
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("--controller"), "{err}");
+    let (code, out, _) = gauntlet(&["run", "arm-hand", "--show-default-config"], "");
+    assert_eq!(code, 0);
+    assert_eq!(out, ARM_HAND_SCENARIO);
+    let (code, out, _) = gauntlet(&["run", "--list"], "");
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("arm-hand") && out.contains("seed 001"),
+        "{out}"
+    );
+}
