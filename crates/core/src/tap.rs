@@ -63,6 +63,12 @@ pub enum Stage {
     HapticForces(u8),
     /// Pose of object `k` in the world, `x y z qx qy qz qw`.
     ObjectPose(u8),
+    /// A wrist tracker reading of robot `k`'s operator before it is paired with the glove
+    /// (`x y z qx qy qz qw`; `dual-hand` feeds the servo the paired pose instead).
+    TrackerReading(u8),
+    /// Operator hand `k`'s glove sample paired with the wrist: the skew, s (glove time to the
+    /// nearest tracker reading used).
+    GlovePairing(u8),
 }
 
 /// Receives each stage's output as it is produced.

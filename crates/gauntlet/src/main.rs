@@ -13,7 +13,7 @@ use clap::Parser;
 use gauntlet::config::{DEFAULT_SCENARIO, Loaded};
 use gauntlet::exit::{Exit, Internal, status_of, write_file};
 use gauntlet::scenarios::{
-    self, ARM_HAND, DUAL_ARM, RunOptions, arm_hand, dual_arm, glove_fuzzy_ur3e,
+    self, ARM_HAND, DUAL_ARM, DUAL_HAND, RunOptions, arm_hand, dual_arm, glove_fuzzy_ur3e,
 };
 use gauntlet::text;
 use gauntlet_runtime::{Progress, RecordingSummary};
@@ -181,6 +181,7 @@ fn run(cli: Cli) -> Result<Exit> {
             if show_default_config {
                 emit(match scenario.as_str() {
                     DUAL_ARM => dual_arm::DUAL_SCENARIO,
+                    DUAL_HAND => dual_arm::DUAL_HAND_SCENARIO,
                     ARM_HAND => arm_hand::ARM_HAND_SCENARIO,
                     _ => DEFAULT_SCENARIO,
                 })?;
@@ -240,7 +241,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 };
                 let status = run_status(s.task_success, s.interrupted);
                 (printed, s.recording, s.recording_error, status)
-            } else if scenario == DUAL_ARM {
+            } else if scenario == DUAL_ARM || scenario == DUAL_HAND {
                 if robot.is_some() {
                     anyhow::bail!(
                         "--robot drives one UR arm; `dual-arm` drives two and runs in simulation only"
@@ -256,12 +257,16 @@ fn run(cli: Cli) -> Result<Exit> {
                         gauntlet::exit::read_text(p).context("reading the scenario")?,
                         p.display().to_string(),
                     ),
+                    None if scenario == DUAL_HAND => (
+                        dual_arm::DUAL_HAND_SCENARIO.to_owned(),
+                        "embedded dual-hand".to_owned(),
+                    ),
                     None => (
                         dual_arm::DUAL_SCENARIO.to_owned(),
                         "embedded dual-arm".to_owned(),
                     ),
                 };
-                let s = dual_arm::run(&text_, &origin, opts(DUAL_ARM), &mut bar)?;
+                let s = dual_arm::run(&text_, &origin, opts(&scenario), &mut bar)?;
                 let printed = if json {
                     serde_json::to_string_pretty(&s)? + "\n"
                 } else {

@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use crate::config::{ControllerKind, Loaded};
 use crate::scenarios::glove_fuzzy_ur3e::assemble;
-use crate::scenarios::{ARM_HAND, DUAL_ARM, GLOVE_FUZZY_UR3E};
+use crate::scenarios::{ARM_HAND, DUAL_ARM, DUAL_HAND, GLOVE_FUZZY_UR3E};
 
 /// A recording read into memory with its metadata checked.
 pub struct Recording {
@@ -210,7 +210,7 @@ enum Event {
 pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     match rec.kind()? {
         GLOVE_FUZZY_UR3E => replay_gloves(rec),
-        DUAL_ARM => crate::scenarios::dual_arm::replay(rec),
+        DUAL_ARM | DUAL_HAND => crate::scenarios::dual_arm::replay(rec),
         ARM_HAND => crate::scenarios::arm_hand::replay(rec),
         other => bail!(
             "{}: recorded by scenario `{other}`, which this Gauntlet cannot replay",

@@ -157,6 +157,22 @@ pub fn dual_summary(s: &DualSummary) -> String {
         "invalid sent        {} configurations",
         s.invalid_configurations_sent
     );
+    if let Some(h) = &s.hands {
+        for (k, arm) in ["a", "b"].iter().enumerate() {
+            let c = &h.sync[k];
+            out!(
+                t,
+                "hand {arm}              {}: {} glove samples paired with the wrist (skew at most {:.1} ms); not paired: {} stale, {} across a gap; {} tracker readings refused; {} glove readings refused",
+                h.hands[k],
+                c.paired,
+                c.max_skew_s * 1e3,
+                c.stale,
+                c.gaps,
+                c.bad_readings,
+                h.rejected_glove[k]
+            );
+        }
+    }
     let pairs = format!(" (two arms, {} collision pairs)", s.collision_pairs);
     control_step(t, &s.control_step_us, &pairs, s.deadline_misses);
     text

@@ -275,6 +275,19 @@ impl Scene {
         }
     }
 
+    /// Take the table away: nothing but the objects is left to touch (a hand whose arm is
+    /// guarded by a model of another table).
+    pub fn remove_table(&mut self) {
+        let w = &mut self.world;
+        w.colliders.remove(
+            self.table,
+            &mut w.islands,
+            &mut w.bodies,
+            &mut w.soft_bodies,
+            true,
+        );
+    }
+
     /// The hand's model.
     pub fn model(&self) -> &HandModel {
         self.hand.model()

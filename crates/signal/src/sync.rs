@@ -100,7 +100,7 @@ pub struct Paired {
 }
 
 /// Counts and the largest skew, for the run's summary.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct SyncCounts {
     /// Glove samples paired.
     pub paired: u64,

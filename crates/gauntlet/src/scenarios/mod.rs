@@ -22,9 +22,11 @@ pub const GLOVE_FUZZY_UR3E: &str = "glove-fuzzy-ur3e";
 pub const DUAL_ARM: &str = "dual-arm";
 /// Name of seed 001's scenario.
 pub const ARM_HAND: &str = "arm-hand";
+/// Name of seed 002's scenario with its hands.
+pub const DUAL_HAND: &str = "dual-hand";
 
 /// Every scenario: its name and one line on what it is.
-pub const LIST: [(&str, &str); 3] = [
+pub const LIST: [(&str, &str); 4] = [
     (
         GLOVE_FUZZY_UR3E,
         "seed 000: two data gloves -> Butterworth -> Eq. 1-2 -> Table 1 gestures -> fuzzy (Table 2) or piecewise (Eq. 4) joint velocities -> guarded UR3e; pick and place (default)",
@@ -32,6 +34,10 @@ pub const LIST: [(&str, &str); 3] = [
     (
         DUAL_ARM,
         "seed 002: two wrist trackers -> virtual coupling (Eqs. 1-2) -> IK -> guarded servo of two arms (collision, workspace, singularity; holds, re-sync, clutch, camera and scale changes)",
+    ),
+    (
+        DUAL_HAND,
+        "seed 002 with its hands: dual-arm, plus two CyberGloves each paired with its wrist tracker by time stamp -> Table 1 -> SAH on arm A, Table 2 -> SDH on arm B, both hands in contact physics",
     ),
     (
         ARM_HAND,

@@ -221,3 +221,58 @@ fn dual_arm_runs_in_real_time_with_its_deadlines_counted() {
         "on the ns grid"
     );
 }
+
+#[test]
+fn dual_hand_pairs_each_glove_with_its_tracker_drives_both_hands_and_replays() {
+    // Five seconds of seed 002 with its hands: arm A reaches the prism and closes on it.
+    let short = dual_arm::DUAL_HAND_SCENARIO.replace("time_limit_s = 120.0", "time_limit_s = 5.0");
+    assert_ne!(short, dual_arm::DUAL_HAND_SCENARIO);
+    let dir = temp("hands");
+    let path = dir.join("run.mcap");
+    let opts = RunOptions {
+        record: Some(path.clone()),
+        ..RunOptions::default()
+    };
+    let s = dual_arm::run(&short, "short dual-hand", opts, &mut ()).expect("runs");
+    assert_eq!(s.scenario, "dual-hand");
+    assert_eq!(s.invalid_configurations_sent, 0);
+    let h = s.hands.as_ref().expect("hands");
+    assert_eq!(h.hands, ["Schunk SAH".to_owned(), "Schunk SDH".to_owned()]);
+    assert_eq!(h.diverged_at_s, [None, None]);
+    for c in &h.sync {
+        // 100 Hz gloves for 5 s, every sample paired within the bound.
+        assert!(c.paired >= 495, "{c:?}");
+        assert!(c.max_skew_s <= 0.02, "{c:?}");
+    }
+    let ms = messages(&path);
+    let count = |topic: &str| ms.iter().filter(|(t, _, _)| t == topic).count();
+    // The servo is fed one paired wrist pose per glove sample; the tracker's own readings are
+    // recorded beside them.
+    assert_eq!(count("/a/wrist/raw"), count("/a/glove/angles"));
+    assert!((590..=610).contains(&count("/a/tracker/raw")), "120 Hz");
+    assert!((710..=730).contains(&count("/b/tracker/raw")), "144 Hz");
+    // The SAH closed as the operator's hand did (Table 1: the index MCP sensor to its proximal
+    // joint), the SDH stayed open.
+    let last = |topic: &str| {
+        let (_, _, d) = ms.iter().rev().find(|(t, _, _)| t == topic).expect(topic);
+        JointStateMsg::decode(d).expect("decodes")
+    };
+    let sah = last("/a/hand/joint_states");
+    let i = sah
+        .name
+        .iter()
+        .position(|n| n == "index_proximal")
+        .expect("joint");
+    assert_eq!(sah.position.len(), 13);
+    assert!(sah.position[i] > 0.5, "{}", sah.position[i]);
+    let sdh = last("/b/hand/joint_states");
+    assert!(
+        sdh.position.iter().all(|q| q.abs() < 0.3),
+        "{:?}",
+        sdh.position
+    );
+    let report = replay(&Recording::open(&path).expect("opens")).expect("replays");
+    assert_eq!(report.scenario, "dual-hand");
+    assert!(report.reproduced(), "{:?}", report.first_mismatch);
+    std::fs::remove_dir_all(&dir).ok();
+}

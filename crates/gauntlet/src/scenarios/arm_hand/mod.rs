@@ -35,7 +35,7 @@ use serde::Serialize;
 
 pub use config::{ARM_HAND_SCENARIO, ArmHandScenario};
 pub use replay::replay;
-pub use streams::{live_scene, recording_info};
+pub use streams::{GLOVE_SENSOR_NAMES, live_scene, recording_info};
 
 use super::{RunOptions, run_on_runtime};
 use operator::{Action, BUTTONS, Operator, Readings, View, Wait};

@@ -9,6 +9,8 @@ use crate::config::{Loop, check_loop, non_negative, positive};
 
 /// The embedded dual-arm scenario.
 pub const DUAL_SCENARIO: &str = include_str!("../../../../../assets/scenarios/dual-arm.toml");
+/// The embedded dual-hand scenario: the dual-arm one with seed 002's hands.
+pub const DUAL_HAND_SCENARIO: &str = include_str!("../../../../../assets/scenarios/dual-hand.toml");
 
 /// The dual-arm scenario file.
 #[derive(Debug, Clone, Deserialize)]
@@ -37,6 +39,9 @@ pub struct DualScenario {
     pub scene: SceneConfig,
     /// The simulated operator.
     pub operator: DualOperatorConfig,
+    /// Seed 002's hands (`dual-hand`): absent, the arms carry grippers only (`dual-arm`).
+    #[serde(default)]
+    pub hands: Option<super::hands::HandsConfig>,
 }
 
 /// `[tracker]`.
@@ -188,6 +193,9 @@ impl DualScenario {
             "operator.reach_past_edge_m",
             self.operator.reach_past_edge_m,
         )?;
+        if let Some(h) = &self.hands {
+            h.check()?;
+        }
         Ok(())
     }
 }

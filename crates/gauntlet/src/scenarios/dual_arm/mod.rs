@@ -5,6 +5,7 @@
 //! is the runtime's.
 
 mod config;
+mod hands;
 mod operator;
 mod replay;
 mod streams;
@@ -24,7 +25,8 @@ use gauntlet_sim::{SimArm, SimTracker, Workcell};
 use nalgebra::{Isometry3, Point3, SVector};
 use serde::Serialize;
 
-pub use config::{DUAL_SCENARIO, DualScenario};
+pub use config::{DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualScenario};
+pub use hands::{HandsConfig, HandsSummary};
 pub use replay::replay;
 pub use streams::{live_scene, recording_info, streams};
 
@@ -68,6 +70,8 @@ pub struct DualArm {
     dt: f64,
     time_limit_s: f64,
     pairs: usize,
+    /// Seed 002's hands, in `dual-hand`.
+    hands: Option<hands::Hands>,
 }
 
 /// The configuration guard over both arms (at home), the table and the box.
@@ -119,6 +123,11 @@ pub fn base_in_world(a: &ArmConfig) -> Isometry3<f64> {
 
 /// One arm's servo: a simulated UR3e behind its fault plan.
 pub type Servo = PoseServo<FaultyArm<SimArm>>;
+
+/// Where an arm's TCP (a hand's palm) is in the world, from its measured joints.
+fn tcp_in_world(servo: &Servo) -> Isometry3<f64> {
+    servo.base_in_world() * servo.tcp_in_base(&servo.arm().state().position)
+}
 
 /// The devices that deliver samples, and the arms, that faults can be injected into
 /// (`--fault DEVICE:…`).
@@ -196,7 +205,17 @@ pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Res
     let b_home = b.base_in_world() * b.tcp_in_base(b.reference());
     let operators = operator::operators(s, Point3::from(b_home.translation.vector));
     let workcell = Workcell::new(chain, Point3::from(s.scene.prism), s.scene.capture_radius_m);
+    let hands = match &s.hands {
+        Some(h) => Some(hands::Hands::new(
+            h,
+            [0, 1].map(|k| tcp_in_world(&servos[k])),
+            1.0 / s.control.rate_hz,
+            seed,
+        )?),
+        None => None,
+    };
     Ok(DualArm {
+        hands,
         pairs: guard.checker().pair_count(),
         guard,
         servos,
@@ -236,12 +255,23 @@ impl gauntlet_runtime::Scenario for DualArm {
         for (k, servo) in self.servos.iter_mut().enumerate() {
             let op = &self.operators[k];
             let polled = Ok(self.trackers[k].poll(t, &op.hand, op.clutch));
-            let sample = self.tracker_faults[k]
+            let mut sample = self.tracker_faults[k]
                 .apply(t, polled)
                 .map_err(|e| e.to_string())?;
+            if let Some(h) = &mut self.hands {
+                // Seed 002's synchronisation: the servo is fed the wrist pose at the glove's time.
+                if let Some(s) = sample {
+                    tap.record(Stage::TrackerReading(k as u8), s.t, &s.pose_values());
+                    h.tracker(k, s);
+                }
+                sample = h.glove(k, t, self.dt, op.grip, tap);
+            }
             servo
                 .step(t, sample, &mut self.guard, tap)
                 .map_err(|e| format!("arm {} refused a command: {e}", ARMS[k]))?;
+        }
+        if let Some(h) = &mut self.hands {
+            h.control(t, tap);
         }
         Ok(())
     }
@@ -252,6 +282,10 @@ impl gauntlet_runtime::Scenario for DualArm {
             rest &= servo
                 .brake(t, &mut self.guard, tap)
                 .map_err(|e| format!("arm {} refused a command: {e}", ARMS[k]))?;
+        }
+        // The hands hold their postures.
+        if let Some(h) = &mut self.hands {
+            h.control(t, tap);
         }
         Ok(rest)
     }
@@ -266,6 +300,10 @@ impl gauntlet_runtime::Scenario for DualArm {
         self.workcell
             .advance(self.dt, qa.as_slice(), self.operators[0].grip);
         self.workcell.record(t, tap);
+        if let Some(h) = &mut self.hands {
+            let palms = [0, 1].map(|k| tcp_in_world(&self.servos[k]));
+            h.physics(t, palms, tap);
+        }
     }
 
     fn input_age(&self, t: f64) -> Option<f64> {
@@ -341,6 +379,8 @@ pub struct DualSummary {
     /// The recording could not be completed (a full disk): why. What was written before is
     /// readable.
     pub recording_error: Option<String>,
+    /// `dual-hand`: the hands, their gloves and the glove–tracker pairing.
+    pub hands: Option<HandsSummary>,
 }
 
 pub(super) fn scene_boxes(sc: &SceneConfig) -> Vec<SceneBox> {
@@ -429,6 +469,15 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
         ))
     } else if invalid > 0 {
         Some(format!("{invalid} invalid configurations were sent"))
+    } else if let Some((k, at)) = a
+        .hands
+        .as_ref()
+        .and_then(|h| (0..2).find_map(|k| h.diverged_at[k].map(|at| (k, at))))
+    {
+        Some(format!(
+            "the simulation of arm {}'s hand diverged at t = {at:.3} s",
+            ARMS[k]
+        ))
     } else if w.holding {
         Some("the prism is still in the gripper".into())
     } else if !inside {
@@ -467,6 +516,7 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
         recording_handoff_us: run.recording_handoff_us,
         recording: None,
         recording_error: None,
+        hands: a.hands.as_ref().map(hands::Hands::summary),
     }
 }
 

@@ -24,6 +24,8 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     let origin = format!("{} (recorded scenario)", rec.origin);
     let s = DualScenario::parse(rec.get("scenario_toml")?, &origin)?;
     let seed = rec.seed()?;
+    let input = super::streams::input_topic(s.hands.is_some());
+    let (raw, buttons) = (format!("{input}/raw"), format!("{input}/buttons"));
     let mut events = Vec::new();
     let mut bad = None;
     gauntlet_record::walk(&rec.bytes, |m| {
@@ -35,7 +37,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
             return;
         };
         let decoded = match what {
-            "tracker/raw" => PoseMsg::decode(m.data).map(|p| {
+            w if w == raw => PoseMsg::decode(m.data).map(|p| {
                 events.push(Event::Reading(
                     k,
                     TrackerSample {
@@ -45,7 +47,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
                     },
                 ))
             }),
-            "tracker/buttons" => ButtonsMsg::decode(m.data)
+            w if w == buttons => ButtonsMsg::decode(m.data)
                 .map(|b| events.push(Event::Clutch(k, b.buttons.first().is_some_and(|b| *b != 0)))),
             "events" => EventMsg::decode(m.data).map(|e| {
                 if e.event == "view" {

@@ -42,15 +42,18 @@ pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
             frame_id: frame,
             child_frame: child,
         };
+        // What the servo is fed: the tracker's readings, or in `dual-hand` the wrist pose
+        // paired with each glove sample.
+        let input = input_topic(a.hands.is_some());
         out.extend([
             StreamSpec::new(
                 Stage::TrackerRaw(i),
-                format!("/{p}/tracker/raw"),
+                format!("/{p}/{input}/raw"),
                 pose(format!("{p}/tracker"), None),
             ),
             StreamSpec::new(
                 Stage::TrackerButtons(i),
-                format!("/{p}/tracker/buttons"),
+                format!("/{p}/{input}/buttons"),
                 StreamKind::Buttons,
             ),
             StreamSpec::new(
@@ -115,6 +118,53 @@ pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
             ),
         ]);
     }
+    if let Some(h) = &a.hands {
+        for (k, (p, arm)) in ARMS.iter().zip(&h.arms).enumerate() {
+            let i = k as u8;
+            let dofs = arm.control.model().dof_names.clone();
+            let joints = |names: Vec<String>, field| StreamKind::Joints {
+                names,
+                field,
+                links: None,
+            };
+            out.extend([
+                StreamSpec::new(
+                    Stage::TrackerReading(i),
+                    format!("/{p}/tracker/raw"),
+                    StreamKind::Pose {
+                        frame_id: format!("{p}/tracker"),
+                        child_frame: None,
+                    },
+                ),
+                StreamSpec::new(
+                    Stage::GloveAngles(i),
+                    format!("/{p}/glove/angles"),
+                    joints(
+                        crate::scenarios::arm_hand::GLOVE_SENSOR_NAMES
+                            .iter()
+                            .map(|s| (*s).to_owned())
+                            .collect(),
+                        JointField::Position,
+                    ),
+                ),
+                StreamSpec::new(
+                    Stage::GlovePairing(i),
+                    format!("/{p}/glove/pairing"),
+                    joints(vec!["skew_s".into()], JointField::Position),
+                ),
+                StreamSpec::new(
+                    Stage::HandCommand(i),
+                    format!("/{p}/hand/command"),
+                    joints(dofs.clone(), JointField::Effort),
+                ),
+                StreamSpec::new(
+                    Stage::HandState(i),
+                    format!("/{p}/hand/joint_states"),
+                    joints(dofs, JointField::PositionVelocityEffort),
+                ),
+            ]);
+        }
+    }
     out.extend([
         StreamSpec::new(
             Stage::Gripper,
@@ -137,6 +187,12 @@ pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
     out
 }
 
+/// The topic group of what the servo is fed: `tracker`, or `wrist` (the paired pose) when the
+/// arms carry hands.
+pub fn input_topic(hands: bool) -> &'static str {
+    if hands { "wrist" } else { "tracker" }
+}
+
 /// What a recording of a dual-arm run stores: the scenario file, the robot description, the
 /// seed (enough to replay it) and its streams.
 pub fn recording_info(
@@ -148,7 +204,15 @@ pub fn recording_info(
 ) -> RecordingInfo {
     let metadata = [
         ("scenario", name.to_owned()),
-        ("scenario_kind", crate::scenarios::DUAL_ARM.to_owned()),
+        (
+            "scenario_kind",
+            if a.hands.is_some() {
+                crate::scenarios::DUAL_HAND
+            } else {
+                crate::scenarios::DUAL_ARM
+            }
+            .to_owned(),
+        ),
         ("scenario_toml", text.to_owned()),
         ("scenario_origin", origin.to_owned()),
         ("urdf", URDF.to_owned()),
