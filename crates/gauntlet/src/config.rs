@@ -257,13 +257,22 @@ pub(crate) fn non_negative(key: &str, v: f64) -> Result<()> {
     Ok(())
 }
 
+/// A scenario file of any kind from `text` (named `origin` in errors): parsed (unknown keys
+/// refused by name), then range-checked by `check`.
+pub(crate) fn parse_checked<T: serde::de::DeserializeOwned>(
+    text: &str,
+    origin: &str,
+    check: impl FnOnce(&T) -> Result<()>,
+) -> Result<T> {
+    let s: T = toml::from_str(text).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
+    check(&s).with_context(|| format!("{origin}: invalid scenario"))?;
+    Ok(s)
+}
+
 impl Scenario {
     /// Parse scenario text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
-        let s: Scenario = toml::from_str(text).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
-        s.check()
-            .with_context(|| format!("{origin}: invalid scenario"))?;
-        Ok(s)
+        parse_checked(text, origin, Self::check)
     }
 
     /// Range checks that serde cannot express.

@@ -131,20 +131,10 @@ pub fn dual_summary(s: &DualSummary) -> String {
         s.wall_time_s
     );
     for (name, a) in [("arm a", &s.arm_a), ("arm b", &s.arm_b)] {
-        let holds: Vec<String> = a
-            .holds
-            .iter()
-            .filter(|(_, v)| **v > 0)
-            .map(|(k, v)| format!("{k} {v}"))
-            .collect();
         out!(
             t,
             "{name}               holds: {}; re-syncs: {} automatic, {} manual; {} re-couplings for a camera or scale change; {} steps holding; {} limiter clamps",
-            if holds.is_empty() {
-                "none".to_owned()
-            } else {
-                holds.join(", ")
-            },
+            holds(a),
             a.automatic_resyncs,
             a.manual_resyncs,
             a.view_recouplings,
@@ -176,6 +166,21 @@ pub fn dual_summary(s: &DualSummary) -> String {
     let pairs = format!(" (two arms, {} collision pairs)", s.collision_pairs);
     control_step(t, &s.control_step_us, &pairs, s.deadline_misses);
     text
+}
+
+/// A servo's holds by reason, those that happened: "workspace 1, singularity 2", or "none".
+fn holds(a: &gauntlet_servo::ServoCounts) -> String {
+    let holds: Vec<String> = a
+        .holds
+        .iter()
+        .filter(|(_, v)| **v > 0)
+        .map(|(k, v)| format!("{k} {v}"))
+        .collect();
+    if holds.is_empty() {
+        "none".to_owned()
+    } else {
+        holds.join(", ")
+    }
 }
 
 /// What `gauntlet run arm-hand` prints.
@@ -246,21 +251,10 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
         h.presses[2],
         h.ignored_presses
     );
-    let holds: Vec<String> = s
-        .arm
-        .holds
-        .iter()
-        .filter(|(_, v)| **v > 0)
-        .map(|(k, v)| format!("{k} {v}"))
-        .collect();
     out!(
         t,
         "arm                 holds: {}; {} re-syncs; {} limiter clamps; {} invalid configurations sent",
-        if holds.is_empty() {
-            "none".to_owned()
-        } else {
-            holds.join(", ")
-        },
+        holds(&s.arm),
         s.arm.automatic_resyncs,
         s.arm.limiter_clamps,
         s.invalid_configurations_sent

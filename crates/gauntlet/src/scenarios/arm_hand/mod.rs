@@ -99,6 +99,8 @@ pub struct ArmHand {
     buttons: [bool; BUTTONS],
     axes: [f64; 6],
     glove_t: f64,
+    /// When the SpaceMouse last reported, s.
+    puck_t: Option<f64>,
     counts: HandCounts,
     /// Every preshape and grasp result: (t, what, success, message).
     results: Vec<(f64, &'static str, bool, String)>,
@@ -359,6 +361,7 @@ fn assemble(
         buttons: [false; BUTTONS],
         axes: [0.0; 6],
         glove_t: 0.0,
+        puck_t: None,
         counts: HandCounts::default(),
         results: Vec::new(),
         hold: [vec![Vec::new(); n], vec![Vec::new(); n]],
@@ -495,6 +498,7 @@ impl ArmHand {
             self.counts.stale_glove_steps += 1;
         }
         if let Some((axes, buttons)) = self.pending.puck.take() {
+            self.puck_t = Some(t);
             tap.record(Stage::SpaceMouseAxes, t, &axes);
             tap.record(
                 Stage::SpaceMouseButtons,
@@ -621,7 +625,9 @@ impl gauntlet_runtime::Scenario for ArmHand {
     }
 
     fn input_age(&self, t: f64) -> Option<f64> {
-        Some(t - self.servo.input_t()).filter(|a| a.is_finite())
+        // The newest SpaceMouse reading (the servo's own input, the TCP target, is made every
+        // step from it).
+        self.puck_t.map(|p| t - p)
     }
 
     fn plan_step(&self) -> usize {

@@ -141,10 +141,7 @@ pub struct DualOperatorConfig {
 impl DualScenario {
     /// Parse and range-check; `origin` names the text in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
-        let s: DualScenario = toml::from_str(text).map_err(|e| anyhow::anyhow!("{origin}: {e}"))?;
-        s.check()
-            .with_context(|| format!("{origin}: invalid scenario"))?;
-        Ok(s)
+        crate::config::parse_checked(text, origin, Self::check)
     }
 
     fn check(&self) -> Result<()> {
