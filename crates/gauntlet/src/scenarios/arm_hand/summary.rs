@@ -1,0 +1,227 @@
+//! What an arm-hand run measured, from the scenario's state and the runtime's figures.
+
+use gauntlet_runtime::{Percentiles, RecordingSummary, RunStats};
+use gauntlet_servo::ServoCounts;
+use nalgebra::{Isometry3, Vector3};
+use serde::Serialize;
+
+use super::{ArmHand, ArmHandScenario, HandCounts, Inputs};
+
+/// What an arm-hand run measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct ArmHandSummary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Simulation seed.
+    pub seed: u64,
+    /// The object ended upright within tolerance of the mark, released, nothing dropped,
+    /// nothing invalid sent.
+    pub task_success: bool,
+    /// Why not, if not.
+    pub failure: Option<String>,
+    /// The run was stopped on request (Ctrl-C).
+    pub interrupted: bool,
+    /// A run stopped early: when the arm began to be braked, s.
+    pub halt_started_s: Option<f64>,
+    /// A run stopped early: how long the arm took to come to rest, s.
+    pub halted_in_s: Option<f64>,
+    /// Simulated time until the operator finished, s.
+    pub task_time_s: f64,
+    /// Distance from the object to the mark, mm.
+    pub placement_error_mm: f64,
+    /// The object's tilt from upright, deg.
+    pub tilt_deg: f64,
+    /// Times the object fell from the hand.
+    pub drops: u32,
+    /// Times it slipped in the hand (moved more than 5 mm relative to the palm while held).
+    pub slips: u32,
+    /// Longest hold, s.
+    pub longest_hold_s: f64,
+    /// Every preshape and grasp the hand finished: time (s), which, success, what happened.
+    pub hand_results: Vec<(f64, String, bool, String)>,
+    /// When each joint of the grasp switched from position to torque control, s after the
+    /// grasp began (seed 001 Fig. 11).
+    pub switched_to_torque: Vec<(String, f64)>,
+    /// Standard deviation of the closing joints' actuator torques while the object was held
+    /// off the table under the autonomous grasp, mean over the joints, N·m (None: not held so).
+    pub hold_torque_std_auto_nm: Option<f64>,
+    /// The same under full teleoperation (None: not held so).
+    pub hold_torque_std_teleop_nm: Option<f64>,
+    /// Largest force rendered on each finger of the CyberGrasp (thumb … little), N.
+    pub peak_haptic_n: [f64; 5],
+    /// Force-feedback commands sent (one per control step).
+    pub haptic_commands: usize,
+    /// The hand's inputs and modes.
+    pub hand: HandCounts,
+    /// The arm's supervision.
+    pub arm: ServoCounts,
+    /// Commands sent in collision or outside the workspace. Must be 0.
+    pub invalid_configurations_sent: u64,
+    /// Commands the watchdog replaced by a stop.
+    pub stale_commands: u64,
+    /// Wall-clock time of one control step (devices, hand control, force feedback, servo with
+    /// IK, guard and supervisor), µs.
+    pub control_step_us: Percentiles,
+    /// Wall-clock time of one physics step of the hand and the object, µs.
+    pub physics_step_us: Percentiles,
+    /// Age of the newest SpaceMouse input when the command leaves, plus the step, ms.
+    pub sample_to_command_latency_ms: Option<Percentiles>,
+    /// Control steps simulated.
+    pub steps: u64,
+    /// Wall-clock duration, s.
+    pub wall_time_s: f64,
+    /// Control steps that ended after the next was due (real-time runs only).
+    pub deadline_misses: u64,
+    /// Wall-clock time of handing one step's records to the recorder, µs.
+    pub recording_handoff_us: Option<Percentiles>,
+    /// The recording, if the run was recorded.
+    pub recording: Option<RecordingSummary>,
+    /// The recording could not be completed: why.
+    pub recording_error: Option<String>,
+}
+
+/// A running mean and variance (Welford's): a hold of any length in constant memory, nothing
+/// allocated on the control step.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Moments {
+    n: u64,
+    mean: f64,
+    m2: f64,
+}
+
+impl Moments {
+    /// One more value.
+    pub(super) fn add(&mut self, x: f64) {
+        self.n += 1;
+        let d = x - self.mean;
+        self.mean += d / self.n as f64;
+        self.m2 += d * (x - self.mean);
+    }
+
+    /// The population standard deviation, with two values or more.
+    fn std(&self) -> Option<f64> {
+        (self.n > 1).then(|| (self.m2 / self.n as f64).sqrt())
+    }
+}
+
+/// The mean over the joints of each one's standard deviation (None: no joint has two values).
+fn std_mean(per_joint: &[Moments]) -> Option<f64> {
+    let stds: Vec<f64> = per_joint.iter().filter_map(Moments::std).collect();
+    (!stds.is_empty()).then(|| stds.iter().sum::<f64>() / stds.len() as f64)
+}
+
+pub(super) fn summarise(
+    s: &ArmHandScenario,
+    a: &ArmHand,
+    seed: u64,
+    run: &RunStats,
+) -> ArmHandSummary {
+    let pose = a.scene.object_pose(0).unwrap_or_else(Isometry3::identity);
+    let events = a.scene.object_events(0).unwrap_or_default();
+    let off = pose.translation.vector - a.place;
+    let placement_error_mm = (off.x.powi(2) + off.y.powi(2)).sqrt() * 1e3;
+    let tilt_deg = (pose.rotation * Vector3::z())
+        .dot(&Vector3::z())
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees();
+    let counts = a.servo.counts().clone();
+    let invalid = counts.invalid_configurations_sent;
+    let finished_at = match &a.inputs {
+        Inputs::Operator(op) => op.finished_at,
+        Inputs::Recorded(_) => Some(run.end_s),
+    };
+    let step_name = match &a.inputs {
+        Inputs::Operator(op) => op.step_name(),
+        Inputs::Recorded(_) => "replay",
+    };
+    let failure = if let Some(f) = &run.failure {
+        Some(f.clone())
+    } else if run.interrupted {
+        Some(format!("stopped on request at t = {:.3} s", run.end_s))
+    } else if finished_at.is_none() && events.longest_hold_s < 0.5 {
+        let p = pose.translation.vector;
+        Some(format!(
+            "the hand never took the object (it lies at {:.3}, {:.3}, {:.3}); time limit {} s reached at `{step_name}`",
+            p.x, p.y, p.z, s.time_limit_s
+        ))
+    } else if finished_at.is_none() {
+        Some(format!(
+            "time limit {} s reached at `{step_name}`",
+            s.time_limit_s
+        ))
+    } else if invalid > 0 {
+        Some(format!("{invalid} invalid configurations were sent"))
+    } else if events.drops > 0 {
+        Some(format!("the object was dropped {} times", events.drops))
+    } else if events.held {
+        Some("the object is still in the hand".into())
+    } else if placement_error_mm > s.task.place_tolerance_m * 1e3 {
+        Some(format!(
+            "the object rests {placement_error_mm:.1} mm from the mark (tolerance {:.0} mm)",
+            s.task.place_tolerance_m * 1e3
+        ))
+    } else if tilt_deg > 10.0 {
+        Some(format!(
+            "the object fell over ({tilt_deg:.0} deg from upright)"
+        ))
+    } else {
+        None
+    };
+    ArmHandSummary {
+        scenario: s.name.clone(),
+        seed,
+        task_success: failure.is_none(),
+        failure,
+        interrupted: run.interrupted,
+        halt_started_s: run.halt_started_s,
+        halted_in_s: run.halted_in_s,
+        task_time_s: finished_at.unwrap_or(run.end_s),
+        placement_error_mm,
+        tilt_deg,
+        drops: events.drops,
+        slips: events.slips,
+        longest_hold_s: events.longest_hold_s,
+        hand_results: a
+            .results
+            .iter()
+            .map(|(t, w, ok, m)| (*t, (*w).to_owned(), *ok, m.clone()))
+            .collect(),
+        switched_to_torque: a.switched.clone(),
+        hold_torque_std_auto_nm: std_mean(&a.hold[0]),
+        hold_torque_std_teleop_nm: std_mean(&a.hold[1]),
+        peak_haptic_n: a.peak_haptic,
+        haptic_commands: a.haptics.received.len(),
+        hand: a.counts.clone(),
+        arm: counts,
+        invalid_configurations_sent: invalid,
+        stale_commands: a.servo.arm().stale_commands(),
+        control_step_us: run.control_step_us,
+        physics_step_us: a.physics_us.percentiles(),
+        sample_to_command_latency_ms: run.sample_to_command_latency_ms,
+        steps: run.steps,
+        wall_time_s: run.wall_time_s,
+        deadline_misses: run.deadline_misses,
+        recording_handoff_us: run.recording_handoff_us,
+        recording: None,
+        recording_error: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn running_moments_agree_with_the_two_pass_standard_deviation() {
+        let v = [0.11, 0.13, 0.12, 0.2, 0.09, 0.15];
+        let mut m = Moments::default();
+        v.iter().for_each(|x| m.add(*x));
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let two_pass = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt();
+        assert!((m.std().expect("six values") - two_pass).abs() < 1e-15);
+        let mut one = Moments::default();
+        one.add(1.0);
+        assert_eq!(std_mean(&[one, Moments::default()]), None);
+    }
+}
