@@ -36,7 +36,7 @@ mod trial;
 pub use gauntlet_hands::TaskState;
 pub use hand::SimHand;
 pub use objects::{GraspMonitor, ObjectEvents, ObjectSpec, SLIP_M, Shape};
-pub use scene::{GRAVITY, LENGTH_UNIT_M, PhysicsError, Scene};
+pub use scene::{GRAVITY, LENGTH_UNIT_M, PhysicsError, SOLVER_SUBSTEPS, Scene};
 pub use station::HandStation;
 pub use trial::{
     HandMode, Sample, TREMOR_HZ, TrialResult, TrialSpec, from_above, from_the_side, grasp_pose,

@@ -14,6 +14,13 @@ pub const GRAVITY: f64 = 9.81;
 /// rapier's length unit for a hand's scene, m.
 pub const LENGTH_UNIT_M: f64 = 0.02;
 
+/// rapier's substeps per step. Its default, 4, is made for 60 Hz steps (4 ms substeps); a
+/// hand's scene steps at 1 kHz, already finer than that with one. Each substep rebuilds the
+/// hand's mass matrix, most of the step's cost: with one, the HIT/DLR hand and the can of
+/// `gauntlet run arm-hand` step in p50 255 µs instead of 812 µs (release build), and the task
+/// succeeds for the same number of seeds (9 of 1–12 either way).
+pub const SOLVER_SUBSTEPS: usize = 1;
+
 /// What went wrong building a scene.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -103,6 +110,7 @@ impl Scene {
         // Hands and their objects are centimetres across: rapier's allowed penetration and
         // contact prediction distance scale with this (0.1 mm and 0.4 mm instead of 5 and 20).
         world.integration_parameters.length_unit = LENGTH_UNIT_M;
+        world.integration_parameters.num_solver_iterations = SOLVER_SUBSTEPS;
         let (_, table) = world.insert(
             RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)),
             ColliderBuilder::cuboid(0.8, 0.8, 0.05).friction(0.6),
