@@ -2,7 +2,7 @@
 table of faults and outcomes: what the run ended with, how the arms were stopped, what was
 refused or held, whether anything invalid was sent, and how the recording replays.
 
-    cargo build --release && python3 tools/fault_table.py [--gauntlet target/release/gauntlet]
+    cargo build --release && python3 tools/fault_table.py [--gauntlet target/release/gauntlet] [--only SCENARIO]
 """
 
 import argparse
@@ -13,6 +13,7 @@ import tempfile
 
 p = argparse.ArgumentParser()
 p.add_argument("--gauntlet", default="target/release/gauntlet")
+p.add_argument("--only", help="the rows of this scenario only")
 a = p.parse_args()
 
 FAULTS = [
@@ -34,6 +35,12 @@ FAULTS = [
     ("dual-arm", "a-tracker:duplicate@2-4", "link duplicates"),
     ("dual-arm", "a-tracker:reorder@2-4", "link reorders"),
     ("dual-arm", "b-arm:protective-stop@3", "arm B protective stop"),
+    ("arm-hand", "spacemouse:silence@2.2", "SpaceMouse silent while it moves the arm"),
+    ("arm-hand", "spacemouse:vanish@2.2", "SpaceMouse unplugged"),
+    ("arm-hand", "spacemouse:nan@2.2-2.6", "SpaceMouse NaN burst, 0.4 s"),
+    ("arm-hand", "glove:vanish@2.2", "glove unplugged (arm-hand)"),
+    ("arm-hand", "glove:silence@15-16", "glove silent under full teleoperation"),
+    ("arm-hand", "glove:nan@15-16", "glove NaN burst under full teleoperation"),
 ]
 
 def held(s):
@@ -46,6 +53,8 @@ print("| fault | `--fault` | run | arms | refused or held | invalid sent | recor
 print("|---|---|---|---|---|---|---|")
 with tempfile.TemporaryDirectory() as tmp:
     for scenario, fault, what in FAULTS:
+        if a.only and scenario != a.only:
+            continue
         rec = os.path.join(tmp, "f.mcap")
         r = subprocess.run([a.gauntlet, "run", scenario, "--json", "--fault", fault, "--record", rec],
                            capture_output=True, text=True)
@@ -53,13 +62,20 @@ with tempfile.TemporaryDirectory() as tmp:
         failure = s.get("failure") or "success"
         if s.get("halted_in_s") is not None:
             arms = f"braked to rest in {s['halted_in_s'] * 1e3:.0f} ms"
+        elif s.get("hand", {}).get("stale_puck_steps"):
+            arms = "held its target from the watchdog on (0.1 s): the arm settled on it"
         elif "own controller" in failure:
             arms = "its driver takes no command: the robot's own controller stops it"
         else:
             arms = "followed the operator"
         if len(failure) > 90:
             failure = failure[:87] + "…"
-        if scenario == "dual-arm":
+        if scenario == "arm-hand":
+            h = s["hand"]
+            refused = (f"{h['rejected_puck']} SpaceMouse and {h['rejected_glove']} glove readings refused, "
+                       f"{h['stale_puck_steps']} steps the arm's target held, {h['stale_glove_steps']} the hand's")
+            invalid = s.get("invalid_configurations_sent")
+        elif scenario == "dual-arm":
             rej = s["arm_a"]["rejected_samples"] + s["arm_b"]["rejected_samples"]
             extra = held(s) - held(baseline)
             stale = sum(s["stale_commands"])

@@ -253,6 +253,14 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
     );
     out!(
         t,
+        "inputs              SpaceMouse: {} refused, {} steps stale (target held); glove: {} refused, {} steps stale (hand held)",
+        h.rejected_puck,
+        h.stale_puck_steps,
+        h.rejected_glove,
+        h.stale_glove_steps
+    );
+    out!(
+        t,
         "arm                 holds: {}; {} re-syncs; {} limiter clamps; {} invalid configurations sent",
         holds(&s.arm),
         s.arm.automatic_resyncs,

@@ -6,7 +6,7 @@ mod run;
 mod stats;
 
 pub use device::{Device, DeviceThread, ThreadedGlove, ThreadedTracker};
-pub use fault::{Fault, FaultKind, FaultPlan, Faults, FaultyArm, FaultyGlove};
+pub use fault::{Fault, FaultKind, FaultPlan, Faults, FaultyArm, FaultyGlove, Sample};
 pub use run::{
     HALT_LIMIT_S, Outcome, Pacing, Progress, Recording, RecordingSummary, RunStats, RuntimeError,
     Scenario, Stop, run,

@@ -189,3 +189,89 @@ fn arm_hand_refuses_what_it_cannot_use_by_name() {
         "{out}"
     );
 }
+
+fn record_with_fault(text: &str, path: &Path, fault: &str) -> ArmHandSummary {
+    let opts = RunOptions {
+        record: Some(path.to_owned()),
+        faults: gauntlet_runtime::Faults(vec![
+            gauntlet_runtime::Fault::parse(fault).expect("a fault"),
+        ]),
+        ..RunOptions::default()
+    };
+    arm_hand::run(text, "test", opts, &mut ()).expect("runs")
+}
+
+/// The arm's measured joint positions from `from_s` on: the largest change of any joint, rad.
+fn arm_motion_after(path: &Path, from_s: f64) -> f64 {
+    let q: Vec<Vec<f64>> = messages(path)
+        .into_iter()
+        .filter(|(t, at, _)| t == "/arm/joint_states" && *at as f64 * 1e-9 >= from_s)
+        .map(|(_, _, d)| JointStateMsg::decode(&d).expect("decodes").position)
+        .collect();
+    assert!(q.len() > 100, "{} joint states after {from_s} s", q.len());
+    q.iter()
+        .flat_map(|p| p.iter().zip(&q[0]).map(|(a, b)| (a - b).abs()))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_silent_spacemouse_holds_the_arm_still_and_a_vanished_glove_stops_the_run_replayably() {
+    // The operator is bringing the hand down to the can from 1.9 s on (step 3).
+    let short = ARM_HAND_SCENARIO.replace("time_limit_s = 40.0", "time_limit_s = 4.0");
+    let dir = temp("faults");
+    // Without a fault the arm moves through the same window; a silent SpaceMouse leaves its
+    // target where it was, and the arm comes to rest there instead of going on.
+    let moving = dir.join("moving.mcap");
+    record(&short, &moving);
+    assert!(arm_motion_after(&moving, 2.7) > 0.05);
+    let silent = dir.join("silent.mcap");
+    let s = record_with_fault(&short, &silent, "spacemouse:silence@2.2");
+    // From 2.2 s + the watchdog (0.1 s) to the end, every step.
+    assert!(s.hand.stale_puck_steps >= 1690, "{:?}", s.hand);
+    // The TCP target the puck moves stands exactly still from then on …
+    let targets: Vec<[f64; 7]> = messages(&silent)
+        .into_iter()
+        .filter(|(t, at, _)| t == "/arm/puck_target" && *at as f64 * 1e-9 >= 2.31)
+        .map(|(_, _, d)| gauntlet_record::PoseMsg::decode(&d).expect("decodes").pose)
+        .collect();
+    assert!(targets.len() > 1000 && targets.iter().all(|p| *p == targets[0]));
+    // … and the arm settles on it (the servo closes the last of its lag) instead of going on.
+    let (settling, settled) = (
+        arm_motion_after(&silent, 2.7),
+        arm_motion_after(&silent, 3.6),
+    );
+    assert!(
+        settling < 0.1 * arm_motion_after(&moving, 2.7),
+        "{settling}"
+    );
+    assert!(settled < 0.25 * settling, "{settled} after {settling}");
+    assert_eq!(s.invalid_configurations_sent, 0);
+    // NaN from the SpaceMouse: refused, the target held, the run goes on.
+    let nan = dir.join("nan.mcap");
+    let s = record_with_fault(&short, &nan, "spacemouse:nan@2.2-2.6");
+    assert!(s.hand.rejected_puck >= 20, "{:?}", s.hand);
+    assert!(
+        replay(&Recording::open(&nan).expect("opens"))
+            .expect("replays")
+            .reproduced()
+    );
+    // A vanished glove stops the run by name; the arm brakes to rest, the recording is whole
+    // and replays.
+    let gone = dir.join("gone.mcap");
+    let s = record_with_fault(&short, &gone, "glove:vanish@2.2");
+    assert!(!s.task_success);
+    let why = s.failure.clone().unwrap_or_default();
+    assert!(why.contains("glove") && why.contains("2.2"), "{why}");
+    assert!(s.halted_in_s.is_some(), "{s:?}");
+    assert_eq!(s.recording.as_ref().expect("recorded").dropped, 0);
+    let last = messages(&gone)
+        .into_iter()
+        .rfind(|(t, _, _)| t == "/arm/command")
+        .map(|(_, _, d)| JointStateMsg::decode(&d).expect("decodes"))
+        .expect("commands");
+    // The run ends when the arm is commanded to rest.
+    assert!(last.velocity.iter().all(|v| *v == 0.0), "{last:?}");
+    let report = replay(&Recording::open(&gone).expect("opens")).expect("replays");
+    assert!(report.reproduced(), "{:?}", report.first_mismatch);
+    std::fs::remove_dir_all(&dir).ok();
+}

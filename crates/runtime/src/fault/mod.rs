@@ -246,7 +246,7 @@ impl Faults {
 const QUEUE: usize = 256;
 
 /// What a fault plan can do to a sample.
-pub trait Sample: Copy {
+pub trait Sample: Clone {
     /// Shift its time stamp.
     fn shift(&mut self, by: f64);
     /// Make every value NaN.
@@ -364,7 +364,7 @@ impl<S: Sample> FaultPlan<S> {
                             self.queue.pop_front();
                             self.overflowed += 1;
                         }
-                        self.queue.push_back((now + delay, s));
+                        self.queue.push_back((now + delay, s.clone()));
                     }
                 }
             }

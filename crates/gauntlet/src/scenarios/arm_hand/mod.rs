@@ -8,6 +8,7 @@
 //! runtime's.
 
 mod config;
+mod devices;
 mod operator;
 mod replay;
 mod streams;
@@ -39,6 +40,7 @@ pub use summary::ArmHandSummary;
 use summary::summarise;
 
 use super::{RunOptions, run_on_runtime};
+use devices::DeviceFaults;
 use operator::{Action, BUTTONS, Operator, Readings, View, Wait};
 
 /// The arm (seed 001's RX60; the TX60 is the nearest published model).
@@ -48,16 +50,17 @@ pub const URDF: &str = include_str!("../../../../../assets/robots/staubli_tx60.u
 const BASE: &str = "base_link";
 const TIP: &str = "tool0";
 
-/// The arm, the only robot with a fault plan (`--fault arm:…`).
-pub const DEVICES: ([&str; 0], [&str; 1]) = ([], ["arm"]);
+/// The devices with fault plans: the SpaceMouse and the glove (`--fault spacemouse:…`,
+/// `--fault glove:…`) and the arm (`--fault arm:…`).
+pub const DEVICES: ([&str; 2], [&str; 1]) = ([devices::SPACEMOUSE, devices::GLOVE], ["arm"]);
 
 /// One arm's servo: a simulated TX60 behind its fault plan.
 pub type Servo = PoseServo<FaultyArm<SimArm>>;
 
 /// Where the operator's inputs come from.
 enum Inputs {
-    /// The simulated operator.
-    Operator(Box<Operator>),
+    /// The simulated operator, its devices behind their fault plans.
+    Operator(Box<Operator>, Box<DeviceFaults>),
     /// A recording: its device readings, and the commands to compare.
     Recorded(Box<replay::Recorded>),
 }
@@ -77,6 +80,9 @@ pub struct HandCounts {
     /// Control steps under full teleoperation whose newest glove reading was older than the
     /// watchdog: the hand held its reference.
     pub stale_glove_steps: u64,
+    /// Control steps whose newest SpaceMouse reading was older than the watchdog: the arm's
+    /// target stood still (a silent SpaceMouse does not go on moving the arm).
+    pub stale_puck_steps: u64,
 }
 
 /// The arm, the hand in its scene, the devices' pipeline and the operator.
@@ -102,6 +108,8 @@ pub struct ArmHand {
     glove_t: f64,
     /// When the SpaceMouse last reported, s.
     puck_t: Option<f64>,
+    /// A device that is gone, named: the run stops at the next control step.
+    lost: Option<String>,
     counts: HandCounts,
     /// Every preshape and grasp result: (t, what, success, message).
     results: Vec<(f64, &'static str, bool, String)>,
@@ -337,7 +345,10 @@ fn assemble(
     let [px, py] = s.task.place_at;
     let inputs = match recorded {
         Some(r) => Inputs::Recorded(r),
-        None => Inputs::Operator(Box::new(operator)),
+        None => Inputs::Operator(
+            Box::new(operator),
+            Box::new(DeviceFaults::new(faults).map_err(anyhow::Error::msg)?),
+        ),
     };
     Ok(ArmHand {
         servo,
@@ -362,6 +373,7 @@ fn assemble(
         axes: [0.0; 6],
         glove_t: 0.0,
         puck_t: None,
+        lost: None,
         counts: HandCounts::default(),
         results: Vec::new(),
         hold: [
@@ -483,6 +495,9 @@ impl ArmHand {
 impl ArmHand {
     /// One control step: the devices' readings, the hand, the arm.
     fn teleoperate(&mut self, t: f64, tap: &mut impl Tap) -> Result<(), String> {
+        if let Some(why) = self.lost.take() {
+            return Err(why);
+        }
         if let Some(g) = self.pending.glove.take() {
             tap.record(Stage::GloveAngles(0), t, &g);
             match self.map.apply(&g, &mut self.follow) {
@@ -509,11 +524,17 @@ impl ArmHand {
             );
             if axes.iter().all(|a| a.is_finite()) {
                 self.axes = axes;
+                self.on_buttons(t, buttons);
             } else {
+                // A corrupted report: neither its axes nor its buttons are believed.
                 self.counts.rejected_puck += 1;
                 self.axes = [0.0; 6];
             }
-            self.on_buttons(t, buttons);
+        }
+        if self.puck_t.is_some_and(|at| t - at > self.watchdog_s) {
+            // No fresh SpaceMouse reading: the target stands still.
+            self.counts.stale_puck_steps += 1;
+            self.axes = [0.0; 6];
         }
         self.hand_step(t, tap);
         // The puck's twist moves the TCP target; the servo follows it as it follows a tracker.
@@ -562,13 +583,23 @@ impl gauntlet_runtime::Scenario for ArmHand {
     fn world(&mut self, t: f64, _tap: &mut impl Tap) {
         let view = self.view();
         self.pending = match &mut self.inputs {
-            Inputs::Operator(op) => op.advance(t, &view),
+            Inputs::Operator(op, faults) => match faults.apply(t, op.advance(t, &view)) {
+                Ok(r) => r,
+                Err(e) => {
+                    self.lost.get_or_insert_with(|| e.to_string());
+                    Readings::default()
+                }
+            },
             Inputs::Recorded(r) => r.readings_at(t),
         };
     }
 
     fn control(&mut self, t: f64, tap: &mut impl Tap) -> Result<(), String> {
         let out = match &self.inputs {
+            // The recorded run failed here (and sent nothing): so does its replay.
+            Inputs::Recorded(r) if r.failed_at(t) => {
+                return Err("the recorded run failed at this step".into());
+            }
             // The recorded run was braking from here on: so is its replay.
             Inputs::Recorded(r) if r.halted_by(t) => self.brake(t, tap).map(drop),
             _ => self.teleoperate(t, tap),
@@ -634,14 +665,14 @@ impl gauntlet_runtime::Scenario for ArmHand {
 
     fn plan_step(&self) -> usize {
         match &self.inputs {
-            Inputs::Operator(op) => op.at,
+            Inputs::Operator(op, _) => op.at,
             Inputs::Recorded(_) => 0,
         }
     }
 
     fn finished(&self) -> bool {
         match &self.inputs {
-            Inputs::Operator(op) => op.finished_at.is_some(),
+            Inputs::Operator(op, _) => op.finished_at.is_some(),
             Inputs::Recorded(r) => r.done(),
         }
     }

@@ -41,6 +41,17 @@ impl Recorded {
         self.halt_at.is_some_and(|h| t >= h)
     }
 
+    /// Whether the recorded run's step failed at `t` (a device that vanished): it sent no
+    /// command then and its next is its halt's — a failed step sends nothing, and the runtime
+    /// brakes from the next tick on.
+    pub(super) fn failed_at(&self, t: f64) -> bool {
+        let Some(h) = self.halt_at else {
+            return false;
+        };
+        let (now, halt) = (nanos(t), nanos(h));
+        now < halt && self.arm.front().is_none_or(|(at, _)| *at >= halt)
+    }
+
     /// Compare the tick's commands with the recorded ones.
     pub(super) fn compare(&mut self, t: f64, arm: &[f64], hand: &[f64]) {
         for (topic, queue, replayed) in [

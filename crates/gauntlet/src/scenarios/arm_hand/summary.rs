@@ -128,11 +128,11 @@ pub(super) fn summarise(
     let counts = a.servo.counts().clone();
     let invalid = counts.invalid_configurations_sent;
     let finished_at = match &a.inputs {
-        Inputs::Operator(op) => op.finished_at,
+        Inputs::Operator(op, _) => op.finished_at,
         Inputs::Recorded(_) => Some(run.end_s),
     };
     let step_name = match &a.inputs {
-        Inputs::Operator(op) => op.step_name(),
+        Inputs::Operator(op, _) => op.step_name(),
         Inputs::Recorded(_) => "replay",
     };
     let failure = if let Some(f) = &run.failure {
