@@ -39,8 +39,8 @@ FAULTS = [
     ("arm-hand", "spacemouse:vanish@2.2", "SpaceMouse unplugged"),
     ("arm-hand", "spacemouse:nan@2.2-2.6", "SpaceMouse NaN burst, 0.4 s"),
     ("arm-hand", "glove:vanish@2.2", "glove unplugged (arm-hand)"),
-    ("arm-hand", "glove:silence@15-16", "glove silent under full teleoperation"),
-    ("arm-hand", "glove:nan@15-16", "glove NaN burst under full teleoperation"),
+    ("arm-hand", "glove:silence@16.2-17", "glove silent during the teleoperated hold"),
+    ("arm-hand", "glove:nan@16.2-17", "glove NaN burst during the teleoperated hold"),
 ]
 
 def held(s):

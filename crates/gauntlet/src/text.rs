@@ -228,7 +228,7 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
         |v: Option<f64>| v.map_or("not held so".to_owned(), |x| format!("{:.2} N·mm", x * 1e3));
     out!(
         t,
-        "holding torque SD   autonomous grasp {}, full teleoperation {}",
+        "holding torque SD   held still aloft: autonomous grasp {}, full teleoperation {}",
         std(s.hold_torque_std_auto_nm),
         std(s.hold_torque_std_teleop_nm)
     );

@@ -63,7 +63,15 @@ fn the_can_is_picked_by_the_autograsp_and_placed_and_the_run_replays_bit_for_bit
         s.switched_to_torque
     );
     assert!(s.longest_hold_s > 2.0);
-    assert!(s.hold_torque_std_auto_nm.is_some());
+    // Seed 001's comparison, like for like (the object held still aloft, 2 s each): the
+    // autograsp regulates its joints' torques; under full teleoperation the glove's noise goes
+    // through the PD.
+    let (auto, teleop) = (
+        s.hold_torque_std_auto_nm.expect("held under the autograsp"),
+        s.hold_torque_std_teleop_nm
+            .expect("held under full teleoperation"),
+    );
+    assert!(auto < 0.5 * teleop, "{auto} vs {teleop}");
     // Force feedback at the control rate, and the fingers that held the object felt it.
     assert_eq!(s.haptic_commands as u64, s.steps);
     assert!(s.peak_haptic_n[2] > 0.5, "{:?}", s.peak_haptic_n);

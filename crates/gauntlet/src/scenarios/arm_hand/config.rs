@@ -196,6 +196,10 @@ pub struct TaskSettings {
     pub start_above_m: f64,
     /// Success radius around the mark, m.
     pub place_tolerance_m: f64,
+    /// How long the object is held still aloft after the carry, first under the autonomous
+    /// grasp, then under full teleoperation, s (0: no holds; the autonomous grasp keeps it until
+    /// the operator lets go).
+    pub hold_s: f64,
 }
 
 /// `[operator]`.
@@ -208,6 +212,9 @@ pub struct OperatorSettings {
     pub tolerance_m: f64,
     /// Pause after a button or an arrival, s.
     pub pause_s: f64,
+    /// How much further than the robot hand's posture the operator closes the glove to hold
+    /// under full teleoperation, deg.
+    pub squeeze_deg: f64,
     /// Time given to the autonomous grasp, s.
     pub grasp_wait_s: f64,
 }
@@ -262,11 +269,13 @@ impl ArmHandScenario {
         positive("task.lift_m", t.lift_m)?;
         positive("task.start_above_m", t.start_above_m)?;
         positive("task.place_tolerance_m", t.place_tolerance_m)?;
+        non_negative("task.hold_s", t.hold_s)?;
         t.object.spec()?;
         let o = &self.operator;
         positive("operator.gain_per_s", o.gain_per_s)?;
         positive("operator.tolerance_m", o.tolerance_m)?;
         non_negative("operator.pause_s", o.pause_s)?;
+        non_negative("operator.squeeze_deg", o.squeeze_deg)?;
         positive("operator.grasp_wait_s", o.grasp_wait_s)?;
         self.hand_parts()?;
         Ok(())

@@ -41,7 +41,7 @@ use summary::summarise;
 
 use super::{RunOptions, run_on_runtime};
 use devices::DeviceFaults;
-use operator::{Action, BUTTONS, Operator, Readings, View, Wait};
+use operator::{Action, BUTTONS, Operator, Posture, Readings, View, Wait};
 
 /// The arm (seed 001's RX60; the TX60 is the nearest published model).
 pub const URDF: &str = include_str!("../../../../../assets/robots/staubli_tx60.urdf");
@@ -222,12 +222,15 @@ fn waypoints(s: &ArmHandScenario, preshape: &Preshape, object: &ObjectSpec) -> W
     let [px, py] = t.place_at;
     // The object's centre over the mark, then a millimetre above its resting height.
     let rest = object.shape.rest_height();
-    let mark = Vector3::new(px, py, rest + 0.001);
+    // The set-down aims a millimetre below its resting height: the operator arrives (within
+    // `tolerance_m`) only once it is down on the table, not hovering above it — let go a few
+    // millimetres up, it would fall, a drop.
+    let mark = Vector3::new(px, py, rest - 0.001);
     let approach = grasp + back;
     // The operator stops the palm short of the object (pressing it would push it away).
     let grasp = grasp - Vector3::new(t.standoff_m, 0.0, 0.0);
     let start = approach + Vector3::new(0.0, 0.0, t.start_above_m);
-    let plan = vec![
+    let mut plan = vec![
         ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
         ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
         ("descend", Action::Steer(approach)),
@@ -235,14 +238,36 @@ fn waypoints(s: &ArmHandScenario, preshape: &Preshape, object: &ObjectSpec) -> W
         ("autonomous grasp (button 3)", Action::Press(2, Wait::Grasp)),
         ("lift", Action::Steer(grasp + up)),
         ("carry", Action::Carry(mark + up)),
-        ("set down", Action::Carry(mark)),
-        (
-            "let go: full teleoperation (button 1)",
-            Action::Press(0, Wait::Open),
-        ),
+    ];
+    if t.hold_s > 0.0 {
+        // Seed 001's comparison in the same run, like for like: the object held still aloft
+        // under the autonomous grasp; the operator closes the glove on it (the hand does not
+        // follow it yet), takes the hand back into full teleoperation and holds it as long;
+        // then sets it down and lets go by opening the glove.
+        plan.extend([
+            ("autonomous hold", Action::Keep(t.hold_s)),
+            ("close the glove", Action::Glove(Posture::Closed, 0.0)),
+            (
+                "full teleoperation (button 1)",
+                Action::Press(0, Wait::Pause),
+            ),
+            ("teleoperated hold", Action::Keep(t.hold_s)),
+            ("set down", Action::Carry(mark)),
+            ("let go: open the glove", Action::Glove(Posture::Open, 0.8)),
+        ]);
+    } else {
+        plan.extend([
+            ("set down", Action::Carry(mark)),
+            (
+                "let go: full teleoperation (button 1)",
+                Action::Press(0, Wait::Open),
+            ),
+        ]);
+    }
+    plan.extend([
         ("withdraw", Action::Withdraw(back)),
         ("clear", Action::Withdraw(up)),
-    ];
+    ]);
     Waypoints {
         start: Isometry3::from_parts(start.into(), rot),
         plan,
@@ -327,7 +352,7 @@ fn assemble(
     };
     puck.check()
         .map_err(|e| anyhow::anyhow!("`[spacemouse]`: {e}"))?;
-    let operator = Operator::new(s, w.plan.clone(), &parts.map, &preshape.open, puck, seed)?;
+    let operator = Operator::new(s, w.plan.clone(), &parts.map, &preshape, puck, seed)?;
     // The hand starts under full teleoperation, following the operator's open hand.
     let mut start_posture = vec![0.0; model.dofs()];
     parts.map.apply(operator.relaxed(), &mut start_posture)?;
@@ -583,7 +608,10 @@ impl gauntlet_runtime::Scenario for ArmHand {
     fn world(&mut self, t: f64, _tap: &mut impl Tap) {
         let view = self.view();
         self.pending = match &mut self.inputs {
-            Inputs::Operator(op, faults) => match faults.apply(t, op.advance(t, &view)) {
+            Inputs::Operator(op, faults) => match faults.apply(t, {
+                op.see_hand(self.scene.angles());
+                op.advance(t, &view)
+            }) {
                 Ok(r) => r,
                 Err(e) => {
                     self.lost.get_or_insert_with(|| e.to_string());
@@ -641,8 +669,10 @@ impl gauntlet_runtime::Scenario for ArmHand {
                 &[v.x, v.y, v.z, q.i, q.j, q.k, q.w],
             );
         }
-        // The torques of a hold: closing joints, object off the table in the hand.
-        let held = sc.object_events(0).is_some_and(|e| e.held);
+        // The torques of a hold: closing joints, the object off the table in the hand, held
+        // still (the operator keeping the arm still; a replay has no operator and no figure).
+        let keeping = matches!(&self.inputs, Inputs::Operator(op, _) if op.keeping());
+        let held = keeping && sc.object_events(0).is_some_and(|e| e.held);
         let k = match self.control.mode() {
             Mode::Grasp => Some(0),
             Mode::Teleoperation => Some(1),

@@ -4,7 +4,7 @@
 //! would show them and works through the task's plan: steer the palm to each waypoint, press a
 //! button and wait for the hand.
 
-use gauntlet_hands::{JointMap, Mode};
+use gauntlet_hands::{JointMap, Mode, Preshape};
 use gauntlet_mapping::PuckParams;
 use nalgebra::{Isometry3, Vector3};
 use rand::SeedableRng;
@@ -34,6 +34,21 @@ pub enum Action {
     Withdraw(Vector3<f64>),
     /// Press SpaceMouse button `k` (0-based) and wait for the hand as `Wait` says.
     Press(usize, Wait),
+    /// Hold the glove hand in this posture from now on, and wait this long, s.
+    Glove(Posture, f64),
+    /// Keep still for this long, s (the devices go on reporting).
+    Keep(f64),
+}
+
+/// The posture the operator holds the glove hand in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Posture {
+    /// Open, the robot hand following it open (ready to let go).
+    Open,
+    /// Closed on what the robot hand holds: the hand's posture as the operator sees it when
+    /// closing, each closing joint `squeeze_deg` further in (the reference lies inside the
+    /// object, so under full teleoperation the fingers squeeze it).
+    Closed,
 }
 
 /// What the operator waits for after pressing a button.
@@ -99,26 +114,39 @@ pub struct Operator {
     next_glove: u64,
     axes: [f64; 6],
     relaxed: Vec<f64>,
+    closed: Vec<f64>,
+    posture: Posture,
+    map: JointMap,
+    /// Per degree of freedom, how much further than the hand's posture a closed glove goes,
+    /// rad (signed: the preshape's closing sense; 0 for joints it does not close).
+    squeeze: Vec<f64>,
+    /// The robot hand's angles as the operator last saw them (the hand-eye camera), rad.
+    hand: Vec<f64>,
+    scratch: Vec<f64>,
+    /// Whether the current step has begun (its first tick done).
+    entered: bool,
     rng: SmallRng,
     glove_noise: Normal<f64>,
     tremor: Normal<f64>,
 }
 
 impl Operator {
-    /// The operator for `s` with its `plan`, the glove's `map` and the robot hand's `open`
-    /// posture (the operator holds their own hand so that the robot's takes it: open, ready to
-    /// let go) and the devices' parameters.
+    /// The operator for `s` with its `plan`, the glove's `map`, the selected preshape (the
+    /// operator holds their own hand so that the robot's takes its open posture, ready to let
+    /// go, and knows which joints it closes) and the devices' parameters.
     pub fn new(
         s: &ArmHandScenario,
         plan: Vec<(&'static str, Action)>,
         map: &JointMap,
-        open: &[f64],
+        preshape: &Preshape,
         puck: PuckParams,
         seed: u64,
     ) -> anyhow::Result<Self> {
         let o = &s.operator;
         let mut relaxed = vec![0.0; GLOVE_SENSORS];
-        map.sensors_for(open, &mut relaxed)?;
+        map.sensors_for(&preshape.open, &mut relaxed)?;
+        let n = preshape.open.len();
+        let squeeze = o.squeeze_deg.to_radians();
         Ok(Self {
             plan,
             at: 0,
@@ -137,11 +165,28 @@ impl Operator {
             next_puck: 0,
             next_glove: 0,
             axes: [0.0; 6],
+            closed: relaxed.clone(),
             relaxed,
+            posture: Posture::Open,
+            map: map.clone(),
+            squeeze: (0..n).map(|d| squeeze * preshape.closing_sign(d)).collect(),
+            hand: preshape.open.clone(),
+            scratch: vec![0.0; n],
+            entered: false,
             rng: SmallRng::seed_from_u64(seed ^ 0x5eed_0001),
             glove_noise: Normal::new(0.0, s.glove.noise_deg.to_radians())?,
             tremor: Normal::new(0.0, TREMOR_COUNTS)?,
         })
+    }
+
+    /// What the operator sees of the robot hand's posture (rad per degree of freedom).
+    pub fn see_hand(&mut self, angles: &[f64]) {
+        self.hand.copy_from_slice(angles);
+    }
+
+    /// Whether the operator is keeping still (a hold).
+    pub fn keeping(&self) -> bool {
+        matches!(self.plan.get(self.at), Some((_, Action::Keep(_))))
     }
 
     /// The name of the step the operator is at.
@@ -170,6 +215,7 @@ impl Operator {
         self.met_at = None;
         self.pressed_at = None;
         self.from = None;
+        self.entered = false;
         if self.at >= self.plan.len() {
             self.finished_at = Some(t);
         }
@@ -187,7 +233,7 @@ impl Operator {
                         Action::Carry(goal) => goal - view.object,
                         Action::Steer(goal) => goal - palm,
                         Action::Withdraw(by) => *self.from.get_or_insert(palm + by) - palm,
-                        Action::Press(..) => unreachable!("a press is not steered"),
+                        _ => unreachable!("only these are steered"),
                     };
                     steer = Some(e);
                     if e.norm() < self.tolerance {
@@ -197,6 +243,26 @@ impl Operator {
                         }
                     } else {
                         self.met_at = None;
+                    }
+                }
+                Action::Glove(posture, wait_s) => {
+                    if !self.entered && posture == Posture::Closed {
+                        for ((g, a), sq) in
+                            self.scratch.iter_mut().zip(&self.hand).zip(&self.squeeze)
+                        {
+                            *g = a + sq;
+                        }
+                        // The map's table covers the hand (checked when the scenario loads).
+                        let _ = self.map.sensors_for(&self.scratch, &mut self.closed);
+                    }
+                    self.posture = posture;
+                    if t - self.since >= wait_s.max(self.pause) {
+                        self.next_step(t);
+                    }
+                }
+                Action::Keep(wait_s) => {
+                    if t - self.since >= wait_s {
+                        self.next_step(t);
                     }
                 }
                 Action::Press(k, wait) => {
@@ -220,6 +286,9 @@ impl Operator {
                     }
                 }
             }
+        }
+        if self.at < self.plan.len() && self.since < t {
+            self.entered = true;
         }
         let puck = Self::due(&mut self.next_puck, self.puck_period, t).then(|| {
             // Deflect so that the puck's dead-banded, scaled twist is gain × error, capped at
@@ -252,10 +321,13 @@ impl Operator {
             (self.axes, buttons)
         });
         let glove = Self::due(&mut self.next_glove, self.glove_period, t).then(|| {
-            self.relaxed
-                .iter()
-                .map(|v| v + self.glove_noise.sample(&mut self.rng))
-                .collect()
+            match self.posture {
+                Posture::Open => &self.relaxed,
+                Posture::Closed => &self.closed,
+            }
+            .iter()
+            .map(|v| v + self.glove_noise.sample(&mut self.rng))
+            .collect()
         });
         Readings { puck, glove }
     }

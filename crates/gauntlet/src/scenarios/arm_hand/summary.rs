@@ -43,7 +43,8 @@ pub struct ArmHandSummary {
     /// grasp began (seed 001 Fig. 11).
     pub switched_to_torque: Vec<(String, f64)>,
     /// Standard deviation of the closing joints' actuator torques while the object was held
-    /// off the table under the autonomous grasp, mean over the joints, N·m (None: not held so).
+    /// still aloft under the autonomous grasp (the task's `hold_s`), mean over the joints, N·m
+    /// (None: not held so).
     pub hold_torque_std_auto_nm: Option<f64>,
     /// The same under full teleoperation (None: not held so).
     pub hold_torque_std_teleop_nm: Option<f64>,
