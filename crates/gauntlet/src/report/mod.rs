@@ -1,8 +1,10 @@
 //! `gauntlet report`: an HTML page (inline SVG, no network) with the seed's figures of one
-//! recorded run — seed 000's for `glove-fuzzy-ur3e`, seed 002's for `dual-arm`.
+//! recorded run — seed 000's for `glove-fuzzy-ur3e`, seed 002's for `dual-arm`, seed 001's for
+//! `arm-hand`.
 
 mod dual;
 mod glove;
+mod hand;
 
 use std::fmt::Write as _;
 
@@ -11,7 +13,7 @@ use plotters::prelude::*;
 
 use crate::plot::{LEGEND_W, Line, chart_on, color, equal_scale, legend, plotting_size, show, svg};
 use crate::replay::Recording;
-use crate::scenarios::{DUAL_ARM, GLOVE_FUZZY_UR3E};
+use crate::scenarios::{ARM_HAND, DUAL_ARM, GLOVE_FUZZY_UR3E};
 
 /// A figure: its id, its SVG, its caption.
 type Figure = (String, String, String);
@@ -128,6 +130,7 @@ pub fn report(rec: &Recording) -> Result<String> {
     let (figures, rows) = match rec.kind()? {
         GLOVE_FUZZY_UR3E => glove::figures(rec)?,
         DUAL_ARM => dual::figures(rec)?,
+        ARM_HAND => hand::figures(rec)?,
         other => bail!("{}: no report for scenario `{other}`", rec.origin),
     };
     page(rec, &rows, &figures)

@@ -79,6 +79,17 @@ fn the_can_is_picked_by_the_autograsp_and_placed_and_the_run_replays_bit_for_bit
     assert_eq!(r.dropped, 0);
 
     let rec = Recording::open(&path).expect("opens");
+    // Its report: Fig. 11 with every joint that switched, and the holds.
+    let html = gauntlet::report::report(&rec).expect("a report");
+    assert!(html.contains("id=\"fig11\"") && html.contains("id=\"hold\""));
+    let switched = format!(
+        "<tr><th>joints switched to torque control</th><td>{} of 13</td></tr>",
+        s.switched_to_torque.len()
+    );
+    assert!(html.contains(&switched), "{switched}");
+    for (joint, _) in &s.switched_to_torque {
+        assert!(html.contains(joint.as_str()), "{joint}");
+    }
     let report = replay(&rec).expect("replays");
     assert_eq!(report.scenario, "arm-hand");
     // Every step's arm command and hand torques.

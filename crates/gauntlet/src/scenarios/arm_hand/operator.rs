@@ -4,7 +4,7 @@
 //! would show them and works through the task's plan: steer the palm to each waypoint, press a
 //! button and wait for the hand.
 
-use gauntlet_hands::{JointMap, Mode, Preshape};
+use gauntlet_hands::{JointMap, Mode, Preshape, min_jerk};
 use gauntlet_mapping::PuckParams;
 use nalgebra::{Isometry3, Vector3};
 use rand::SeedableRng;
@@ -17,6 +17,8 @@ use super::config::ArmHandScenario;
 pub const BUTTONS: usize = 3;
 /// Sensors of a CyberGlove (22-sensor model).
 pub const GLOVE_SENSORS: usize = 22;
+/// How long the operator takes to open or close the glove hand, s.
+const GLOVE_MOVE_S: f64 = 0.5;
 /// How long a button is held down, s.
 const PRESS_S: f64 = 0.1;
 /// Tremor on each SpaceMouse axis, counts (inside the dead band: it moves nothing at rest).
@@ -115,7 +117,10 @@ pub struct Operator {
     axes: [f64; 6],
     relaxed: Vec<f64>,
     closed: Vec<f64>,
-    posture: Posture,
+    /// The glove hand's move: from, to (sensor angles, rad), since when (s).
+    glove_from: Vec<f64>,
+    glove_to: Vec<f64>,
+    glove_t0: f64,
     map: JointMap,
     /// Per degree of freedom, how much further than the hand's posture a closed glove goes,
     /// rad (signed: the preshape's closing sense; 0 for joints it does not close).
@@ -166,8 +171,10 @@ impl Operator {
             next_glove: 0,
             axes: [0.0; 6],
             closed: relaxed.clone(),
+            glove_from: relaxed.clone(),
+            glove_to: relaxed.clone(),
+            glove_t0: 0.0,
             relaxed,
-            posture: Posture::Open,
             map: map.clone(),
             squeeze: (0..n).map(|d| squeeze * preshape.closing_sign(d)).collect(),
             hand: preshape.open.clone(),
@@ -177,6 +184,16 @@ impl Operator {
             glove_noise: Normal::new(0.0, s.glove.noise_deg.to_radians())?,
             tremor: Normal::new(0.0, TREMOR_COUNTS)?,
         })
+    }
+
+    /// The operator's glove posture at `t` (sensor angles, rad, without noise): on its way
+    /// from one posture to the next, a minimum-jerk move of `GLOVE_MOVE_S`.
+    fn glove_at(&self, t: f64) -> impl Iterator<Item = f64> + '_ {
+        let s = min_jerk(((t - self.glove_t0) / GLOVE_MOVE_S).clamp(0.0, 1.0));
+        self.glove_from
+            .iter()
+            .zip(&self.glove_to)
+            .map(move |(a, b)| a + s * (b - a))
     }
 
     /// What the operator sees of the robot hand's posture (rad per degree of freedom).
@@ -246,17 +263,26 @@ impl Operator {
                     }
                 }
                 Action::Glove(posture, wait_s) => {
-                    if !self.entered && posture == Posture::Closed {
-                        for ((g, a), sq) in
-                            self.scratch.iter_mut().zip(&self.hand).zip(&self.squeeze)
-                        {
-                            *g = a + sq;
+                    if !self.entered {
+                        if posture == Posture::Closed {
+                            for ((g, a), sq) in
+                                self.scratch.iter_mut().zip(&self.hand).zip(&self.squeeze)
+                            {
+                                *g = a + sq;
+                            }
+                            // The map's table covers the hand (checked when the scenario loads).
+                            let _ = self.map.sensors_for(&self.scratch, &mut self.closed);
                         }
-                        // The map's table covers the hand (checked when the scenario loads).
-                        let _ = self.map.sensors_for(&self.scratch, &mut self.closed);
+                        // The hand moves from where it is now to the posture.
+                        let now: Vec<f64> = self.glove_at(t).collect();
+                        self.glove_from = now;
+                        self.glove_to.copy_from_slice(match posture {
+                            Posture::Open => &self.relaxed,
+                            Posture::Closed => &self.closed,
+                        });
+                        self.glove_t0 = t;
                     }
-                    self.posture = posture;
-                    if t - self.since >= wait_s.max(self.pause) {
+                    if t - self.since >= wait_s.max(self.pause).max(GLOVE_MOVE_S) {
                         self.next_step(t);
                     }
                 }
@@ -321,13 +347,10 @@ impl Operator {
             (self.axes, buttons)
         });
         let glove = Self::due(&mut self.next_glove, self.glove_period, t).then(|| {
-            match self.posture {
-                Posture::Open => &self.relaxed,
-                Posture::Closed => &self.closed,
-            }
-            .iter()
-            .map(|v| v + self.glove_noise.sample(&mut self.rng))
-            .collect()
+            let pose: Vec<f64> = self.glove_at(t).collect();
+            pose.iter()
+                .map(|v| v + self.glove_noise.sample(&mut self.rng))
+                .collect()
         });
         Readings { puck, glove }
     }
