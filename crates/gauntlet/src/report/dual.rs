@@ -2,15 +2,14 @@
 //! and re-synchronisations marked (its Fig. 5), clearance to the nearest obstacle and the
 //! condition number over time, and each arm's hold timeline.
 
-use anyhow::{Result, anyhow};
-use gauntlet_core::clock::seconds;
+use anyhow::Result;
 use gauntlet_core::pose_from_values;
 use gauntlet_kinematics::Chain;
 use gauntlet_record::{EventMsg, JointStateMsg, PoseMsg, VerdictMsg};
 use nalgebra::Point3;
 use plotters::prelude::*;
 
-use super::{Figures, MAX_POINTS, Mark, Series, tcp_views};
+use super::{Figures, MAX_POINTS, Mark, Series, decode_each, tcp_views};
 use crate::plot::{LEGEND_W, Line, chart_on, color, legend, lines, svg};
 use crate::replay::Recording;
 use crate::scenarios::dual_arm::{ARMS, DualScenario, arm_topic, base_in_world, guard};
@@ -30,31 +29,20 @@ struct Arm {
 
 fn collect(rec: &Recording) -> Result<[Arm; 2]> {
     let mut arms: [Arm; 2] = Default::default();
-    let mut bad = None;
-    gauntlet_record::walk(&rec.bytes, |m| {
-        let topic = m.channel.topic.as_str();
+    decode_each(rec, |topic, t, data| {
         let Some((k, what)) = arm_topic(topic) else {
-            return;
+            return Ok(());
         };
         let a = &mut arms[k];
-        let t = seconds(m.log_time);
-        let r = match what {
-            "joint_states" => JointStateMsg::decode(m.data).map(|j| a.q.push(t, j.position)),
-            "target" => PoseMsg::decode(m.data).map(|p| a.target.push((t, p.pose))),
-            "guard" => {
-                VerdictMsg::decode(m.data).map(|v| a.condition.push((t, v.condition_number)))
-            }
-            "events" => EventMsg::decode(m.data).map(|e| a.events.push((t, e.event, e.reason))),
+        match what {
+            "joint_states" => JointStateMsg::decode(data).map(|j| a.q.push(t, j.position)),
+            "target" => PoseMsg::decode(data).map(|p| a.target.push((t, p.pose))),
+            "guard" => VerdictMsg::decode(data).map(|v| a.condition.push((t, v.condition_number))),
+            "events" => EventMsg::decode(data).map(|e| a.events.push((t, e.event, e.reason))),
             _ => Ok(()),
-        };
-        if let Err(e) = r {
-            bad.get_or_insert(format!("{topic} at {t} s: {e}"));
         }
     })?;
-    match bad {
-        Some(e) => Err(anyhow!("{}: {e}", rec.origin)),
-        None => Ok(arms),
-    }
+    Ok(arms)
 }
 
 fn mm(p: Point3<f64>) -> [f64; 3] {

@@ -4,11 +4,10 @@
 //! autonomous grasp and under full teleoperation side by side).
 
 use anyhow::{Result, anyhow};
-use gauntlet_core::clock::seconds;
 use gauntlet_hands::Mode;
 use gauntlet_record::JointStateMsg;
 
-use super::{Figures, MAX_POINTS, Series};
+use super::{Figures, MAX_POINTS, Series, decode_each};
 use crate::plot::{Line, color, lines, svg};
 use crate::replay::Recording;
 
@@ -30,33 +29,24 @@ struct Hand {
 
 fn collect(rec: &Recording) -> Result<Hand> {
     let mut h = Hand::default();
-    let mut bad = None;
-    gauntlet_record::walk(&rec.bytes, |m| {
-        let topic = m.channel.topic.as_str();
-        let t = seconds(m.log_time);
-        let r = match topic {
-            "/hand/joint_states" => JointStateMsg::decode(m.data).map(|j| {
-                h.angles.push(t, j.position);
-                h.contact.push(t, j.effort);
-            }),
-            "/hand/command" => JointStateMsg::decode(m.data).map(|j| {
-                if h.names.is_empty() {
-                    h.names = j.name.clone();
-                }
-                h.command.push(t, j.effort);
-            }),
-            "/hand/mode" => JointStateMsg::decode(m.data).map(|j| h.mode.push(t, j.position)),
-            _ => Ok(()),
-        };
-        if let Err(e) = r {
-            bad.get_or_insert(format!("{topic} at {t} s: {e}"));
-        }
+    decode_each(rec, |topic, t, data| match topic {
+        "/hand/joint_states" => JointStateMsg::decode(data).map(|j| {
+            h.angles.push(t, j.position);
+            h.contact.push(t, j.effort);
+        }),
+        "/hand/command" => JointStateMsg::decode(data).map(|j| {
+            if h.names.is_empty() {
+                h.names = j.name.clone();
+            }
+            h.command.push(t, j.effort);
+        }),
+        "/hand/mode" => JointStateMsg::decode(data).map(|j| h.mode.push(t, j.position)),
+        _ => Ok(()),
     })?;
-    match bad {
-        Some(e) => Err(anyhow!("{}: {e}", rec.origin)),
-        None if h.command.t.is_empty() => Err(anyhow!("{}: no /hand/command", rec.origin)),
-        None => Ok(h),
+    if h.command.t.is_empty() {
+        return Err(anyhow!("{}: no /hand/command", rec.origin));
     }
+    Ok(h)
 }
 
 /// When the autonomous grasp began, and when each degree of freedom first went into torque
@@ -99,17 +89,19 @@ pub fn figures(rec: &Recording) -> Result<Figures> {
     let mut rows = Vec::new();
     let end = h.command.t.last().copied().unwrap_or(0.0);
     if let Some((start, switched)) = switches(&h) {
-        let span = (start - 0.2, start + WINDOW_S);
-        let per_joint = |s: &Series, scale: f64| -> Vec<Line> {
+        let fig11 = (start - 0.2, start + WINDOW_S);
+        // One line per switched joint over `span`, labelled with its switch time in Fig. 11.
+        let per_joint = |s: &Series, scale: f64, span: (f64, f64)| -> Vec<Line> {
             switched
                 .iter()
                 .enumerate()
                 .map(|(k, (d, at))| {
-                    Line::new(
-                        format!("{} ({:.0} ms)", h.names[*d], (at - start) * 1e3),
-                        window(s, *d, span, scale),
-                        color(k),
-                    )
+                    let label = if span == fig11 {
+                        format!("{} ({:.0} ms)", h.names[*d], (at - start) * 1e3)
+                    } else {
+                        h.names[*d].clone()
+                    };
+                    Line::new(label, window(s, *d, span, scale), color(k))
                 })
                 .collect()
         };
@@ -120,21 +112,21 @@ pub fn figures(rec: &Recording) -> Result<Figures> {
                 "joint angles",
                 "time (s)",
                 "deg",
-                &per_joint(&h.angles, 180.0 / std::f64::consts::PI),
+                &per_joint(&h.angles, 180.0 / std::f64::consts::PI, fig11),
             )?;
             lines(
                 &panels[1],
                 "actuator torques",
                 "time (s)",
                 "N·mm",
-                &per_joint(&h.command, 1e3),
+                &per_joint(&h.command, 1e3, fig11),
             )?;
             lines(
                 &panels[2],
                 "contact torques (the joint torque sensors)",
                 "time (s)",
                 "N·mm",
-                &per_joint(&h.contact, 1e3),
+                &per_joint(&h.contact, 1e3, fig11),
             )
         })?;
         figures.push((
@@ -159,7 +151,7 @@ pub fn figures(rec: &Recording) -> Result<Figures> {
                 "actuator torques of the joints the grasp switched",
                 "time (s)",
                 "N·mm",
-                &per_joint_all(&h, &switched),
+                &per_joint(&h.command, 1e3, (0.0, end)),
             )?;
             lines(
                 &bottom,
@@ -185,21 +177,6 @@ pub fn figures(rec: &Recording) -> Result<Figures> {
         rows.push(("autonomous grasp".into(), "not in this run".into()));
     }
     Ok((figures, rows))
-}
-
-fn per_joint_all(h: &Hand, switched: &[(usize, f64)]) -> Vec<Line> {
-    let end = h.command.t.last().copied().unwrap_or(0.0);
-    switched
-        .iter()
-        .enumerate()
-        .map(|(k, (d, _))| {
-            Line::new(
-                h.names[*d].clone(),
-                window(&h.command, *d, (0.0, end), 1e3),
-                color(k),
-            )
-        })
-        .collect()
 }
 
 #[cfg(test)]

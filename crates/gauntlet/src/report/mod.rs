@@ -9,6 +9,7 @@ mod hand;
 use std::fmt::Write as _;
 
 use anyhow::{Result, bail};
+use gauntlet_core::clock::seconds;
 use plotters::prelude::*;
 
 use crate::plot::{LEGEND_W, Line, chart_on, color, equal_scale, legend, plotting_size, show, svg};
@@ -62,6 +63,25 @@ fn joint_lines(s: &Series, unit: &str) -> Vec<Line> {
             )
         })
         .collect()
+}
+
+/// Walk `rec`'s messages, each given to `visit` as (topic, time in s, bytes) to decode; the
+/// first message that does not decode fails the report, named by its topic and time.
+fn decode_each(
+    rec: &Recording,
+    mut visit: impl FnMut(&str, f64, &[u8]) -> Result<(), gauntlet_record::cdr::DecodeError>,
+) -> Result<()> {
+    let mut bad = None;
+    gauntlet_record::walk(&rec.bytes, |m| {
+        let (topic, t) = (m.channel.topic.as_str(), seconds(m.log_time));
+        if let Err(e) = visit(topic, t, m.data) {
+            bad.get_or_insert(format!("{topic} at {t} s: {e}"));
+        }
+    })?;
+    match bad {
+        Some(e) => Err(anyhow::anyhow!("{}: {e}", rec.origin)),
+        None => Ok(()),
+    }
 }
 
 /// A marked event on a spatial view.

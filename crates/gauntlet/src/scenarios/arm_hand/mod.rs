@@ -220,11 +220,10 @@ fn waypoints(s: &ArmHandScenario, preshape: &Preshape, object: &ObjectSpec) -> W
     let back = Vector3::new(-t.approach_m, 0.0, 0.0);
     let up = Vector3::new(0.0, 0.0, t.lift_m);
     let [px, py] = t.place_at;
-    // The object's centre over the mark, then a millimetre above its resting height.
+    // The object's centre over the mark, a millimetre below its resting height: the operator
+    // arrives (within `tolerance_m`) only once it is down on the table, not hovering above it —
+    // let go a few millimetres up, it would fall, a drop.
     let rest = object.shape.rest_height();
-    // The set-down aims a millimetre below its resting height: the operator arrives (within
-    // `tolerance_m`) only once it is down on the table, not hovering above it — let go a few
-    // millimetres up, it would fall, a drop.
     let mark = Vector3::new(px, py, rest - 0.001);
     let approach = grasp + back;
     // The operator stops the palm short of the object (pressing it would push it away).
