@@ -69,6 +69,8 @@ pub enum Stage {
     /// Operator hand `k`'s glove sample paired with the wrist: the skew, s (glove time to the
     /// nearest tracker reading used).
     GlovePairing(u8),
+    /// The camera operator `k` is shown: 0 the world view, 1 the hand-eye view.
+    Camera(u8),
 }
 
 /// Receives each stage's output as it is produced.

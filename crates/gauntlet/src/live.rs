@@ -1,7 +1,7 @@
 //! The live view: a Foxglove WebSocket server fed on the recorder thread with the very messages
 //! the recording holds (ROS 2 schemas, CDR), plus the scene drawn from the URDF's shapes, and
 //! the camera that follows the active input (seed 001: the world view while the operator drives
-//! the arm, the hand-eye view while they drive the gripper).
+//! the arm, the hand-eye view while they drive the gripper or the hand).
 //!
 //! Open the Foxglove app, connect to `ws://127.0.0.1:8765` (the port is printed), and in the
 //! 3-D panel set the display frame to `view`.
@@ -140,6 +140,19 @@ pub enum CameraRule {
         /// Where the world view looks, in `base`.
         world_at: [f64; 3],
         /// The tool frame.
+        tool: String,
+    },
+    /// The camera a scenario decided and recorded on `topic` (a joint state: position 1 the
+    /// hand-eye view, 0 the world view): over the workcell at `world_at` in `world`, or on
+    /// `tool` (seed 001's rule in `arm-hand`).
+    Recorded {
+        /// The topic of the decision.
+        topic: String,
+        /// The frame the world view stands in.
+        world: String,
+        /// Where the world view looks, in `world`.
+        world_at: [f64; 3],
+        /// The frame the hand-eye view rides on.
         tool: String,
     },
     /// Seed 002's camera switching: the view turns with the camera yaw of the servo's `view`
@@ -369,6 +382,19 @@ impl FoxgloveMirror {
                 };
                 self.place_view(&parent, at, 0.0, camera.name(), input, ns);
             }
+            CameraRule::Recorded {
+                world,
+                world_at,
+                tool,
+                ..
+            } => {
+                let Some(camera) = self.camera else { return };
+                let (parent, at, input) = match camera {
+                    Camera::World => (world, world_at, "arm"),
+                    Camera::HandEye => (tool, [0.0; 3], "hand"),
+                };
+                self.place_view(&parent, at, 0.0, camera.name(), input, ns);
+            }
             CameraRule::ServoView {
                 parent,
                 at,
@@ -397,6 +423,19 @@ impl FoxgloveMirror {
                         self.camera = Some(camera);
                         self.publish_view(ns);
                     }
+                }
+            }
+            CameraRule::Recorded { topic: decided, .. } => {
+                if topic == decided
+                    && let Ok(j) = JointStateMsg::decode(data)
+                    && let Some(v) = j.position.first()
+                {
+                    self.camera = Some(if *v > 0.5 {
+                        Camera::HandEye
+                    } else {
+                        Camera::World
+                    });
+                    self.publish_view(ns);
                 }
             }
             CameraRule::ServoView { events, .. } => {
@@ -470,7 +509,7 @@ pub fn start(host: &str, port: u16, scene: Scene) -> Result<(LiveView, Box<dyn M
         .schema(Schema::new(
             "gauntlet.View",
             "jsonschema",
-            br#"{"type":"object","properties":{"t":{"type":"number"},"camera":{"type":"string"},"active_input":{"type":"string","enum":["arm","gripper"]}}}"#.to_vec(),
+            br#"{"type":"object","properties":{"t":{"type":"number"},"camera":{"type":"string"},"active_input":{"type":"string","enum":["arm","gripper","hand"]}}}"#.to_vec(),
         ))
         .build_raw()
         .context("live view channel /view")?;

@@ -90,6 +90,34 @@ fn the_can_is_picked_by_the_autograsp_and_placed_and_the_run_replays_bit_for_bit
     for (joint, _) in &s.switched_to_torque {
         assert!(html.contains(joint.as_str()), "{joint}");
     }
+    // Seed 001's camera rule, as recorded: the world view first; the hand-eye view only ever
+    // entered under full teleoperation (the glove moving the hand) — here twice, for the
+    // teleoperated hold and the let-go — and left for the world view when the SpaceMouse moves
+    // the arm again.
+    let all = messages(&path);
+    let decode = |d: &[u8]| JointStateMsg::decode(d).expect("decodes").position;
+    let views: Vec<(u64, f64)> = all
+        .iter()
+        .filter(|(t, _, _)| t == "/camera")
+        .map(|(_, at, d)| (*at, decode(d)[0]))
+        .collect();
+    let pattern: Vec<f64> = views.iter().map(|v| v.1).collect();
+    assert_eq!(pattern, [0.0, 1.0, 0.0, 1.0, 0.0], "{views:?}");
+    assert_eq!(views[0].0, 0);
+    for (at, v) in &views {
+        if *v == 1.0 {
+            let mode = all
+                .iter()
+                .filter(|(t, when, _)| t == "/hand/mode" && when <= at)
+                .map(|(_, _, d)| decode(d)[0])
+                .last();
+            assert_eq!(
+                mode,
+                Some(0.0),
+                "hand-eye at {at} ns outside full teleoperation"
+            );
+        }
+    }
     let report = replay(&rec).expect("replays");
     assert_eq!(report.scenario, "arm-hand");
     // Every step's arm command and hand torques.

@@ -7,6 +7,7 @@
 //! rate (F = J_F⁻ᵀ τ per finger). This file assembles it and runs its pipeline; the loop is the
 //! runtime's.
 
+mod camera;
 mod config;
 mod devices;
 mod operator;
@@ -110,6 +111,9 @@ pub struct ArmHand {
     puck_t: Option<f64>,
     /// A device that is gone, named: the run stops at the next control step.
     lost: Option<String>,
+    /// Which camera the operator is shown (seed 001's rule), and the last one recorded.
+    camera: camera::CameraRule,
+    shown: Option<camera::View>,
     counts: HandCounts,
     /// Every preshape and grasp result: (t, what, success, message).
     results: Vec<(f64, &'static str, bool, String)>,
@@ -398,6 +402,8 @@ fn assemble(
         glove_t: 0.0,
         puck_t: None,
         lost: None,
+        camera: camera::CameraRule::default(),
+        shown: None,
         counts: HandCounts::default(),
         results: Vec::new(),
         hold: [
@@ -563,6 +569,19 @@ impl ArmHand {
         self.hand_step(t, tap);
         // The puck's twist moves the TCP target; the servo follows it as it follows a tracker.
         let twist = self.puck.twist(&self.axes).unwrap_or([0.0; 6]);
+        let glove_drives = self.control.mode() == Mode::Teleoperation;
+        let view = self.camera.update(
+            twist.iter().any(|v| *v != 0.0),
+            glove_drives.then_some(&self.follow[..]),
+        );
+        if self.shown != Some(view) {
+            self.shown = Some(view);
+            tap.record(
+                Stage::Camera(0),
+                t,
+                &[f64::from(u8::from(view == camera::View::HandEye))],
+            );
+        }
         let pose = self.target.step(&twist, self.dt);
         let sample = TrackerSample {
             t,

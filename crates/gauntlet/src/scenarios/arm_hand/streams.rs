@@ -198,6 +198,12 @@ pub fn streams(a: &ArmHand) -> Vec<StreamSpec> {
             "/object/pose",
             pose("world", Some("object")),
         ),
+        StreamSpec::new(
+            Stage::Camera(0),
+            "/camera",
+            // 1 the hand-eye view, 0 the world view (seed 001's rule), when it changes.
+            joint_kind(vec!["hand_eye".to_owned()], JointField::Position),
+        ),
     ]
 }
 
@@ -229,8 +235,9 @@ pub fn recording_info(
     }
 }
 
-/// The live view's scene: the arm, the table, the object and the place mark, seen by the world
-/// camera.
+/// The live view's scene: the arm, the table, the object and the place mark, seen by the camera
+/// seed 001's rule picks (recorded on `/camera`): the world view, or the hand-eye view on the
+/// flange.
 pub fn live_scene(s: &ArmHandScenario) -> crate::live::Scene {
     use crate::live::{CameraRule, Scene, ViewBox};
     let mut boxes: Vec<ViewBox> = scene_boxes()
@@ -278,11 +285,11 @@ pub fn live_scene(s: &ArmHandScenario) -> crate::live::Scene {
     Scene {
         robots: vec![(URDF.to_owned(), "arm/".to_owned())],
         boxes,
-        camera: CameraRule::ServoView {
-            events: "/arm/events".into(),
-            parent: "world".into(),
-            at: [base.translation.x / 2.0, base.translation.y / 2.0, 0.1],
-            yaw_deg: 0.0,
+        camera: CameraRule::Recorded {
+            topic: "/camera".into(),
+            world: "world".into(),
+            world_at: [base.translation.x / 2.0, base.translation.y / 2.0, 0.1],
+            tool: "arm/tool0".into(),
         },
     }
 }
