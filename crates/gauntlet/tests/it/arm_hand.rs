@@ -108,9 +108,8 @@ fn the_can_is_picked_by_the_autograsp_and_placed_and_the_run_replays_bit_for_bit
         if *v == 1.0 {
             let mode = all
                 .iter()
-                .filter(|(t, when, _)| t == "/hand/mode" && when <= at)
-                .map(|(_, _, d)| decode(d)[0])
-                .last();
+                .rfind(|(t, when, _)| t == "/hand/mode" && when <= at)
+                .map(|(_, _, d)| decode(d)[0]);
             assert_eq!(
                 mode,
                 Some(0.0),
