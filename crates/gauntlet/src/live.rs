@@ -365,6 +365,24 @@ impl FoxgloveMirror {
         self.view.log(json.as_bytes());
     }
 
+    /// Place the current camera (if one is known yet): the world view looks at `world_at` in
+    /// `world`; the hand-eye view rides on `tool`, the operator driving `hand_input`.
+    fn place_camera(
+        &mut self,
+        world: &str,
+        world_at: [f64; 3],
+        tool: &str,
+        hand_input: &str,
+        ns: u64,
+    ) {
+        let Some(camera) = self.camera else { return };
+        let (parent, at, input) = match camera {
+            Camera::World => (world, world_at, "arm"),
+            Camera::HandEye => (tool, [0.0; 3], hand_input),
+        };
+        self.place_view(parent, at, 0.0, camera.name(), input, ns);
+    }
+
     /// Publish the current camera (if one is known yet).
     fn publish_view(&mut self, ns: u64) {
         match self.rule.clone() {
@@ -372,29 +390,13 @@ impl FoxgloveMirror {
                 base,
                 world_at,
                 tool,
-            } => {
-                let Some(camera) = self.camera else { return };
-                // The world view looks at the middle of the workcell; the hand-eye view rides
-                // on the tool frame.
-                let (parent, at, input) = match camera {
-                    Camera::World => (base, world_at, "arm"),
-                    Camera::HandEye => (tool, [0.0; 3], "gripper"),
-                };
-                self.place_view(&parent, at, 0.0, camera.name(), input, ns);
-            }
+            } => self.place_camera(&base, world_at, &tool, "gripper", ns),
             CameraRule::Recorded {
                 world,
                 world_at,
                 tool,
                 ..
-            } => {
-                let Some(camera) = self.camera else { return };
-                let (parent, at, input) = match camera {
-                    Camera::World => (world, world_at, "arm"),
-                    Camera::HandEye => (tool, [0.0; 3], "hand"),
-                };
-                self.place_view(&parent, at, 0.0, camera.name(), input, ns);
-            }
+            } => self.place_camera(&world, world_at, &tool, "hand", ns),
             CameraRule::ServoView {
                 parent,
                 at,
