@@ -17,8 +17,8 @@ pub const LENGTH_UNIT_M: f64 = 0.02;
 /// rapier's substeps per step. Its default, 4, is made for 60 Hz steps (4 ms substeps); a
 /// hand's scene steps at 1 kHz, already finer than that with one. Each substep rebuilds the
 /// hand's mass matrix, most of the step's cost: with one, the HIT/DLR hand and the can of
-/// `gauntlet run arm-hand` step in p50 255 µs instead of 812 µs (release build), and the task
-/// succeeds for the same number of seeds (9 of 1–12 either way).
+/// `gauntlet run arm-hand` step in p50 255 µs instead of 812 µs (release build), and that task
+/// (before its holds were added) succeeded for the same number of seeds, 9 of 1–12, either way.
 pub const SOLVER_SUBSTEPS: usize = 1;
 
 /// What went wrong building a scene.

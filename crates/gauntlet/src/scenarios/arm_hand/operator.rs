@@ -347,10 +347,11 @@ impl Operator {
             (self.axes, buttons)
         });
         let glove = Self::due(&mut self.next_glove, self.glove_period, t).then(|| {
-            let pose: Vec<f64> = self.glove_at(t).collect();
-            pose.iter()
-                .map(|v| v + self.glove_noise.sample(&mut self.rng))
-                .collect()
+            let mut reading: Vec<f64> = self.glove_at(t).collect();
+            for v in &mut reading {
+                *v += self.glove_noise.sample(&mut self.rng);
+            }
+            reading
         });
         Readings { puck, glove }
     }
