@@ -37,8 +37,8 @@ pub enum Command {
     /// Run a scenario (default: the embedded `glove-fuzzy-ur3e`, seed 000's grasp experiment
     /// in simulation), record it, and print a summary.
     Run {
-        /// Scenario: `glove-fuzzy-ur3e` (seed 000) or `dual-arm` (seed 002); `--list` names
-        /// them all.
+        /// Scenario: `glove-fuzzy-ur3e` (seed 000), `dual-arm` or `dual-hand` (seed 002),
+        /// `arm-hand` (seed 001); `--list` says what each is.
         #[arg(default_value = GLOVE_FUZZY_UR3E)]
         scenario: String,
         /// List the scenarios, one line each, and exit.
@@ -537,6 +537,33 @@ pub enum KinCommand {
     HandUrdf {
         /// The hand.
         hand: String,
+    },
+    /// Seed 001's Cartesian fingertip mapping, offline: a human hand's degrees of freedom on
+    /// stdin (CSV, rad; a column per degree of freedom, named as the human model names them or
+    /// unnamed in its order), the robot hand's on stdout, then each paired fingertip's target
+    /// `<finger>_x,_y,_z` (palm frame, m) and the distance left to it `<finger>_error_m`. Rows
+    /// are consecutive steps (each warm-starts from the last). Fingers pair by name; a robot
+    /// finger without a human namesake holds. tools/retarget_vs_dex.py feeds the same targets
+    /// to dex-retargeting.
+    Retarget {
+        /// The robot hand (`hit-dlr`, `sah`, `sdh`).
+        robot: String,
+        /// The human hand's kinematics: one of the shipped hands, scaled by --human-scale.
+        #[arg(long, default_value = "sah")]
+        human: String,
+        /// Scale of the human model: the default makes the SAH (1.4 times a human hand) human
+        /// size.
+        #[arg(long, default_value_t = 1.0 / 1.4)]
+        human_scale: f64,
+        /// Low-pass corner on the robot's degrees of freedom, Hz (`inf`: none).
+        #[arg(long, default_value_t = f64::INFINITY)]
+        cutoff_hz: f64,
+        /// The rows' period (the filter's step), s.
+        #[arg(long, default_value_t = 1e-3)]
+        dt_s: f64,
+        /// Add a `step_us` column: each row's step time, µs.
+        #[arg(long)]
+        time: bool,
     },
 }
 

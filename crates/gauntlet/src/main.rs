@@ -814,6 +814,32 @@ fn run(cli: Cli) -> Result<Exit> {
             emit(&gauntlet_hands::HandModel::embedded(&hand)?.to_urdf())?;
         }
         Command::Kin {
+            command:
+                KinCommand::Retarget {
+                    robot,
+                    human,
+                    human_scale,
+                    cutoff_hz,
+                    dt_s,
+                    time,
+                },
+        } => {
+            if !(human_scale.is_finite() && human_scale > 0.0) {
+                anyhow::bail!("--human-scale {human_scale}: must be a finite number above 0");
+            }
+            let h = gauntlet_hands::HandModel::embedded(&human)?.scaled(human_scale);
+            let r = gauntlet_hands::HandModel::embedded(&robot)?;
+            gauntlet::tools::kin_retarget(
+                &h,
+                &r,
+                cutoff_hz,
+                dt_s,
+                time,
+                std::io::stdin().lock(),
+                std::io::stdout().lock(),
+            )?;
+        }
+        Command::Kin {
             command: KinCommand::Fk { chain },
         } => {
             let c = gauntlet::tools::load_chain(&chain.urdf, &chain.base, &chain.tip)?;

@@ -232,6 +232,16 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
         std(s.hold_torque_std_auto_nm),
         std(s.hold_torque_std_teleop_nm)
     );
+    match &s.fingertip_error_mm {
+        Some(e) => out!(
+            t,
+            "glove -> hand       fingertip mapping: {} readings, robot tips {:.2} mm from their targets on average (worst finger), {:.2} mm at most",
+            e.readings,
+            e.mean_mm,
+            e.max_mm
+        ),
+        None => out!(t, "glove -> hand       {} mapping", s.teleoperation),
+    }
     out!(
         t,
         "force feedback      {} CyberGrasp commands; peak N (thumb..little) {:.2} {:.2} {:.2} {:.2} {:.2}",

@@ -447,3 +447,80 @@ pub fn kin_ik(
         n => bail!("kin ik handles chains of 1 to 8 joints; this one has {n}"),
     }
 }
+
+/// `gauntlet kin retarget`: a human hand's degrees of freedom in (CSV, a column per degree of
+/// freedom, named or in order, rad), the robot hand's out through the Cartesian fingertip
+/// mapping, with each paired fingertip's target (`<finger>_x,_y,_z`, palm frame, m) and the
+/// distance left to it (`<finger>_error_m`); with `time`, each row's step time (`step_us`).
+/// Rows are consecutive steps: each warm-starts from the one before, the first from the robot
+/// hand's straight posture (clamped into its limits).
+pub fn kin_retarget(
+    human: &gauntlet_hands::HandModel,
+    robot: &gauntlet_hands::HandModel,
+    cutoff_hz: f64,
+    dt_s: f64,
+    time: bool,
+    input: impl Read,
+    output: impl Write,
+) -> Result<()> {
+    let (header, mut reader) = read_table(input)?;
+    let names = &human.dof_names;
+    let cols: Vec<usize> = match names
+        .iter()
+        .map(|n| header.iter().position(|h| h == n))
+        .collect::<Option<Vec<usize>>>()
+    {
+        Some(cols) if cols.len() == header.len() => cols,
+        _ if header.len() == names.len() && !header.iter().any(|h| names.contains(h)) => {
+            (0..names.len()).collect()
+        }
+        _ => bail!(
+            "stdin: the header ({}) must name each of the human hand's {} degrees of freedom ({}) and nothing else, or have one unnamed column per degree of freedom",
+            header.join(","),
+            names.len(),
+            names.join(",")
+        ),
+    };
+    let mut start = vec![0.0; robot.dofs()];
+    robot.clamp(&mut start);
+    let mut m = gauntlet_hands::FingertipRetarget::new(human, robot, &start, cutoff_hz, dt_s)?;
+    let q0 = vec![0.0; human.dofs()];
+    let paired: Vec<usize> = m.targets(&q0).iter().map(|(r, _)| *r).collect();
+    let mut out = csv::Writer::from_writer(output);
+    let mut head: Vec<String> = robot.dof_names.clone();
+    for r in &paired {
+        let f = &robot.fingers[*r].name;
+        head.extend(["x", "y", "z", "error_m"].map(|c| format!("{f}_{c}")));
+    }
+    if time {
+        head.push("step_us".into());
+    }
+    out.write_record(&head)?;
+    let mut q = vec![0.0; names.len()];
+    let mut line = 1u64;
+    rows(&mut reader, &header, |v| {
+        line += 1;
+        for (d, c) in cols.iter().enumerate() {
+            q[d] = v[*c];
+            if !q[d].is_finite() {
+                bail!("stdin line {line}: `{}` is {}", names[d], q[d]);
+            }
+        }
+        let started = std::time::Instant::now();
+        m.step(&q)
+            .with_context(|| format!("stdin line {line}: retargeting"))?;
+        let us = started.elapsed().as_secs_f64() * 1e6;
+        let mut row: Vec<String> = m.output().iter().map(|x| format_number(*x)).collect();
+        for (r, t) in m.targets(&q) {
+            row.extend(t.iter().map(|x| format_number(*x)));
+            row.push(format_number(m.tip_errors()[r]));
+        }
+        if time {
+            row.push(format!("{us:.2}"));
+        }
+        out.write_record(&row)?;
+        Ok(())
+    })?;
+    out.flush()?;
+    Ok(())
+}

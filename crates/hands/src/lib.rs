@@ -21,6 +21,7 @@ mod autograsp;
 mod control;
 mod error;
 mod feedback;
+mod glove;
 mod impedance;
 pub mod kin;
 mod mapping;
@@ -36,6 +37,7 @@ pub use feedback::{
     CYBERGRASP_FINGERS, CYBERGRASP_MAX_N, CyberGraspDouble, Haptics, OPERATOR_FINGERS,
     cybergrasp_forces, finger_routing,
 };
+pub use glove::{FingertipGlove, GloveToHand};
 pub use impedance::{Impedance, ImpedanceParams};
 pub use mapping::{JointMap, Row};
 pub use model::{Drive, Finger, HandModel, Joint, Palm, joint_angle};

@@ -109,6 +109,14 @@ impl JointMap {
         Ok((Self::from_toml(text, &origin, &hand)?, hand))
     }
 
+    /// One of the shipped tables read onto `hand` instead of the hand it names: a hand whose
+    /// degrees of freedom have the same names (the human hand model the fingertip mapping
+    /// reads a glove onto). The limits are `hand`'s.
+    pub fn embedded_onto(name: &str, hand: &HandModel) -> Result<Self, HandError> {
+        let text = crate::error::shipped(&EMBEDDED, name, "mapping")?;
+        Self::from_toml(text, &format!("embedded: {name}, onto {}", hand.name), hand)
+    }
+
     /// Parse a table for `hand`; `origin` names the file in errors.
     pub fn from_toml(text: &str, origin: &str, hand: &HandModel) -> Result<Self, HandError> {
         let file: FileMap = toml::from_str(text).map_err(|e| config(origin, e.to_string()))?;

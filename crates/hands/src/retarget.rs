@@ -6,7 +6,11 @@
 //! Each robot finger follows the human finger of the same name. Its target is the human tip
 //! relative to the human finger's base, scaled by the ratio of the two fingers' lengths, from
 //! the robot finger's base (the two hands' bases and lengths differ: mapping tips palm-to-palm
-//! would ask for points one hand cannot reach). No allocation per step.
+//! would ask for points one hand cannot reach). A finger with more than three degrees of
+//! freedom (the thumbs: base rotation, abduction, flexions) is redundant for a tip position —
+//! the IK alone would reach the tip with any of many oppositions, drifting from the operator's
+//! — so its leading degrees of freedom follow the human's namesakes joint to joint and the IK
+//! places the tip with the last three. No allocation per step.
 
 use nalgebra::Vector3;
 
@@ -17,14 +21,37 @@ use crate::model::HandModel;
 /// Inverse-kinematics iterations per finger per step (warm-started, a few suffice at 1 kHz).
 pub const ITERATIONS: usize = 6;
 
+/// Iterations per finger of [`FingertipRetarget::human_for`] (not on the control path: it
+/// converges from a cold start).
+const INVERSE_ITERATIONS: usize = 50;
+
 /// One finger pair.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 struct Pair {
     human: usize,
     robot: usize,
     scale: f64,
     human_base: Vector3<f64>,
     robot_base: Vector3<f64>,
+    /// A finger with more than three degrees of freedom is redundant for a fingertip position
+    /// (the thumb's base rotation and its abduction reach the same points): its leading ones
+    /// follow the human's namesakes joint to joint, (robot, human) degree of freedom; the IK
+    /// moves the last three.
+    copied: Vec<(usize, usize)>,
+    /// The leading degrees of freedom without a human namesake: held.
+    held: Vec<usize>,
+}
+
+impl Pair {
+    /// Whether the IK may move robot degree of freedom `d`.
+    fn solves(&self, d: usize) -> bool {
+        !self.copied.iter().any(|(r, _)| *r == d) && !self.held.contains(&d)
+    }
+
+    /// Whether the inverse's IK may move human degree of freedom `d`.
+    fn solves_human(&self, d: usize) -> bool {
+        !self.copied.iter().any(|(_, h)| *h == d)
+    }
 }
 
 /// The mapping from a human hand's degrees of freedom to a robot hand's.
@@ -78,12 +105,22 @@ impl FingertipRetarget {
                     .norm();
                 let lr =
                     (kin::fingertip(rf, &zero_r) - rf.palm_from_base.translation.vector).norm();
+                let dofs = rf.dofs();
+                let (mut copied, mut held) = (Vec::new(), Vec::new());
+                for &d in &dofs[..dofs.len().saturating_sub(3)] {
+                    match human.dof(&robot.dof_names[d]) {
+                        Some(hd) => copied.push((d, hd)),
+                        None => held.push(d),
+                    }
+                }
                 pairs.push(Pair {
                     human: h,
                     robot: r,
                     scale: lr / lh,
                     human_base: human.fingers[h].palm_from_base.translation.vector,
                     robot_base: rf.palm_from_base.translation.vector,
+                    copied,
+                    held,
                 });
             }
         }
@@ -128,6 +165,10 @@ impl FingertipRetarget {
         }
         crate::error::check_finite("human_dofs", human_dofs)?;
         for p in &self.pairs {
+            for &(r, h) in &p.copied {
+                let (lo, hi) = self.robot.dof_limits[r];
+                self.solved[r] = human_dofs[h].clamp(lo, hi);
+            }
             let tip = kin::fingertip(&self.human.fingers[p.human], human_dofs);
             let target = Self::target(p, &tip);
             self.errors[p.robot] = kin::reach(
@@ -136,7 +177,7 @@ impl FingertipRetarget {
                 &target,
                 &mut self.solved,
                 // `reach` moves only this finger's degrees of freedom (its Jacobian's columns).
-                &|_| true,
+                &|d| p.solves(d),
                 ITERATIONS,
             );
         }
@@ -149,6 +190,46 @@ impl FingertipRetarget {
             self.started = true;
         }
         Ok(&self.out)
+    }
+
+    /// The inverse of the mapping, for simulated operators: move `human_dofs` (warm start in,
+    /// answer out) so that the human fingertips are where this mapping would put the robot's
+    /// fingertips at `robot_dofs` — the hand an operator forms to put the robot's fingers
+    /// there. Per-finger IK on the human model within its limits; human fingers without a
+    /// robot namesake are untouched. Returns the largest remaining human-tip distance, m.
+    pub fn human_for(&self, robot_dofs: &[f64], human_dofs: &mut [f64]) -> Result<f64, HandError> {
+        for (what, v, n) in [
+            ("robot_dofs", robot_dofs, self.robot.dofs()),
+            ("human_dofs", &*human_dofs, self.human.dofs()),
+        ] {
+            if v.len() != n {
+                return Err(HandError::Length {
+                    what,
+                    expected: n,
+                    got: v.len(),
+                });
+            }
+            crate::error::check_finite(what, v)?;
+        }
+        let mut worst = 0.0f64;
+        for p in &self.pairs {
+            for &(r, h) in &p.copied {
+                let (lo, hi) = self.human.dof_limits[h];
+                human_dofs[h] = robot_dofs[r].clamp(lo, hi);
+            }
+            let tip = kin::fingertip(&self.robot.fingers[p.robot], robot_dofs);
+            let target = p.human_base + (tip - p.robot_base) / p.scale;
+            let e = kin::reach(
+                &self.human,
+                p.human,
+                &target,
+                human_dofs,
+                &|d| p.solves_human(d),
+                INVERSE_ITERATIONS,
+            );
+            worst = worst.max(e);
+        }
+        Ok(worst)
     }
 
     /// The last output, rad.

@@ -321,3 +321,69 @@ fn a_silent_spacemouse_holds_the_arm_still_and_a_vanished_glove_stops_the_run_re
     assert!(report.reproduced(), "{:?}", report.first_mismatch);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_fingertip_mapping_drives_the_hand_in_the_scenario_and_replays_bit_for_bit() {
+    // 1.5 s: the hand under full teleoperation until button 1, then the preshape.
+    let short = ARM_HAND_SCENARIO.replace("time_limit_s = 40.0", "time_limit_s = 1.5");
+    let tips = short.replace("teleoperation = \"joint\"", "teleoperation = \"fingertip\"");
+    assert_ne!(tips, short);
+    let dir = temp("fingertip");
+    let (j, f) = (dir.join("joint.mcap"), dir.join("fingertip.mcap"));
+    let sj = record(&short, &j);
+    let sf = record(&tips, &f);
+    assert_eq!(
+        (sj.teleoperation.as_str(), sf.teleoperation.as_str()),
+        ("joint", "fingertip")
+    );
+    assert!(sj.fingertip_error_mm.is_none());
+    // Every glove reading went through the human hand and the per-finger IK, and the robot's
+    // fingertips reached their targets.
+    let e = sf.fingertip_error_mm.expect("fingertip figures");
+    assert!(e.readings >= 140, "{e:?}");
+    assert!(e.max_mm < 0.1, "{e:?}");
+    // The operator's open hand puts the robot's fingers where the joint map puts them (the
+    // preshape's open posture), but by another path: the torques differ, the angles agree.
+    let states = |p: &Path, topic: &str| -> Vec<(u64, JointStateMsg)> {
+        messages(p)
+            .into_iter()
+            .filter(|(t, _, _)| t == topic)
+            .map(|(_, at, d)| (at, JointStateMsg::decode(&d).expect("decodes")))
+            .collect()
+    };
+    let at = |v: &[(u64, JointStateMsg)], ns: u64| {
+        v.iter()
+            .find(|(t, _)| *t >= ns)
+            .expect("a message then")
+            .1
+            .clone()
+    };
+    let (aj, af) = (
+        states(&j, "/hand/joint_states"),
+        states(&f, "/hand/joint_states"),
+    );
+    let (qj, qf) = (at(&aj, 250_000_000).position, at(&af, 250_000_000).position);
+    let worst = qj
+        .iter()
+        .zip(&qf)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 0.01, "{worst} rad between the mappings' postures");
+    let (cj, cf) = (states(&j, "/hand/command"), states(&f, "/hand/command"));
+    assert!(
+        cj.iter().zip(&cf).any(|(a, b)| a.1.effort != b.1.effort),
+        "the fingertip mapping left every torque as the joint map's"
+    );
+    let report = replay(&Recording::open(&f).expect("opens")).expect("replays");
+    assert!(report.reproduced(), "{:?}", report.first_mismatch);
+    // A mapping the scenario does not know is refused by name.
+    let bad = short.replace("teleoperation = \"joint\"", "teleoperation = \"cartesian\"");
+    let err = arm_hand::run(&bad, "test", RunOptions::default(), &mut ())
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        err.contains("cartesian") && err.contains("fingertip"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -327,6 +327,59 @@ fn kin_ik_takes_a_start_per_row_and_refuses_unknown_columns() {
 }
 
 #[test]
+fn kin_retarget_maps_human_rows_to_robot_fingertips_and_names_bad_input() {
+    // The SAH at human size (the default human): 13 degrees of freedom, here unnamed, in order.
+    let head = "a,b,c,d,e,f,g,h,i,j,k,l,m";
+    let straight = vec!["0"; 13].join(",");
+    let bent = "0.8,0.1,0.3,0.3,0.05,0.6,0.6,0,0.6,0.6,-0.05,0.6,0.6";
+    let input = format!("{head}\n{straight}\n{bent}\n{bent}\n");
+    let (code, out, err) = gauntlet(&["kin", "retarget", "hit-dlr", "--time"], &input);
+    assert_eq!(code, 0, "{err}");
+    let mut lines = out.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert_eq!(header[0], "thumb_base");
+    for f in ["thumb", "index", "middle", "ring"] {
+        for c in ["x", "y", "z", "error_m"] {
+            assert!(
+                header.contains(&format!("{f}_{c}").as_str()),
+                "{f}_{c}: {header:?}"
+            );
+        }
+    }
+    assert_eq!(header.last(), Some(&"step_us"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    // The bent hand's tips are reached (the second row from a warm start, the third closer).
+    for f in ["thumb", "index", "middle", "ring"] {
+        let e = rows[2][col(&format!("{f}_error_m"))];
+        assert!(e < 1e-3, "{f}: {e} m");
+    }
+    // The thumb's base rotation comes through joint to joint (the thumb is redundant for its
+    // tip); the HIT/DLR's thumb base is its first degree of freedom.
+    assert!((rows[2][0] - 0.8).abs() < 1e-9, "{}", rows[2][0]);
+    assert!(rows[2][col("index_proximal")] > 0.3, "{:?}", rows[2]);
+    // A column the human hand does not have is refused by name; so is a NaN, by line.
+    let (code, _, err) = gauntlet(
+        &["kin", "retarget", "hit-dlr"],
+        &format!("{},pinky_tip\n{straight},0\n", header[..13].join(",")),
+    );
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("pinky_tip"), "{err}");
+    let (code, _, err) = gauntlet(
+        &["kin", "retarget", "hit-dlr"],
+        &format!("{head}\n{straight}\nNaN{}\n", &straight[1..]),
+    );
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("line 3"), "{err}");
+    let (code, _, err) = gauntlet(&["kin", "retarget", "no-such-hand"], "");
+    assert_ne!(code, 0);
+    assert!(err.contains("no-such-hand"), "{err}");
+}
+
+#[test]
 fn run_lists_the_scenarios_and_refuses_what_a_scenario_cannot_use() {
     let (code, out, err) = gauntlet(&["run", "--list"], "");
     assert_eq!(code, 0, "{err}");

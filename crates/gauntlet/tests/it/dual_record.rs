@@ -169,6 +169,7 @@ fn two_independent_readers_decode_a_dual_arm_recording() {
                 *m.entry(t).or_default() += 1;
                 m
             });
+    let mut rosbags = serde_json::Value::Null;
     for script in ["check_mcap.py", "check_rosbags.py"] {
         let j = tool(&python, script, &path);
         // Every topic, every message decoded.
@@ -180,9 +181,13 @@ fn two_independent_readers_decode_a_dual_arm_recording() {
             );
         }
         same_commands(&j["commands"], &ours, script);
+        if script == "check_rosbags.py" {
+            rosbags = j;
+        }
     }
-    // What rosbags read of our own message types and of the latched description.
-    let j = tool(&python, "check_rosbags.py", &path);
+    // What rosbags read of our own message types and of the latched description (its reading
+    // above: the script takes most of this test's time).
+    let j = rosbags;
     let verdict = &j["topics"]["/a/guard"]["first"];
     assert!(verdict["condition_number"].as_f64().is_some(), "{verdict}");
     assert_eq!(

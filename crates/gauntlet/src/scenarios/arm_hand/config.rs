@@ -2,7 +2,7 @@
 //! keys refused by name.
 
 use anyhow::{Context, Result, bail};
-use gauntlet_hands::{HandModel, JointMap, Preshapes};
+use gauntlet_hands::{GloveToHand, HandModel, JointMap, Preshapes};
 use gauntlet_physics::{ObjectSpec, Shape};
 use serde::Deserialize;
 
@@ -98,6 +98,46 @@ pub struct HandSettings {
     pub mapping: String,
     /// The selected preshape.
     pub preshape: String,
+    /// How the glove drives the hand under full teleoperation.
+    #[serde(default)]
+    pub teleoperation: Teleoperation,
+    /// The fingertip mapping's human hand.
+    #[serde(default)]
+    pub fingertip: FingertipSettings,
+}
+
+/// `hand.teleoperation`: seed 001's two glove → hand mappings.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Teleoperation {
+    /// `hand.mapping`'s table, glove joint to robot joint (for power grasps).
+    #[default]
+    Joint,
+    /// The table read onto a human hand model, whose fingertips the robot's reach by
+    /// per-finger IK (for precision grasps).
+    Fingertip,
+}
+
+/// `[hand.fingertip]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FingertipSettings {
+    /// A shipped hand whose kinematics, scaled, are the operator's hand.
+    pub human: String,
+    /// Its scale to the operator's hand.
+    pub scale: f64,
+    /// Low-pass corner on the robot's degrees of freedom, Hz.
+    pub cutoff_hz: f64,
+}
+
+impl Default for FingertipSettings {
+    fn default() -> Self {
+        Self {
+            human: "sah".into(),
+            scale: 1.0 / 1.4,
+            cutoff_hz: 10.0,
+        }
+    }
 }
 
 /// `[task.object]` (the physics' object spec, every key checked).
@@ -223,8 +263,8 @@ pub struct OperatorSettings {
 pub struct HandParts {
     /// The hand.
     pub model: HandModel,
-    /// Full teleoperation's map.
-    pub map: JointMap,
+    /// Full teleoperation's mapping.
+    pub map: GloveToHand,
     /// Its preshapes.
     pub preshapes: Preshapes,
 }
@@ -294,6 +334,21 @@ impl ArmHandScenario {
                 model.name
             );
         }
+        let map = match h.teleoperation {
+            Teleoperation::Joint => GloveToHand::Joint(map),
+            Teleoperation::Fingertip => {
+                let f = &h.fingertip;
+                positive("hand.fingertip.scale", f.scale)?;
+                positive("hand.fingertip.cutoff_hz", f.cutoff_hz)?;
+                let human = HandModel::embedded(&f.human)
+                    .context("`hand.fingertip.human`")?
+                    .scaled(f.scale);
+                let table = JointMap::embedded_onto(&h.mapping, &human)
+                    .context("`hand.mapping` read onto `hand.fingertip.human`")?;
+                GloveToHand::fingertip(table, &human, &model, f.cutoff_hz, 1.0 / self.glove.rate_hz)
+                    .context("`[hand.fingertip]`")?
+            }
+        };
         let preshapes =
             Preshapes::embedded(&model, &h.model).context("`hand.model`'s preshapes")?;
         if preshapes.get(&h.preshape).is_none() {

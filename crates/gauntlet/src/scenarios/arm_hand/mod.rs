@@ -19,7 +19,7 @@ mod summary;
 use anyhow::{Context, Result, bail};
 use gauntlet_core::{ArmDriver, Stage, Tap, TrackerSample};
 use gauntlet_hands::{
-    CyberGraspDouble, GraspParams, HandControl, HandModel, Haptics, JointMap, JointMode, Mode,
+    CyberGraspDouble, GloveToHand, GraspParams, HandControl, HandModel, Haptics, JointMode, Mode,
     Preshape, TaskState, cybergrasp_forces, kin,
 };
 use gauntlet_kinematics::{Chain, DlsIk};
@@ -95,7 +95,7 @@ pub struct ArmHand {
     chain: Chain,
     scene: Scene,
     control: HandControl,
-    map: JointMap,
+    map: GloveToHand,
     preshape: Preshape,
     puck: PuckParams,
     target: TcpTarget,
@@ -124,6 +124,8 @@ pub struct ArmHand {
     hold: [Vec<summary::Moments>; 2],
     switched: Vec<(String, f64)>,
     peak_haptic: [f64; 5],
+    /// The fingertip mapping's tip distances (None: joint to joint).
+    tip_errors: Option<summary::TipErrors>,
     physics_us: Distribution,
     /// Scratch: the hand's state as recorded.
     state: Vec<f64>,
@@ -285,7 +287,9 @@ fn assemble(
     let operator = Operator::new(s, w.plan.clone(), &parts.map, &preshape, puck, seed)?;
     // The hand starts under full teleoperation, following the operator's open hand.
     let mut start_posture = vec![0.0; model.dofs()];
-    parts.map.apply(operator.relaxed(), &mut start_posture)?;
+    let mut map = parts.map;
+    map.apply(operator.relaxed(), &mut start_posture)?;
+    let tip_errors = map.tip_errors().map(|_| summary::TipErrors::default());
     let scene = Scene::new(
         &model,
         &w.start,
@@ -311,7 +315,7 @@ fn assemble(
         chain,
         scene,
         control,
-        map: parts.map,
+        map,
         preshape,
         puck,
         target: TcpTarget::new(w.start),
@@ -339,6 +343,7 @@ fn assemble(
         ],
         switched: Vec::new(),
         peak_haptic: [0.0; 5],
+        tip_errors,
         physics_us: Distribution::new(),
         plan: w.plan.iter().map(|p| p.0).collect(),
         state: Vec::with_capacity(3 * n),
@@ -460,6 +465,9 @@ impl ArmHand {
             match self.map.apply(&g, &mut self.follow) {
                 Ok(()) => {
                     self.glove_t = t;
+                    if let (Some(sum), Some(e)) = (&mut self.tip_errors, self.map.tip_errors()) {
+                        sum.add(e.iter().fold(0.0, |a, b| a.max(*b)));
+                    }
                     self.control
                         .set_follow(&self.follow)
                         .map_err(|e| format!("glove → hand map: {e}"))?;

@@ -4,7 +4,7 @@
 //! would show them and works through the task's plan: steer the palm to each waypoint, press a
 //! button and wait for the hand.
 
-use gauntlet_hands::{JointMap, Mode, Preshape, min_jerk};
+use gauntlet_hands::{GloveToHand, Mode, Preshape, min_jerk};
 use gauntlet_mapping::PuckParams;
 use nalgebra::{Isometry3, Vector3};
 use rand::SeedableRng;
@@ -121,7 +121,7 @@ pub struct Operator {
     glove_from: Vec<f64>,
     glove_to: Vec<f64>,
     glove_t0: f64,
-    map: JointMap,
+    map: GloveToHand,
     /// Per degree of freedom, how much further than the hand's posture a closed glove goes,
     /// rad (signed: the preshape's closing sense; 0 for joints it does not close).
     squeeze: Vec<f64>,
@@ -142,12 +142,13 @@ impl Operator {
     pub fn new(
         s: &ArmHandScenario,
         plan: Vec<(&'static str, Action)>,
-        map: &JointMap,
+        map: &GloveToHand,
         preshape: &Preshape,
         puck: PuckParams,
         seed: u64,
     ) -> anyhow::Result<Self> {
         let o = &s.operator;
+        let mut map = map.clone();
         let mut relaxed = vec![0.0; GLOVE_SENSORS];
         map.sensors_for(&preshape.open, &mut relaxed)?;
         let n = preshape.open.len();
@@ -175,7 +176,7 @@ impl Operator {
             glove_to: relaxed.clone(),
             glove_t0: 0.0,
             relaxed,
-            map: map.clone(),
+            map,
             squeeze: (0..n).map(|d| squeeze * preshape.closing_sign(d)).collect(),
             hand: preshape.open.clone(),
             scratch: vec![0.0; n],

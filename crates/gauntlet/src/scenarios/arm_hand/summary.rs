@@ -5,6 +5,7 @@ use gauntlet_servo::ServoCounts;
 use nalgebra::{Isometry3, Vector3};
 use serde::Serialize;
 
+use super::config::Teleoperation;
 use super::{ArmHand, ArmHandScenario, HandCounts, Inputs};
 
 /// What an arm-hand run measured.
@@ -48,6 +49,11 @@ pub struct ArmHandSummary {
     pub hold_torque_std_auto_nm: Option<f64>,
     /// The same under full teleoperation (None: not held so).
     pub hold_torque_std_teleop_nm: Option<f64>,
+    /// Full teleoperation's glove → hand mapping: `joint` or `fingertip`.
+    pub teleoperation: String,
+    /// Under the fingertip mapping: how far the robot's fingertips ended from their targets
+    /// over the glove readings, mm (None: the joint mapping).
+    pub fingertip_error_mm: Option<TipErrors>,
     /// Largest force rendered on each finger of the CyberGrasp (thumb … little), N.
     pub peak_haptic_n: [f64; 5],
     /// Force-feedback commands sent (one per control step).
@@ -79,6 +85,27 @@ pub struct ArmHandSummary {
     pub recording: Option<RecordingSummary>,
     /// The recording could not be completed: why.
     pub recording_error: Option<String>,
+}
+
+/// The fingertip mapping's remaining tip distances.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct TipErrors {
+    /// Glove readings mapped.
+    pub readings: u64,
+    /// Mean over the readings of the worst finger's distance, mm.
+    pub mean_mm: f64,
+    /// The largest, mm.
+    pub max_mm: f64,
+}
+
+impl TipErrors {
+    /// Count one reading whose worst finger is `worst_m` from its target.
+    pub(super) fn add(&mut self, worst_m: f64) {
+        self.readings += 1;
+        let mm = worst_m * 1e3;
+        self.mean_mm += (mm - self.mean_mm) / self.readings as f64;
+        self.max_mm = self.max_mm.max(mm);
+    }
 }
 
 /// A running mean and variance (Welford's): a hold of any length in constant memory, nothing
@@ -191,6 +218,12 @@ pub(super) fn summarise(
         switched_to_torque: a.switched.clone(),
         hold_torque_std_auto_nm: std_mean(&a.hold[0]),
         hold_torque_std_teleop_nm: std_mean(&a.hold[1]),
+        teleoperation: match s.hand.teleoperation {
+            Teleoperation::Joint => "joint",
+            Teleoperation::Fingertip => "fingertip",
+        }
+        .into(),
+        fingertip_error_mm: a.tip_errors,
         peak_haptic_n: a.peak_haptic,
         haptic_commands: a.haptics.received.len(),
         hand: a.counts.clone(),
