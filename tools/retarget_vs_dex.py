@@ -5,7 +5,8 @@ kinematics, a Huber loss on the fingertip positions plus a pull toward the last 
 same fingertip targets, both answers re-checked with Pinocchio's forward kinematics of the hand's
 URDF (`gauntlet kin hand-urdf`, the coupled joints as <mimic>).
 
-The targets: a human hand (the SAH's kinematics at human size, Gauntlet's default) closing and
+The targets: a human hand (Gauntlet's `human` model: the SAH's kinematics at human size with
+human finger ranges, `kin retarget`'s default) closing and
 opening its fingers with abduction, at 1 kHz (--n rows), mapped by Gauntlet to robot-fingertip
 targets in the palm frame (each human tip relative to its finger's base, scaled by the two
 fingers' lengths). Both solvers run the rows in order, each warm-started from its last answer,
@@ -120,7 +121,7 @@ def main():
         joints = [j for j in ET.fromstring(text).iter("joint") if j.get("type") != "fixed"]
         return text, [j.get("name") for j in joints if j.find("mimic") is None]
 
-    _, names = independent_joints("sah")
+    _, names = independent_joints("human")
     postures = human_postures(names, a.n, a.seed)
 
     g_times = []

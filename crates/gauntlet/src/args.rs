@@ -548,12 +548,12 @@ pub enum KinCommand {
     Retarget {
         /// The robot hand (`hit-dlr`, `sah`, `sdh`).
         robot: String,
-        /// The human hand's kinematics: one of the shipped hands, scaled by --human-scale.
-        #[arg(long, default_value = "sah")]
+        /// The human hand's kinematics: one of the shipped hands, scaled by --human-scale
+        /// (`human`: the SAH's kinematics at human size with human finger ranges).
+        #[arg(long, default_value = "human")]
         human: String,
-        /// Scale of the human model: the default makes the SAH (1.4 times a human hand) human
-        /// size.
-        #[arg(long, default_value_t = 1.0 / 1.4)]
+        /// Scale of the human model.
+        #[arg(long, default_value_t = 1.0)]
         human_scale: f64,
         /// Low-pass corner on the robot's degrees of freedom, Hz (`inf`: none).
         #[arg(long, default_value_t = f64::INFINITY)]

@@ -1,5 +1,5 @@
-//! Criterion benchmark of the Cartesian fingertip mapping: one step of a human hand (the SAH's
-//! kinematics at human size) → the HIT/DLR hand (four fingers, per-finger IK, warm-started) and
+//! Criterion benchmark of the Cartesian fingertip mapping: one step of a human hand (`human`: the
+//! SAH's kinematics at human size with human finger ranges) → the HIT/DLR hand (four fingers, per-finger IK, warm-started) and
 //! → the SDH (its thumb), over a recorded-like closing and opening of the fingers. Goal: ≤ 50 µs
 //! per hand per step.
 
@@ -29,9 +29,7 @@ fn postures(h: &HandModel, n: usize) -> Vec<Vec<f64>> {
 }
 
 fn retarget(c: &mut Criterion) {
-    let human = HandModel::embedded("sah")
-        .expect("shipped")
-        .scaled(1.0 / 1.4);
+    let human = HandModel::embedded("human").expect("shipped");
     let q = postures(&human, 1000);
     for robot in ["hit-dlr", "sdh"] {
         let r = HandModel::embedded(robot).expect("shipped");

@@ -125,13 +125,15 @@ pub struct HandModel {
 }
 
 /// The hands Gauntlet ships.
-pub const EMBEDDED: [(&str, &str); 3] = [
+pub const EMBEDDED: [(&str, &str); 4] = [
     (
         "hit-dlr",
         include_str!("../../../assets/hands/hit_dlr.toml"),
     ),
     ("sah", include_str!("../../../assets/hands/sah.toml")),
     ("sdh", include_str!("../../../assets/hands/sdh.toml")),
+    // The operator's hand of the fingertip mapping (tools/gen_human_hand.py writes it).
+    ("human", include_str!("../../../assets/hands/human.toml")),
 ];
 
 #[derive(Deserialize)]
@@ -195,7 +197,8 @@ fn vec3(v: [f64; 3]) -> Vector3<f64> {
 }
 
 impl HandModel {
-    /// One of the shipped hands by name (`hit-dlr`, `sah`, `sdh`).
+    /// One of the shipped hands by name (`hit-dlr`, `sah`, `sdh`, and `human`: the operator's
+    /// hand of the fingertip mapping).
     pub fn embedded(name: &str) -> Result<Self, HandError> {
         let text = crate::error::shipped(&EMBEDDED, name, "hand")?;
         Self::from_toml(text, &format!("embedded: {name}"))
@@ -459,6 +462,37 @@ pub fn joint_angle(joint: &Joint, dofs: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_human_hand_is_the_sah_at_human_size_with_human_finger_ranges() {
+        let human = HandModel::embedded("human").unwrap();
+        let sah = HandModel::embedded("sah").unwrap().scaled(1.0 / 1.4);
+        assert_eq!(human.dof_names, sah.dof_names);
+        // The same kinematics: every fingertip where the scaled SAH's is, straight and bent
+        // within both hands' ranges (the distal couplings differ: bend the medial joints only
+        // where the couplings agree, at 0).
+        let mut q = vec![0.0; human.dofs()];
+        for (d, n) in human.dof_names.iter().enumerate() {
+            if n.ends_with("proximal") || n == "thumb_base" {
+                q[d] = 0.5;
+            }
+        }
+        for qq in [vec![0.0; human.dofs()], q] {
+            for (a, b) in human.fingers.iter().zip(&sah.fingers) {
+                let (ta, tb) = (crate::kin::fingertip(a, &qq), crate::kin::fingertip(b, &qq));
+                assert!((ta - tb).norm() < 1e-9, "{}: {ta} vs {tb}", a.name);
+            }
+        }
+        // Lin, Wu & Huang (REFERENCES.md): MCP 0-90, PIP 0-110 deg, the DIP at 2/3 of the PIP.
+        for f in ["index", "middle", "ring"] {
+            let lim = |j: &str| human.dof_limits[human.dof(&format!("{f}_{j}")).unwrap()];
+            assert!((lim("proximal").1.to_degrees() - 90.0).abs() < 1e-9);
+            assert!((lim("medial").1.to_degrees() - 110.0).abs() < 1e-9);
+            let finger = &human.fingers[human.finger(f).unwrap()];
+            let distal = finger.joints.last().unwrap();
+            assert!((distal.follows().1 - 2.0 / 3.0).abs() < 1e-12, "{f}");
+        }
+    }
 
     #[test]
     fn shipped_hands_parse_with_their_published_degrees_of_freedom() {

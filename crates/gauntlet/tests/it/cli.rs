@@ -328,7 +328,7 @@ fn kin_ik_takes_a_start_per_row_and_refuses_unknown_columns() {
 
 #[test]
 fn kin_retarget_maps_human_rows_to_robot_fingertips_and_names_bad_input() {
-    // The SAH at human size (the default human): 13 degrees of freedom, here unnamed, in order.
+    // The default human hand: 13 degrees of freedom, here unnamed, in order.
     let head = "a,b,c,d,e,f,g,h,i,j,k,l,m";
     let straight = vec!["0"; 13].join(",");
     let bent = "0.8,0.1,0.3,0.3,0.05,0.6,0.6,0,0.6,0.6,-0.05,0.6,0.6";

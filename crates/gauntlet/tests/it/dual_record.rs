@@ -22,12 +22,16 @@ fn temp(name: &str) -> PathBuf {
 }
 
 fn record(path: &Path, seed: u64) -> DualSummary {
+    record_text(DUAL_SCENARIO, path, seed)
+}
+
+fn record_text(text: &str, path: &Path, seed: u64) -> DualSummary {
     let opts = RunOptions {
         record: Some(path.to_owned()),
         seed: Some(seed),
         ..RunOptions::default()
     };
-    dual_arm::run(DUAL_SCENARIO, "embedded", opts, &mut ()).expect("runs")
+    dual_arm::run(text, "embedded", opts, &mut ()).expect("runs")
 }
 
 /// Every message of a file: topic, log time, bytes.
@@ -159,7 +163,11 @@ fn two_independent_readers_decode_a_dual_arm_recording() {
     };
     let dir = temp("readers");
     let path = dir.join("run.mcap");
-    record(&path, 7);
+    // The first 6 s (the reach, the grasp and the start of the lift: every stream written);
+    // the Python readers take most of this test's time, in proportion to the messages.
+    let short = DUAL_SCENARIO.replace("time_limit_s = 120.0", "time_limit_s = 6.0");
+    assert_ne!(short, DUAL_SCENARIO);
+    record_text(&short, &path, 7);
     let ours = commands(&path);
     assert_eq!(ours.len(), 2);
     let ours_topics: BTreeMap<String, usize> =
@@ -279,5 +287,31 @@ fn dual_hand_pairs_each_glove_with_its_tracker_drives_both_hands_and_replays() {
     let report = replay(&Recording::open(&path).expect("opens")).expect("replays");
     assert_eq!(report.scenario, "dual-hand");
     assert!(report.reproduced(), "{:?}", report.first_mismatch);
+    // Every arm command and every hand torque command, both hands re-simulated from the
+    // recorded gloves with their palms on the replayed arms.
+    let commands: usize = [
+        "/a/command",
+        "/b/command",
+        "/a/hand/command",
+        "/b/hand/command",
+    ]
+    .iter()
+    .map(|t| count(t))
+    .sum();
+    assert_eq!(report.commands as usize, commands);
+    // Hands that start from another posture give other torques while the arms' commands stay
+    // the same: the hands' check can fail on its own.
+    let mut other = Recording::open(&path).expect("opens");
+    let meta = other
+        .contents
+        .metadata
+        .get_mut("gauntlet")
+        .expect("metadata");
+    let toml = meta["scenario_toml"].replace("open_deg = 5.0", "open_deg = 6.0");
+    assert_ne!(&toml, &meta["scenario_toml"]);
+    meta.insert("scenario_toml".into(), toml);
+    let report = replay(&other).expect("replays");
+    let m = report.first_mismatch.expect("a mismatch");
+    assert_eq!(m.topic, "/a/hand/command", "{m:?}");
     std::fs::remove_dir_all(&dir).ok();
 }

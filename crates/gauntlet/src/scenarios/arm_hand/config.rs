@@ -133,8 +133,8 @@ pub struct FingertipSettings {
 impl Default for FingertipSettings {
     fn default() -> Self {
         Self {
-            human: "sah".into(),
-            scale: 1.0 / 1.4,
+            human: "human".into(),
+            scale: 1.0,
             cutoff_hz: 10.0,
         }
     }

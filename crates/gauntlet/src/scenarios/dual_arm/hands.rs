@@ -75,6 +75,19 @@ pub(super) struct ArmHand {
     pub(super) rejected_glove: u64,
 }
 
+impl ArmHand {
+    /// The glove reading in `sensors` through the table to the hand's reference (a refused one
+    /// is counted and the hand holds).
+    fn read_glove(&mut self) {
+        match self.map.apply(&self.sensors, &mut self.posture) {
+            Ok(()) => {
+                let _ = self.control.set_follow(&self.posture);
+            }
+            Err(_) => self.rejected_glove += 1,
+        }
+    }
+}
+
 /// Physics steps per control period: the hands' contact physics is stepped at 1 kHz or faster
 /// (at 500 Hz the SAH's light fingers diverged within two seconds).
 const PHYSICS_DT_MAX: f64 = 1e-3;
@@ -188,12 +201,7 @@ impl Hands {
             *s = if flexes { a.flexion } else { 0.0 } + self.noise.sample(&mut self.rng);
         }
         tap.record(Stage::GloveAngles(k as u8), t, &a.sensors);
-        match a.map.apply(&a.sensors, &mut a.posture) {
-            Ok(()) => {
-                let _ = a.control.set_follow(&a.posture);
-            }
-            Err(_) => a.rejected_glove += 1,
-        }
+        a.read_glove();
         let paired = a.sync.pair(t).ok()?;
         tap.record(Stage::GlovePairing(k as u8), t, &[paired.skew_s]);
         Some(TrackerSample {
@@ -201,6 +209,17 @@ impl Hands {
             pose: paired.pose,
             clutch: paired.clutch,
         })
+    }
+
+    /// Arm `k`'s glove reading `sensors` (a recording's), to its hand.
+    pub(super) fn replay_glove(&mut self, k: usize, sensors: &[f64]) {
+        let a = &mut self.arms[k];
+        if sensors.len() == a.sensors.len() {
+            a.sensors.copy_from_slice(sensors);
+            a.read_glove();
+        } else {
+            a.rejected_glove += 1;
+        }
     }
 
     /// The hands' control (after the arms' commands have left).

@@ -1,12 +1,15 @@
 //! Replay of a dual-arm recording: both arms' servos rebuilt from the recorded scenario file and
 //! seed, fed the recorded tracker readings (pose and clutch) and camera/scale changes in the
-//! order they were recorded; every sent command of both arms compared bit for bit.
+//! order they were recorded; every sent command of both arms compared bit for bit. A dual-hand
+//! recording's hands are rebuilt too, fed the recorded glove readings, their physics stepped
+//! with the palms on the replayed arms: every hand torque command compared as well.
 
 use anyhow::{Context, Result, bail};
 use gauntlet_core::clock::seconds;
 use gauntlet_core::{NullTap, TrackerSample, pose_from_values};
 use gauntlet_record::{ButtonsMsg, EventMsg, JointStateMsg, PoseMsg};
 
+use super::hands::{HANDS, Hands};
 use super::{ARMS, DualScenario, arm_topic, build};
 use crate::replay::{Recording, ReplayReport};
 
@@ -16,6 +19,8 @@ enum Event {
     Clutch(usize, bool),
     View(usize, f64, f64, f64),
     Command(usize, f64, Vec<f64>),
+    Glove(usize, Vec<f64>),
+    HandCommand(usize, f64, Vec<f64>),
 }
 
 /// Replay `rec`, a recording of the dual-arm scenario.
@@ -56,6 +61,11 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
             }),
             "command" => JointStateMsg::decode(m.data)
                 .map(|j| events.push(Event::Command(k, seconds(j.stamp), j.velocity))),
+            "glove/angles" => {
+                JointStateMsg::decode(m.data).map(|j| events.push(Event::Glove(k, j.position)))
+            }
+            "hand/command" => JointStateMsg::decode(m.data)
+                .map(|j| events.push(Event::HandCommand(k, seconds(j.stamp), j.effort))),
             _ => Ok(()),
         };
         if let Err(e) = decoded {
@@ -67,6 +77,13 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     }
     let (mut guard, mut servos, _) = build(&s, seed, &Default::default())?;
     let dt = 1.0 / s.control.rate_hz;
+    let palms = |servos: &[super::Servo]| [0, 1].map(|k| super::tcp_in_world(&servos[k]));
+    let mut hands = match &s.hands {
+        Some(h) => Some(Hands::new(h, palms(&servos), dt, seed)?),
+        None => None,
+    };
+    // The tick whose hand torques have been computed (both hands' at once, as the run does).
+    let mut controlled_at = None;
     let mut pending: [Option<TrackerSample>; 2] = [None, None];
     let mut report = ReplayReport::new(rec)?;
     // A run stopped early braked its arms from here on.
@@ -100,6 +117,31 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
                 );
                 // The arm moves as it did: the servo's first reference is its measured state.
                 servo.arm_mut().inner_mut().inner_mut().advance(dt);
+            }
+            Event::Glove(k, sensors) => {
+                if let Some(h) = &mut hands {
+                    h.replay_glove(k, &sensors);
+                }
+            }
+            Event::HandCommand(k, t, recorded) => {
+                let Some(h) = &mut hands else {
+                    bail!("{}: hand commands in a recording without hands", rec.origin);
+                };
+                if controlled_at != Some(t) {
+                    h.control(t, &mut NullTap);
+                    controlled_at = Some(t);
+                }
+                report.compare(
+                    &format!("/{}/hand/command", ARMS[k]),
+                    t,
+                    &recorded,
+                    &h.arms[k].torque,
+                );
+                // After the last hand's command of the tick, the step's physics: both arms have
+                // moved (above), the palms ride on them.
+                if k + 1 == HANDS.len() {
+                    h.physics(t, palms(&servos), &mut NullTap);
+                }
             }
         }
     }
