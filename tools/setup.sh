@@ -9,13 +9,16 @@ here=$(cd "$(dirname "$0")" && pwd)
 if [ ! -x "$here/.venv/bin/python" ]; then
   python3 -m venv "$here/.venv"
 fi
-"$here/.venv/bin/pip" install -q -r "$here/requirements.txt"
+# --no-compile: no bytecode for every module of every package up front (half of the install's
+# CPU time on a clean machine: 66 -> 29 s); Python compiles what the checks import when they
+# import it.
+"$here/.venv/bin/pip" install -q --no-compile -r "$here/requirements.txt"
 echo "reference environment ready: $here/.venv"
 # Pinocchio and TRAC-IK for tools/ik_vs_tracik.py: a venv of their own (they need numpy 2).
 if [ ! -x "$here/.venv-kin/bin/python" ]; then
   python3 -m venv "$here/.venv-kin"
 fi
-"$here/.venv-kin/bin/pip" install -q -r "$here/requirements-kin.txt"
+"$here/.venv-kin/bin/pip" install -q --no-compile -r "$here/requirements-kin.txt"
 echo "kinematics references ready: $here/.venv-kin"
 if [ ! -x /usr/bin/chromium ]; then
   sudo=""

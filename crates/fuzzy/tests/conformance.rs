@@ -2,7 +2,7 @@
 //! on its own, plus random Mamdani, Larsen, Takagi–Sugeno and Tsukamoto engines, against
 //! pyfuzzylite (fixtures from `tools/gen_fuzzy_conformance.py`).
 
-mod common;
+use crate::common;
 
 #[test]
 fn every_feature_and_random_engines_agree_with_pyfuzzylite() {

@@ -9,7 +9,7 @@ use std::process::{Command, Stdio};
 
 use gauntlet_fuzzy::Engine;
 
-mod common;
+use crate::common;
 
 #[test]
 fn random_grid_agrees_with_live_pyfuzzylite() {

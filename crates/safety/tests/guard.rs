@@ -6,8 +6,7 @@ use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Verdict, Workspace
 use nalgebra::{SVector, Vector6};
 use proptest::prelude::*;
 
-mod common;
-use common::{HOME, world};
+use crate::common::{HOME, world};
 
 fn guard(boxes: &[([f64; 3], [f64; 3])]) -> ConfigurationGuard<6> {
     ConfigurationGuard::new(

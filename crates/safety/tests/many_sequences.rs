@@ -1,6 +1,6 @@
 //! DESIGN.md's supervisor and guard invariants over very many random command sequences: a
 //! short run in the default tests, and the long one — 10⁶ sequences of each kind — with
-//! `cargo test --release -p gauntlet-safety --test many_sequences -- --ignored --nocapture`
+//! `cargo test --release -p gauntlet-safety --test integration many_sequences -- --ignored --nocapture`
 //! (`GAUNTLET_PROPERTY_CASES=N` changes the count). Plain random generation (no shrinking), so
 //! a million sequences take minutes, not hours; a failure prints the seed that reproduces it.
 //!
@@ -22,8 +22,7 @@ use rand::{Rng, SeedableRng};
 const N: usize = 6;
 const DT: f64 = 0.002;
 
-mod common;
-use common::{HOME, world};
+use crate::common::{HOME, world};
 
 fn cases(default: u64) -> u64 {
     std::env::var("GAUNTLET_PROPERTY_CASES")

@@ -1,0 +1,6 @@
+//! gauntlet-drivers's integration tests in one binary: one link of the crate and its dependencies
+//! instead of one per file (each file below is a module, named as it was).
+
+mod can_reference;
+mod cia402;
+mod ur;

@@ -1,0 +1,9 @@
+//! gauntlet-fuzzy's integration tests in one binary: one link of the crate and its dependencies
+//! instead of one per file (each file below is a module, named as it was).
+
+mod common;
+mod conformance;
+mod fuzzylite_examples;
+mod live_pyfuzzylite;
+mod malformed;
+mod pyfuzzylite_fixtures;

@@ -1,0 +1,7 @@
+//! gauntlet-safety's integration tests in one binary: one link of the crate and its dependencies
+//! instead of one per file (each file below is a module, named as it was).
+
+mod common;
+mod guard;
+mod invariants;
+mod many_sequences;
