@@ -125,14 +125,8 @@ fn the_can_is_picked_by_the_autograsp_and_placed_and_the_run_replays_bit_for_bit
 
     // The same readings through a SpaceMouse of another speed give other commands: the
     // check can fail.
-    let mut other = Recording::open(&path).expect("opens");
-    let meta = other
-        .contents
-        .metadata
-        .get_mut("gauntlet")
-        .expect("metadata");
-    let toml = meta["scenario_toml"].replace("translation_m_s = 0.12", "translation_m_s = 0.11");
-    meta.insert("scenario_toml".into(), toml);
+    let other =
+        common::with_scenario_edited(&path, "translation_m_s = 0.12", "translation_m_s = 0.11");
     let report = replay(&other).expect("replays");
     assert!(!report.reproduced());
     let m = report.first_mismatch.expect("a mismatch");

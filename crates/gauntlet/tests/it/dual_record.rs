@@ -80,14 +80,7 @@ fn the_same_seed_records_the_same_run_and_it_replays_bit_for_bit() {
 
     // The same readings through a servo with another scale give other commands: the check can
     // fail.
-    let mut other = Recording::open(&a).expect("opens");
-    let meta = other
-        .contents
-        .metadata
-        .get_mut("gauntlet")
-        .expect("metadata");
-    let toml = meta["scenario_toml"].replace("scale = 1.0", "scale = 0.9");
-    meta.insert("scenario_toml".into(), toml);
+    let other = common::with_scenario_edited(&a, "scale = 1.0", "scale = 0.9");
     let report = replay(&other).expect("replays");
     assert!(!report.reproduced());
     assert!(report.first_mismatch.is_some());
@@ -301,15 +294,7 @@ fn dual_hand_pairs_each_glove_with_its_tracker_drives_both_hands_and_replays() {
     assert_eq!(report.commands as usize, commands);
     // Hands that start from another posture give other torques while the arms' commands stay
     // the same: the hands' check can fail on its own.
-    let mut other = Recording::open(&path).expect("opens");
-    let meta = other
-        .contents
-        .metadata
-        .get_mut("gauntlet")
-        .expect("metadata");
-    let toml = meta["scenario_toml"].replace("open_deg = 5.0", "open_deg = 6.0");
-    assert_ne!(&toml, &meta["scenario_toml"]);
-    meta.insert("scenario_toml".into(), toml);
+    let other = common::with_scenario_edited(&path, "open_deg = 5.0", "open_deg = 6.0");
     let report = replay(&other).expect("replays");
     let m = report.first_mismatch.expect("a mismatch");
     assert_eq!(m.topic, "/a/hand/command", "{m:?}");
