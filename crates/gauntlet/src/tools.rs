@@ -483,7 +483,8 @@ pub fn kin_retarget(
     };
     let mut start = vec![0.0; robot.dofs()];
     robot.clamp(&mut start);
-    let mut m = gauntlet_hands::FingertipRetarget::new(human, robot, &start, cutoff_hz, dt_s)?;
+    let mut m = gauntlet_hands::FingertipRetarget::new(human, robot, &start, cutoff_hz, dt_s)
+        .context("--cutoff-hz / --dt-s")?;
     let q0 = vec![0.0; human.dofs()];
     let paired: Vec<usize> = m.targets(&q0).iter().map(|(r, _)| *r).collect();
     let mut out = csv::Writer::from_writer(output);

@@ -88,11 +88,18 @@ impl FingertipRetarget {
                 got: start.len(),
             });
         }
-        if !(dt.is_finite() && dt > 0.0) || cutoff_hz.is_nan() || cutoff_hz <= 0.0 {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(HandError::Parameter {
+                what: "dt",
+                value: dt,
+                why: "must be a positive, finite step period, s",
+            });
+        }
+        if cutoff_hz.is_nan() || cutoff_hz <= 0.0 {
             return Err(HandError::Parameter {
                 what: "cutoff_hz",
                 value: cutoff_hz,
-                why: "must be a positive frequency (or infinite), with a positive period",
+                why: "must be a positive frequency (or infinite: no filter)",
             });
         }
         let mut pairs = Vec::new();
@@ -305,6 +312,11 @@ mod tests {
         let (h, r) = (human(), HandModel::embedded("sdh").unwrap());
         assert!(FingertipRetarget::new(&h, &r, &[0.0], 5.0, 1e-3).is_err());
         assert!(FingertipRetarget::new(&h, &r, &vec![0.0; r.dofs()], f64::NAN, 1e-3).is_err());
+        // A bad period is named as the period, not as the corner frequency.
+        let e = FingertipRetarget::new(&h, &r, &vec![0.0; r.dofs()], 5.0, -1e-3)
+            .expect_err("refused")
+            .to_string();
+        assert!(e.contains("dt") && !e.contains("cutoff_hz"), "{e}");
         // The SDH's fingers are named finger_1, finger_2 and thumb: only the thumb pairs.
         let mut m = FingertipRetarget::new(&h, &r, &vec![0.0; r.dofs()], 5.0, 1e-3).unwrap();
         assert_eq!(m.targets(&vec![0.0; h.dofs()]).len(), 1);
