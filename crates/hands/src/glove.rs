@@ -57,14 +57,6 @@ impl GloveToHand {
         })))
     }
 
-    /// The table the glove is read through.
-    pub fn table(&self) -> &JointMap {
-        match self {
-            Self::Joint(m) => m,
-            Self::Fingertip(f) => &f.glove,
-        }
-    }
-
     /// Set the robot hand's degrees of freedom `dofs` from calibrated glove `sensors` (rad).
     /// A reading with a non-finite sensor that the table reads is an error, and `dofs` (and
     /// the mapping's state) are left as they were: the hand holds.
