@@ -38,7 +38,7 @@ pub enum Command {
     /// in simulation), record it, and print a summary.
     Run {
         /// Scenario: `glove-fuzzy-ur3e` (seed 000), `dual-arm` or `dual-hand` (seed 002),
-        /// `arm-hand` (seed 001); `--list` says what each is.
+        /// `arm-hand` or `arm-hand-tower` (seed 001); `--list` says what each is.
         #[arg(default_value = GLOVE_FUZZY_UR3E)]
         scenario: String,
         /// List the scenarios, one line each, and exit.

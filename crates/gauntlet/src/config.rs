@@ -449,7 +449,7 @@ mod tests {
             if path.extension().is_some_and(|e| e == "toml") {
                 let text = std::fs::read_to_string(&path).expect("readable");
                 // Each file is one scenario kind: seed 002's dual-arm files say so by name.
-                if text.contains("\nname = \"arm-hand\"") {
+                if text.contains("\nname = \"arm-hand") {
                     crate::scenarios::arm_hand::ArmHandScenario::parse(
                         &text,
                         &path.display().to_string(),

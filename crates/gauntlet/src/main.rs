@@ -13,7 +13,8 @@ use clap::Parser;
 use gauntlet::config::{DEFAULT_SCENARIO, Loaded};
 use gauntlet::exit::{Exit, Internal, status_of, write_file};
 use gauntlet::scenarios::{
-    self, ARM_HAND, DUAL_ARM, DUAL_HAND, RunOptions, arm_hand, dual_arm, glove_fuzzy_ur3e,
+    self, ARM_HAND, ARM_HAND_TOWER, DUAL_ARM, DUAL_HAND, RunOptions, arm_hand, dual_arm,
+    glove_fuzzy_ur3e,
 };
 use gauntlet::text;
 use gauntlet_runtime::{Progress, RecordingSummary};
@@ -183,6 +184,7 @@ fn run(cli: Cli) -> Result<Exit> {
                     DUAL_ARM => dual_arm::DUAL_SCENARIO,
                     DUAL_HAND => dual_arm::DUAL_HAND_SCENARIO,
                     ARM_HAND => arm_hand::ARM_HAND_SCENARIO,
+                    ARM_HAND_TOWER => arm_hand::ARM_HAND_TOWER_SCENARIO,
                     _ => DEFAULT_SCENARIO,
                 })?;
                 return Ok(Exit::Success);
@@ -212,7 +214,9 @@ fn run(cli: Cli) -> Result<Exit> {
                 credentials: credentials.clone(),
             };
             let mut bar = Bar(None);
-            let (printed, recording, recording_error, status) = if scenario == ARM_HAND {
+            let (printed, recording, recording_error, status) = if scenario == ARM_HAND
+                || scenario == ARM_HAND_TOWER
+            {
                 if robot.is_some() {
                     anyhow::bail!(
                         "--robot drives one UR arm with seed 000's controller; `arm-hand` runs its Staubli arm and hand in simulation only"
@@ -228,12 +232,16 @@ fn run(cli: Cli) -> Result<Exit> {
                         gauntlet::exit::read_text(p).context("reading the scenario")?,
                         p.display().to_string(),
                     ),
+                    None if scenario == ARM_HAND_TOWER => (
+                        arm_hand::ARM_HAND_TOWER_SCENARIO.to_owned(),
+                        "embedded arm-hand-tower".to_owned(),
+                    ),
                     None => (
                         arm_hand::ARM_HAND_SCENARIO.to_owned(),
                         "embedded arm-hand".to_owned(),
                     ),
                 };
-                let s = arm_hand::run(&text_, &origin, opts(ARM_HAND), &mut bar)?;
+                let s = arm_hand::run(&text_, &origin, opts(&scenario), &mut bar)?;
                 let printed = if json {
                     serde_json::to_string_pretty(&s)? + "\n"
                 } else {

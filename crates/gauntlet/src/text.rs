@@ -195,6 +195,12 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
         s.placement_error_mm,
         s.tilt_deg
     );
+    if let Some([stacked, of]) = s.blocks_stacked {
+        out!(
+            t,
+            "tower               {stacked} of {of} blocks stacked (placement: the worst block)"
+        );
+    }
     out!(
         t,
         "task time           {:.1} s (simulated; {} control steps in {:.2} s wall)",
@@ -263,9 +269,10 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
     );
     out!(
         t,
-        "inputs              SpaceMouse: {} refused, {} steps stale (target held); glove: {} refused, {} steps stale (hand held)",
+        "inputs              SpaceMouse: {} refused, {} steps stale (target held), {} steps its target pulled back to the palm; glove: {} refused, {} steps stale (hand held)",
         h.rejected_puck,
         h.stale_puck_steps,
+        h.leashed_steps,
         h.rejected_glove,
         h.stale_glove_steps
     );

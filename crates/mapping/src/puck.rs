@@ -145,6 +145,28 @@ impl TcpTarget {
         self.pose
     }
 
+    /// Keep within `max_m` and `max_rad` of `arm` (the TCP where the arm is): a rate device
+    /// moves the arm, and the arm does not always follow at the commanded speed (slowed near a
+    /// singularity, held by its guard); a target let run ahead of it would end so far off that
+    /// the servo could never follow it again. Pulled back along the straight line and the
+    /// shortest rotation to the arm. Returns whether it was pulled.
+    pub fn leash(&mut self, arm: &Isometry3<f64>, max_m: f64, max_rad: f64) -> bool {
+        let mut pulled = false;
+        let off = self.pose.translation.vector - arm.translation.vector;
+        if off.norm() > max_m {
+            self.pose.translation.vector = arm.translation.vector + off * (max_m / off.norm());
+            pulled = true;
+        }
+        let turn = arm.rotation.rotation_to(&self.pose.rotation);
+        if turn.angle() > max_rad {
+            self.pose.rotation = arm
+                .rotation
+                .slerp(&self.pose.rotation, max_rad / turn.angle());
+            pulled = true;
+        }
+        pulled
+    }
+
     /// Jump to `pose` (re-synchronisation: the target restarts from where the arm is).
     pub fn reset(&mut self, pose: Isometry3<f64>) {
         self.pose = pose;
@@ -154,6 +176,25 @@ impl TcpTarget {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_leashed_target_stays_within_its_lead_of_the_arm() {
+        let arm = Isometry3::translation(0.1, 0.2, 0.3);
+        let mut t = TcpTarget::new(arm);
+        // Near the arm: untouched.
+        t.step(&[0.01, 0.0, 0.0, 0.0, 0.0, 0.1], 1.0);
+        let before = t.pose();
+        assert!(!t.leash(&arm, 0.02, 0.2));
+        assert_eq!(t.pose(), before);
+        // Run ahead (0.05 m, 0.5 rad): pulled back onto the lead, along the same direction.
+        t.step(&[0.04, 0.0, 0.0, 0.0, 0.0, 0.4], 1.0);
+        assert!(t.leash(&arm, 0.02, 0.2));
+        let off = t.pose().translation.vector - arm.translation.vector;
+        assert!((off - Vector3::new(0.02, 0.0, 0.0)).norm() < 1e-12, "{off}");
+        let turn = arm.rotation.rotation_to(&t.pose().rotation);
+        assert!((turn.angle() - 0.2).abs() < 1e-12);
+        assert!((turn.axis().expect("turned").into_inner() - Vector3::z()).norm() < 1e-12);
+    }
 
     #[test]
     fn the_dead_band_has_no_step_and_full_scale_clamps() {

@@ -45,6 +45,28 @@ impl Shape {
             Shape::Prism { .. } => 0.0,
         }
     }
+
+    /// Radius of the smallest upright cylinder about the centre that holds its footprint on
+    /// the table, m.
+    pub fn footprint_radius(&self) -> f64 {
+        match *self {
+            Shape::Ball { radius } | Shape::Cylinder { radius, .. } => radius,
+            Shape::Cuboid {
+                half_extents: [x, y, _],
+            } => x.hypot(y),
+            Shape::Prism { side, half_length } => (side / 2.0).hypot(half_length),
+        }
+    }
+
+    /// Height of a flat-topped object, something else can stand on (None: a ball or a prism),
+    /// m.
+    pub fn stack_height(&self) -> Option<f64> {
+        match *self {
+            Shape::Cuboid { half_extents } => Some(2.0 * half_extents[2]),
+            Shape::Cylinder { half_height, .. } => Some(2.0 * half_height),
+            Shape::Ball { .. } | Shape::Prism { .. } => None,
+        }
+    }
 }
 
 /// An object on the table.
@@ -79,9 +101,9 @@ fn default_friction() -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ObjectEvents {
     /// Whether the hand holds it now (touched by two fingers or more, or a finger and the
-    /// palm, and off the table).
+    /// palm, and standing on nothing: off the table and off every other object).
     pub held: bool,
-    /// Times it fell from the hand: held, then touching no finger while off the table.
+    /// Times it fell from the hand: held, then touching no finger while standing on nothing.
     pub drops: u32,
     /// Times it slipped: held, and moved more than [`SLIP_M`] relative to the palm while
     /// still held.
@@ -105,18 +127,18 @@ pub struct GraspMonitor {
 }
 
 impl GraspMonitor {
-    /// One step: which fingers touch it, whether the palm or the table does, where it is in
-    /// the palm frame, the step length.
+    /// One step: which fingers touch it, whether the palm does, whether it stands on something
+    /// (the table or another object), where it is in the palm frame, the step length.
     pub fn update(
         &mut self,
         fingers_touching: usize,
         palm_touching: bool,
-        on_table: bool,
+        supported: bool,
         in_palm: Vector3<f64>,
         dt: f64,
     ) {
         let contacts = fingers_touching + usize::from(palm_touching);
-        let held = contacts >= 2 && fingers_touching >= 1 && !on_table;
+        let held = contacts >= 2 && fingers_touching >= 1 && !supported;
         let e = &mut self.events;
         if held {
             e.hold_s += dt;
@@ -130,15 +152,15 @@ impl GraspMonitor {
                 Some(_) => {}
             }
         } else if e.held {
-            // The hold ended: on the table again is a release, anything else a drop — once it
-            // touches no finger.
-            if !on_table && fingers_touching == 0 {
+            // The hold ended: standing on something again is a release, anything else a drop —
+            // once it touches no finger.
+            if !supported && fingers_touching == 0 {
                 e.drops += 1;
             }
             e.hold_s = 0.0;
             self.anchor = None;
         }
-        if !held && (on_table || fingers_touching == 0) {
+        if !held && (supported || fingers_touching == 0) {
             e.held = false;
         } else if held {
             e.held = true;

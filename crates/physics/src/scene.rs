@@ -247,10 +247,11 @@ impl Scene {
 
     fn watch_objects(&mut self) {
         let palm = self.hand.palm(&self.world);
-        let touched = &mut self.touched;
-        for o in &mut self.objects {
-            touched.iter_mut().for_each(|t| *t = false);
-            let (mut palm_touch, mut table_touch) = (false, false);
+        for i in 0..self.objects.len() {
+            let o = &self.objects[i];
+            self.touched.iter_mut().for_each(|t| *t = false);
+            // Standing on the table or on another object (a tower's block on the one below).
+            let (mut palm_touch, mut supported) = (false, false);
             for pair in self.world.narrow_phase.contact_pairs_with(o.collider) {
                 if !pair.has_any_active_contact() {
                     continue;
@@ -260,8 +261,8 @@ impl Scene {
                 } else {
                     pair.collider1
                 };
-                if other == self.table {
-                    table_touch = true;
+                if other == self.table || self.objects.iter().any(|p| p.collider == other) {
+                    supported = true;
                     continue;
                 }
                 let Some(body) = self.world.colliders.get(other).and_then(|c| c.parent()) else {
@@ -270,16 +271,17 @@ impl Scene {
                 if body == self.hand.palm {
                     palm_touch = true;
                 } else if let Some(li) = self.hand.link_of(body) {
-                    touched[self.hand.links[li].finger] = true;
+                    self.touched[self.hand.links[li].finger] = true;
                 }
             }
             let at = na_vector(self.world.bodies[o.body].translation());
             let in_palm = palm
                 .inverse_transform_point(&nalgebra::Point3::from(at))
                 .coords;
-            let n = touched.iter().filter(|t| **t).count();
-            o.monitor
-                .update(n, palm_touch, table_touch, in_palm, self.dt);
+            let n = self.touched.iter().filter(|t| **t).count();
+            self.objects[i]
+                .monitor
+                .update(n, palm_touch, supported, in_palm, self.dt);
         }
     }
 

@@ -22,11 +22,13 @@ pub const GLOVE_FUZZY_UR3E: &str = "glove-fuzzy-ur3e";
 pub const DUAL_ARM: &str = "dual-arm";
 /// Name of seed 001's scenario.
 pub const ARM_HAND: &str = "arm-hand";
+/// Name of seed 001's tower.
+pub const ARM_HAND_TOWER: &str = "arm-hand-tower";
 /// Name of seed 002's scenario with its hands.
 pub const DUAL_HAND: &str = "dual-hand";
 
 /// Every scenario: its name and one line on what it is.
-pub const LIST: [(&str, &str); 4] = [
+pub const LIST: [(&str, &str); 5] = [
     (
         GLOVE_FUZZY_UR3E,
         "seed 000: two data gloves -> Butterworth -> Eq. 1-2 -> Table 1 gestures -> fuzzy (Table 2) or piecewise (Eq. 4) joint velocities -> guarded UR3e; pick and place (default)",
@@ -42,6 +44,10 @@ pub const LIST: [(&str, &str); 4] = [
     (
         ARM_HAND,
         "seed 001: SpaceMouse -> TCP velocity -> guarded servo of a Staubli arm; CyberGlove -> joint map -> HIT/DLR hand in contact physics; buttons: teleoperation/autonomous, preshape, autograsp; CyberGrasp force feedback; pick and place a can",
+    ),
+    (
+        ARM_HAND_TOWER,
+        "seed 001's tower (Sec. V-B): arm-hand's station and buttons; seven blocks picked one by one under the autonomous grasp and stacked",
     ),
 ];
 

@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 
 use gauntlet::replay::{Recording, replay};
 use gauntlet::scenarios::RunOptions;
-use gauntlet::scenarios::arm_hand::{self, ARM_HAND_SCENARIO, ArmHandSummary};
+use gauntlet::scenarios::arm_hand::{
+    self, ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandSummary,
+};
 use gauntlet_record::JointStateMsg;
 
 use crate::common;
@@ -380,4 +382,86 @@ fn the_fingertip_mapping_drives_the_hand_in_the_scenario_and_replays_bit_for_bit
         "{err}"
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn two_blocks_are_stacked_into_a_tower_and_the_run_replays_bit_for_bit() {
+    // Seed 001's tower, short: its first two blocks.
+    let two = ARM_HAND_TOWER_SCENARIO
+        .replace("blocks = 7", "blocks = 2")
+        .replace("time_limit_s = 240.0", "time_limit_s = 70.0");
+    assert_ne!(two, ARM_HAND_TOWER_SCENARIO);
+    let dir = temp("tower");
+    let path = dir.join("run.mcap");
+    let s = record(&two, &path);
+    assert!(s.task_success, "{:?}", s.failure);
+    assert_eq!(s.blocks_stacked, Some([2, 2]));
+    assert_eq!((s.drops, s.invalid_configurations_sent), (0, 0));
+    // Per block: button 1 into the autonomous mode and back to let go, 2 and 3 once.
+    assert_eq!(s.hand.presses, [4, 2, 2]);
+    // The second block stands on the first, on the mark (0.05, 0.21), each 80 mm tall.
+    let [b1, b2] = [s.objects_at_m[0], s.objects_at_m[1]];
+    for b in [b1, b2] {
+        assert!(
+            (b[0] - 0.05).hypot(b[1] - 0.21) < 0.02,
+            "{:?}",
+            s.objects_at_m
+        );
+    }
+    assert!((b2[2] - b1[2] - 0.08).abs() < 0.005, "{:?}", s.objects_at_m);
+    // Each block's pose is recorded on its own topic.
+    let all = messages(&path);
+    for topic in ["/block1/pose", "/block2/pose"] {
+        assert_eq!(
+            all.iter().filter(|(t, _, _)| t == topic).count() as u64,
+            s.steps,
+            "{topic}"
+        );
+    }
+    let rec = Recording::open(&path).expect("opens");
+    let report = replay(&rec).expect("replays");
+    assert_eq!(report.scenario, "arm-hand");
+    assert_eq!(report.commands, 2 * s.steps);
+    // (That a changed scenario does not replay is shown on the pick and place above.)
+    assert!(report.reproduced(), "{:?}", report.first_mismatch);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_tower_is_refused_what_it_cannot_stack_by_name() {
+    let refused = |from: &str, to: &str| {
+        let text = ARM_HAND_TOWER_SCENARIO.replace(from, to);
+        assert_ne!(text, ARM_HAND_TOWER_SCENARIO, "{from}");
+        let e = arm_hand::run(&text, "test", RunOptions::default(), &mut ()).expect_err("refused");
+        format!("{e:#}")
+    };
+    let err = refused("blocks = 7", "blocks = 0");
+    assert!(
+        err.contains("task.blocks") && err.contains("1 to 12"),
+        "{err}"
+    );
+    let err = refused(
+        "block_spacing_m = [0.0717, 0.0]",
+        "block_spacing_m = [0.04, 0.0]",
+    );
+    assert!(
+        err.contains("block_spacing_m") && err.contains("touch"),
+        "{err}"
+    );
+    let err = refused(
+        "shape = \"cylinder\", radius = 0.025, half_height = 0.04,",
+        "shape = \"ball\", radius = 0.025,",
+    );
+    assert!(err.contains("ball") && err.contains("stacks"), "{err}");
+    let err = refused("blocks = 7\n", "");
+    assert!(err.contains("`task.blocks` is needed"), "{err}");
+    // A pick-place has no blocks.
+    let text =
+        ARM_HAND_SCENARIO.replace("kind = \"pick-place\"", "kind = \"pick-place\"\nblocks = 3");
+    let e = arm_hand::run(&text, "test", RunOptions::default(), &mut ()).expect_err("refused");
+    let err = format!("{e:#}");
+    assert!(err.contains("`task.blocks` is for"), "{err}");
+    let (code, out, _) = gauntlet(&["run", "arm-hand-tower", "--show-default-config"], "");
+    assert_eq!(code, 0);
+    assert_eq!(out, ARM_HAND_TOWER_SCENARIO);
 }

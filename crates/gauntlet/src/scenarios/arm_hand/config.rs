@@ -10,6 +10,9 @@ use crate::config::{Loop, check_loop, non_negative, positive, within};
 
 /// The embedded arm-hand scenario.
 pub const ARM_HAND_SCENARIO: &str = include_str!("../../../../../assets/scenarios/arm-hand.toml");
+/// The embedded tower (seed 001 Sec. V-B) on the same station.
+pub const ARM_HAND_TOWER_SCENARIO: &str =
+    include_str!("../../../../../assets/scenarios/arm-hand-tower.toml");
 
 /// The arm-hand scenario file.
 #[derive(Debug, Clone, Deserialize)]
@@ -214,12 +217,34 @@ impl ObjectSettings {
     }
 }
 
+/// `task.kind`: which of seed 001's experiments the operator does.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TaskKind {
+    /// Pick the object up and place it on the mark.
+    #[default]
+    PickPlace,
+    /// Seed 001 Sec. V-B: `blocks` copies of the object in a row, stacked one by one on the
+    /// mark.
+    Tower,
+}
+
+/// Most blocks a tower takes.
+pub const MAX_BLOCKS: usize = 12;
+
 /// `[task]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TaskSettings {
-    /// The object.
+    /// Which experiment.
+    #[serde(default)]
+    pub kind: TaskKind,
+    /// The object (a tower's first block).
     pub object: ObjectSettings,
+    /// A tower's blocks (`kind = "tower"` only).
+    pub blocks: Option<usize>,
+    /// From one block to the next on the table, m (`kind = "tower"` only).
+    pub block_spacing_m: Option<[f64; 2]>,
     /// Where it should end, m (x, y on the table).
     pub place_at: [f64; 2],
     /// Height of the grasp centre, m.
@@ -240,6 +265,60 @@ pub struct TaskSettings {
     /// grasp, then under full teleoperation, s (0: no holds; the autonomous grasp keeps it until
     /// the operator lets go).
     pub hold_s: f64,
+}
+
+impl TaskSettings {
+    /// The objects on the table: the object, or a tower's blocks (the first where the object
+    /// is, each next one `block_spacing_m` further on).
+    pub fn objects(&self) -> Result<Vec<ObjectSpec>> {
+        let first = self.object.spec()?;
+        match self.kind {
+            TaskKind::PickPlace => {
+                for (key, given) in [
+                    ("blocks", self.blocks.is_some()),
+                    ("block_spacing_m", self.block_spacing_m.is_some()),
+                ] {
+                    if given {
+                        bail!(
+                            "`task.{key}` is for `task.kind = \"tower\"` (this task is a pick-place)"
+                        );
+                    }
+                }
+                Ok(vec![first])
+            }
+            TaskKind::Tower => {
+                let n = self.blocks.context("`task.blocks` is needed for a tower")?;
+                if !(1..=MAX_BLOCKS).contains(&n) {
+                    bail!("`task.blocks` = {n}: a tower takes 1 to {MAX_BLOCKS} blocks");
+                }
+                if first.shape.stack_height().is_none() {
+                    bail!(
+                        "`task.object.shape` = {:?}: a tower stacks cylinders or cuboids",
+                        self.object.shape
+                    );
+                }
+                let [dx, dy] = self
+                    .block_spacing_m
+                    .context("`task.block_spacing_m` is needed for a tower")?;
+                let gap = (dx * dx + dy * dy).sqrt();
+                if !(gap.is_finite() && gap > 2.0 * first.shape.footprint_radius()) {
+                    bail!(
+                        "`task.block_spacing_m` = [{dx}, {dy}]: the blocks would touch ({:.0} mm apart, {:.0} mm wide)",
+                        gap * 1e3,
+                        2e3 * first.shape.footprint_radius()
+                    );
+                }
+                Ok((0..n)
+                    .map(|k| {
+                        let mut b = first.clone();
+                        b.name = format!("{} {}", first.name, k + 1);
+                        b.at = [first.at[0] + k as f64 * dx, first.at[1] + k as f64 * dy];
+                        b
+                    })
+                    .collect())
+            }
+        }
+    }
 }
 
 /// `[operator]`.
@@ -310,7 +389,7 @@ impl ArmHandScenario {
         positive("task.start_above_m", t.start_above_m)?;
         positive("task.place_tolerance_m", t.place_tolerance_m)?;
         non_negative("task.hold_s", t.hold_s)?;
-        t.object.spec()?;
+        t.objects()?;
         let o = &self.operator;
         positive("operator.gain_per_s", o.gain_per_s)?;
         positive("operator.tolerance_m", o.tolerance_m)?;

@@ -35,7 +35,7 @@ use gauntlet_sim::{JointDrive, SimArm};
 use nalgebra::{Isometry3, SVector, Vector3};
 use serde::Serialize;
 
-pub use config::{ARM_HAND_SCENARIO, ArmHandScenario};
+pub use config::{ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandScenario};
 pub use replay::replay;
 pub use streams::{GLOVE_SENSOR_NAMES, live_scene, recording_info};
 pub use summary::ArmHandSummary;
@@ -52,6 +52,11 @@ pub const URDF: &str = include_str!("../../../../../assets/robots/staubli_tx60.u
 /// it without an adapter).
 const BASE: &str = "base_link";
 const TIP: &str = "tool0";
+
+/// The commanded palm pose the IK step cannot follow closer than this: the guard holds, m.
+const MAX_POSE_ERROR_M: f64 = 0.03;
+/// How far the SpaceMouse's target may turn ahead of the palm, rad.
+const TARGET_LEAD_RAD: f64 = 0.1;
 
 /// The devices with fault plans: the SpaceMouse and the glove (`--fault spacemouse:…`,
 /// `--fault glove:…`) and the arm (`--fault arm:…`).
@@ -86,6 +91,9 @@ pub struct HandCounts {
     /// Control steps whose newest SpaceMouse reading was older than the watchdog: the arm's
     /// target stood still (a silent SpaceMouse does not go on moving the arm).
     pub stale_puck_steps: u64,
+    /// Control steps the SpaceMouse's target had run too far ahead of the palm and was pulled
+    /// back to it (the arm slowed near a singularity, or held).
+    pub leashed_steps: u64,
 }
 
 /// The arm, the hand in its scene, the devices' pipeline and the operator.
@@ -133,7 +141,11 @@ pub struct ArmHand {
     dt: f64,
     watchdog_s: f64,
     time_limit_s: f64,
-    place: Vector3<f64>,
+    /// Where each object should end (its centre).
+    goals: Vec<Vector3<f64>>,
+    /// The objects, and what each is to stand on (a tower's block below; None: the table).
+    objects: Vec<gauntlet_physics::ObjectSpec>,
+    supports: Vec<Option<usize>>,
 }
 
 /// The guard over the arm and the table.
@@ -158,7 +170,7 @@ fn guard(s: &ArmHandScenario, home: SVector<f64, 6>) -> Result<ConfigurationGuar
         vec![home],
         GuardConfig {
             joint_margin_rad: 3f64.to_radians(),
-            max_pose_error_m: 0.03,
+            max_pose_error_m: MAX_POSE_ERROR_M,
             ..GuardConfig::default()
         },
     ))
@@ -226,8 +238,8 @@ fn assemble(
         .cloned()
         .context("`hand.preshape`")?;
     let chain = Chain::from_urdf(URDF, BASE, TIP)?;
-    let object = s.task.object.spec()?;
-    let w = waypoints(s, &preshape, &object);
+    let objects = s.task.objects()?;
+    let w = waypoints(s, &preshape, &objects);
     let base = base_in_world(s);
     // The start configuration: the palm at the start pose.
     let ik = DlsIk::default().solve_multi(
@@ -290,18 +302,11 @@ fn assemble(
     let mut map = parts.map;
     map.apply(operator.relaxed(), &mut start_posture)?;
     let tip_errors = map.tip_errors().map(|_| summary::TipErrors::default());
-    let scene = Scene::new(
-        &model,
-        &w.start,
-        &start_posture,
-        std::slice::from_ref(&object),
-        dt,
-    )?;
+    let scene = Scene::new(&model, &w.start, &start_posture, &objects, dt)?;
     let mut control = HandControl::new(&model, GraspParams::embedded(), dt, &start_posture)?;
     control.set_follow(&start_posture)?;
     control.teleoperate();
     let n = model.dofs();
-    let [px, py] = s.task.place_at;
     let inputs = match recorded {
         Some(r) => Inputs::Recorded(r),
         None => Inputs::Operator(
@@ -350,7 +355,14 @@ fn assemble(
         dt,
         watchdog_s: s.control.watchdog_s,
         time_limit_s: s.time_limit_s,
-        place: Vector3::new(px, py, 0.0),
+        goals: plan::goals(s, &objects),
+        supports: (0..objects.len())
+            .map(|k| match s.task.kind {
+                config::TaskKind::Tower => k.checked_sub(1),
+                config::TaskKind::PickPlace => None,
+            })
+            .collect(),
+        objects,
     })
 }
 
@@ -361,13 +373,36 @@ impl ArmHand {
         self.servo.base_in_world() * self.chain.forward(q.as_slice())
     }
 
+    /// The object the operator works on (a replay: the first).
+    fn focus(&self) -> usize {
+        match &self.inputs {
+            Inputs::Operator(op, _) => op.focus,
+            Inputs::Recorded(_) => 0,
+        }
+    }
+
     fn view(&self) -> View {
+        let focus = self.focus();
+        let support_top = self
+            .supports
+            .get(focus)
+            .copied()
+            .flatten()
+            .map_or(0.0, |below| {
+                let at = self
+                    .scene
+                    .object_pose(below)
+                    .map_or(0.0, |p| p.translation.z);
+                let o = &self.objects[below];
+                at + o.shape.stack_height().unwrap_or(0.0) - o.shape.rest_height()
+            });
         View {
             palm: self.palm(),
             object: self
                 .scene
-                .object_pose(0)
+                .object_pose(focus)
                 .map_or(Vector3::zeros(), |p| p.translation.vector),
+            support_top,
             mode: self.control.mode(),
             torque_joints: self.control.torque_joints(),
             closing: self.preshape.closing_dofs(),
@@ -517,7 +552,16 @@ impl ArmHand {
                 &[f64::from(u8::from(view == camera::View::HandEye))],
             );
         }
-        let pose = self.target.step(&twist, self.dt);
+        self.target.step(&twist, self.dt);
+        // The target leads the arm by at most half the pose error the guard holds at: a
+        // slowed or held arm is not left behind by a SpaceMouse still deflected.
+        if self
+            .target
+            .leash(&self.palm(), 0.5 * MAX_POSE_ERROR_M, TARGET_LEAD_RAD)
+        {
+            self.counts.leashed_steps += 1;
+        }
+        let pose = self.target.pose();
         let sample = TrackerSample {
             t,
             pose,
@@ -614,18 +658,20 @@ impl gauntlet_runtime::Scenario for ArmHand {
         self.state.extend_from_slice(sc.velocities());
         self.state.extend_from_slice(sc.tau_ext());
         tap.record(Stage::HandState(0), t, &self.state);
-        if let Some(p) = sc.object_pose(0) {
-            let (v, q) = (p.translation.vector, p.rotation);
-            tap.record(
-                Stage::ObjectPose(0),
-                t,
-                &[v.x, v.y, v.z, q.i, q.j, q.k, q.w],
-            );
+        for k in 0..self.goals.len() {
+            if let Some(p) = sc.object_pose(k) {
+                let (v, q) = (p.translation.vector, p.rotation);
+                tap.record(
+                    Stage::ObjectPose(k as u8),
+                    t,
+                    &[v.x, v.y, v.z, q.i, q.j, q.k, q.w],
+                );
+            }
         }
         // The torques of a hold: closing joints, the object off the table in the hand, held
         // still (the operator keeping the arm still; a replay has no operator and no figure).
         let keeping = matches!(&self.inputs, Inputs::Operator(op, _) if op.keeping());
-        let held = keeping && sc.object_events(0).is_some_and(|e| e.held);
+        let held = keeping && sc.object_events(self.focus()).is_some_and(|e| e.held);
         let k = match self.control.mode() {
             Mode::Grasp => Some(0),
             Mode::Teleoperation => Some(1),

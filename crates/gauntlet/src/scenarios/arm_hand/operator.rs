@@ -32,6 +32,10 @@ pub enum Action {
     /// Steer the object in the hand to this position (world, m): the operator watches where
     /// the object is, not where the palm is.
     Carry(Vector3<f64>),
+    /// Set the object in the hand down: its centre to this position, the height taken above
+    /// the top of what it is to stand on as the operator sees it (the table, or a tower's
+    /// block below, which may have settled a little lower than it was placed).
+    SetDown(Vector3<f64>),
     /// Move the palm by this much from where it is when the step begins (world, m).
     Withdraw(Vector3<f64>),
     /// Press SpaceMouse button `k` (0-based) and wait for the hand as `Wait` says.
@@ -40,6 +44,8 @@ pub enum Action {
     Glove(Posture, f64),
     /// Keep still for this long, s (the devices go on reporting).
     Keep(f64),
+    /// Turn to object `k` (a tower's next block): the one the operator watches and carries.
+    Focus(usize),
 }
 
 /// The posture the operator holds the glove hand in.
@@ -72,8 +78,10 @@ pub enum Wait {
 pub struct View {
     /// The palm (world).
     pub palm: Isometry3<f64>,
-    /// The object's centre (world).
+    /// The centre of the object the operator works on (world).
     pub object: Vector3<f64>,
+    /// Height of the top of what that object is to stand on (the table: 0), m.
+    pub support_top: f64,
     /// The hand's mode.
     pub mode: Mode,
     /// Joints in torque control, and how many the grasp closes.
@@ -97,6 +105,8 @@ pub struct Operator {
     pub plan: Vec<(&'static str, Action)>,
     /// Which step.
     pub at: usize,
+    /// The object the operator works on.
+    pub focus: usize,
     /// When the operator finished, s.
     pub finished_at: Option<f64>,
     puck: PuckParams,
@@ -156,6 +166,7 @@ impl Operator {
         Ok(Self {
             plan,
             at: 0,
+            focus: 0,
             finished_at: None,
             puck,
             gain: o.gain_per_s,
@@ -245,10 +256,13 @@ impl Operator {
         let mut steer = None;
         if let Some(&(_, action)) = self.plan.get(self.at) {
             match action {
-                Action::Steer(_) | Action::Carry(_) | Action::Withdraw(_) => {
+                Action::Steer(_) | Action::Carry(_) | Action::SetDown(_) | Action::Withdraw(_) => {
                     let palm = view.palm.translation.vector;
                     let e = match action {
                         Action::Carry(goal) => goal - view.object,
+                        Action::SetDown(goal) => {
+                            goal + Vector3::new(0.0, 0.0, view.support_top) - view.object
+                        }
                         Action::Steer(goal) => goal - palm,
                         Action::Withdraw(by) => *self.from.get_or_insert(palm + by) - palm,
                         _ => unreachable!("only these are steered"),
@@ -286,6 +300,10 @@ impl Operator {
                     if t - self.since >= wait_s.max(self.pause).max(GLOVE_MOVE_S) {
                         self.next_step(t);
                     }
+                }
+                Action::Focus(k) => {
+                    self.focus = k;
+                    self.next_step(t);
                 }
                 Action::Keep(wait_s) => {
                     if t - self.since >= wait_s {

@@ -1,12 +1,19 @@
 //! The arm-hand task's waypoints and the plan the simulated operator follows: seed 001's pick
-//! and place with the buttons, the autograsp, and the holds that compare holding torques.
+//! and place with the buttons, the autograsp, and the holds that compare holding torques; or
+//! its tower, the same pick and place block after block, each set down on the one before.
 
 use gauntlet_hands::Preshape;
 use gauntlet_physics::{ObjectSpec, from_the_side, grasp_pose};
 use nalgebra::{Isometry3, Vector3};
 
-use super::config::ArmHandScenario;
+use super::config::{ArmHandScenario, MAX_BLOCKS};
 use super::operator::{Action, Posture, Wait};
+
+/// The step that turns the operator to a tower's next block.
+const BLOCKS: [&str; MAX_BLOCKS] = [
+    "block 1", "block 2", "block 3", "block 4", "block 5", "block 6", "block 7", "block 8",
+    "block 9", "block 10", "block 11", "block 12",
+];
 
 /// The task's waypoints and the plan the operator follows.
 pub(super) struct Waypoints {
@@ -14,13 +21,27 @@ pub(super) struct Waypoints {
     pub(super) plan: Vec<(&'static str, Action)>,
 }
 
+/// Where each object should end: the mark, or for a tower's `k`-th block the top of the
+/// `k` below it (the object's centre, world, m).
+pub(super) fn goals(s: &ArmHandScenario, objects: &[ObjectSpec]) -> Vec<Vector3<f64>> {
+    let [px, py] = s.task.place_at;
+    let mut floor = 0.0;
+    objects
+        .iter()
+        .map(|o| {
+            let at = Vector3::new(px, py, floor + o.shape.rest_height());
+            floor += o.shape.stack_height().unwrap_or(0.0);
+            at
+        })
+        .collect()
+}
+
 pub(super) fn waypoints(
     s: &ArmHandScenario,
     preshape: &Preshape,
-    object: &ObjectSpec,
+    objects: &[ObjectSpec],
 ) -> Waypoints {
     let t = &s.task;
-    let [ox, oy] = t.object.at;
     let rot = from_the_side();
     // The object sits `depth_m` deeper in the hand than the preshape's grasp centre (the
     // centroid of the open fingertips): a power grasp wraps it with the fingers' length.
@@ -30,59 +51,75 @@ pub(super) fn waypoints(
         p.translation.vector += deeper;
         p
     };
-    let grasp = at(ox, oy, t.grasp_height_m).translation.vector;
     let back = Vector3::new(-t.approach_m, 0.0, 0.0);
     let up = Vector3::new(0.0, 0.0, t.lift_m);
-    let [px, py] = t.place_at;
-    // The object's centre over the mark, a millimetre below its resting height: the operator
-    // arrives (within `tolerance_m`) only once it is down on the table, not hovering above it —
-    // let go a few millimetres up, it would fall, a drop.
-    let rest = object.shape.rest_height();
-    let mark = Vector3::new(px, py, rest - 0.001);
-    let approach = grasp + back;
-    // The operator stops the palm short of the object (pressing it would push it away).
-    let grasp = grasp - Vector3::new(t.standoff_m, 0.0, 0.0);
-    let start = approach + Vector3::new(0.0, 0.0, t.start_above_m);
-    let mut plan = vec![
-        ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
-        ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
-        ("descend", Action::Steer(approach)),
-        ("approach", Action::Steer(grasp)),
-        ("autonomous grasp (button 3)", Action::Press(2, Wait::Grasp)),
-        ("lift", Action::Steer(grasp + up)),
-        ("carry", Action::Carry(mark + up)),
-    ];
-    if t.hold_s > 0.0 {
-        // Seed 001's comparison in the same run, like for like: the object held still aloft
-        // under the autonomous grasp; the operator closes the glove on it (the hand does not
-        // follow it yet), takes the hand back into full teleoperation and holds it as long;
-        // then sets it down and lets go by opening the glove.
+    let above = Vector3::new(0.0, 0.0, t.start_above_m);
+    let goals = goals(s, objects);
+    let mut start = None;
+    let mut plan = Vec::new();
+    for (k, (object, goal)) in objects.iter().zip(&goals).enumerate() {
+        let [ox, oy] = object.at;
+        let grasp = at(ox, oy, t.grasp_height_m).translation.vector;
+        // The object's centre over its goal, a millimetre below its resting height: the
+        // operator arrives (within `tolerance_m`) only once it is down, not hovering above it —
+        // let go a few millimetres up, it would fall, a drop. Set down above what it stands
+        // on as the operator sees it (`SetDown`): a tower settles a little under its blocks.
+        let mark = goal - Vector3::new(0.0, 0.0, 0.001);
+        let down = Vector3::new(goal.x, goal.y, object.shape.rest_height() - 0.001);
+        // Carried `lift_m` above where it goes (a tower's top block, the tower), lifted as high.
+        let rise = Vector3::new(0.0, 0.0, goal.z - object.shape.rest_height()) + up;
+        let approach = grasp + back;
+        // The operator stops the palm short of the object (pressing it would push it away).
+        let grasp = grasp - Vector3::new(t.standoff_m, 0.0, 0.0);
+        start.get_or_insert(approach + above);
+        if objects.len() > 1 {
+            plan.push((BLOCKS[k], Action::Focus(k)));
+        }
+        if k > 0 {
+            // From over the last one, back over this one's approach (above the others).
+            plan.push(("over the next", Action::Steer(approach + above)));
+        }
         plan.extend([
-            ("autonomous hold", Action::Keep(t.hold_s)),
-            ("close the glove", Action::Glove(Posture::Closed, 0.0)),
-            (
-                "full teleoperation (button 1)",
-                Action::Press(0, Wait::Pause),
-            ),
-            ("teleoperated hold", Action::Keep(t.hold_s)),
-            ("set down", Action::Carry(mark)),
-            ("let go: open the glove", Action::Glove(Posture::Open, 0.8)),
+            ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
+            ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
+            ("descend", Action::Steer(approach)),
+            ("approach", Action::Steer(grasp)),
+            ("autonomous grasp (button 3)", Action::Press(2, Wait::Grasp)),
+            ("lift", Action::Steer(grasp + rise)),
+            ("carry", Action::Carry(mark + up)),
         ]);
-    } else {
+        if t.hold_s > 0.0 && k == 0 {
+            // Seed 001's comparison in the same run, like for like: the object held still aloft
+            // under the autonomous grasp; the operator closes the glove on it (the hand does not
+            // follow it yet), takes the hand back into full teleoperation and holds it as long;
+            // then sets it down and lets go by opening the glove.
+            plan.extend([
+                ("autonomous hold", Action::Keep(t.hold_s)),
+                ("close the glove", Action::Glove(Posture::Closed, 0.0)),
+                (
+                    "full teleoperation (button 1)",
+                    Action::Press(0, Wait::Pause),
+                ),
+                ("teleoperated hold", Action::Keep(t.hold_s)),
+                ("set down", Action::SetDown(down)),
+                ("let go: open the glove", Action::Glove(Posture::Open, 0.8)),
+            ]);
+        } else {
+            plan.extend([
+                ("set down", Action::SetDown(down)),
+                (
+                    "let go: full teleoperation (button 1)",
+                    Action::Press(0, Wait::Open),
+                ),
+            ]);
+        }
         plan.extend([
-            ("set down", Action::Carry(mark)),
-            (
-                "let go: full teleoperation (button 1)",
-                Action::Press(0, Wait::Open),
-            ),
+            ("withdraw", Action::Withdraw(back)),
+            ("clear", Action::Withdraw(up)),
         ]);
     }
-    plan.extend([
-        ("withdraw", Action::Withdraw(back)),
-        ("clear", Action::Withdraw(up)),
-    ]);
     Waypoints {
-        start: Isometry3::from_parts(start.into(), rot),
+        start: Isometry3::from_parts(start.unwrap_or_default().into(), rot),
         plan,
     }
 }

@@ -85,7 +85,7 @@ pub fn streams(a: &ArmHand) -> Vec<StreamSpec> {
     };
     let mut mode = vec!["mode".to_owned()];
     mode.extend(dofs.iter().map(|d| format!("{d}_torque_control")));
-    vec![
+    let mut streams = vec![
         StreamSpec::new(
             Stage::SpaceMouseAxes,
             topics::PUCK_AXES,
@@ -194,17 +194,29 @@ pub fn streams(a: &ArmHand) -> Vec<StreamSpec> {
             joint_kind(owned(&OPERATOR_FINGERS), JointField::Effort),
         ),
         StreamSpec::new(
-            Stage::ObjectPose(0),
-            "/object/pose",
-            pose("world", Some("object")),
-        ),
-        StreamSpec::new(
             Stage::Camera(0),
             "/camera",
             // 1 the hand-eye view, 0 the world view (seed 001's rule), when it changes.
             joint_kind(vec!["hand_eye".to_owned()], JointField::Position),
         ),
-    ]
+    ];
+    let frames = object_frames(a.goals.len());
+    streams.extend(frames.iter().enumerate().map(|(k, frame)| {
+        StreamSpec::new(
+            Stage::ObjectPose(k as u8),
+            format!("/{frame}/pose"),
+            pose("world", Some(frame)),
+        )
+    }));
+    streams
+}
+
+/// The objects' frames (and topics): `object` alone, `block1` … for a tower.
+pub(super) fn object_frames(n: usize) -> Vec<String> {
+    match n {
+        1 => vec!["object".to_owned()],
+        _ => (1..=n).map(|k| format!("block{k}")).collect(),
+    }
 }
 
 /// What a recording of an arm-hand run stores: the scenario file, the arm's description, the
@@ -260,19 +272,18 @@ pub fn live_scene(s: &ArmHandScenario) -> crate::live::Scene {
         size: [0.06, 0.06, 0.001],
         rgba: [0.2, 0.8, 0.3, 0.8],
     });
-    let h = s
-        .task
-        .object
-        .spec()
-        .map_or(0.05, |o| 2.0 * o.shape.rest_height());
-    boxes.push(ViewBox {
-        id: "object".into(),
-        frame: "object".into(),
-        locked: true,
-        center: [0.0; 3],
-        size: [0.05, 0.05, h],
-        rgba: [0.85, 0.2, 0.2, 1.0],
-    });
+    let objects = s.task.objects().unwrap_or_default();
+    for (o, frame) in objects.iter().zip(object_frames(objects.len())) {
+        let w = 2.0 * o.shape.footprint_radius();
+        boxes.push(ViewBox {
+            id: frame.clone(),
+            frame,
+            locked: true,
+            center: [0.0; 3],
+            size: [w, w, 2.0 * o.shape.rest_height()],
+            rgba: [0.85, 0.2, 0.2, 1.0],
+        });
+    }
     boxes.push(ViewBox {
         id: "palm".into(),
         frame: "arm/tool0".into(),

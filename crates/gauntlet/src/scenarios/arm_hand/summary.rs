@@ -5,7 +5,9 @@ use gauntlet_servo::ServoCounts;
 use nalgebra::{Isometry3, Vector3};
 use serde::Serialize;
 
-use super::config::Teleoperation;
+use gauntlet_physics::ObjectEvents;
+
+use super::config::{TaskKind, Teleoperation};
 use super::{ArmHand, ArmHandScenario, HandCounts, Inputs};
 
 /// What an arm-hand run measured.
@@ -28,11 +30,16 @@ pub struct ArmHandSummary {
     pub halted_in_s: Option<f64>,
     /// Simulated time until the operator finished, s.
     pub task_time_s: f64,
-    /// Distance from the object to the mark, mm.
+    /// Distance from the object to the mark, mm (a tower: the farthest block's from the
+    /// tower's axis).
     pub placement_error_mm: f64,
-    /// The object's tilt from upright, deg.
+    /// The object's tilt from upright, deg (a tower: the most tilted block's).
     pub tilt_deg: f64,
-    /// Times the object fell from the hand.
+    /// A tower: blocks stacked in order from the bottom, and how many there are.
+    pub blocks_stacked: Option<[usize; 2]>,
+    /// Where each object's centre ended (world, m).
+    pub objects_at_m: Vec<[f64; 3]>,
+    /// Times the object fell from the hand (a tower: any block).
     pub drops: u32,
     /// Times it slipped in the hand (moved more than 5 mm relative to the palm while held).
     pub slips: u32,
@@ -85,6 +92,57 @@ pub struct ArmHandSummary {
     pub recording: Option<RecordingSummary>,
     /// The recording could not be completed: why.
     pub recording_error: Option<String>,
+}
+
+/// Where an object ended against where it should.
+#[derive(Debug, Clone, Copy, Default)]
+struct Placement {
+    /// Its centre, world.
+    at: Vector3<f64>,
+    /// Horizontal distance from the goal, mm.
+    off_mm: f64,
+    /// Height above (+) or below where it should stand (on the table, or on the block below
+    /// as that one ended), mm.
+    rise_mm: f64,
+    /// Tilt from upright, deg.
+    tilt_deg: f64,
+}
+
+impl Placement {
+    /// On its goal: within `tolerance_m` of the axis, within 5 mm of its height, upright.
+    fn stacked(&self, tolerance_m: f64) -> bool {
+        self.off_mm <= tolerance_m * 1e3 && self.rise_mm.abs() <= 5.0 && self.tilt_deg <= 10.0
+    }
+}
+
+/// Every object's placement.
+fn placements(a: &ArmHand) -> Vec<Placement> {
+    let at = |k: usize| a.scene.object_pose(k).unwrap_or_else(Isometry3::identity);
+    a.goals
+        .iter()
+        .enumerate()
+        .map(|(k, goal)| {
+            let pose = at(k);
+            let off = pose.translation.vector - goal;
+            // Where it should stand: on the table, or on its support as that one ended.
+            let base = a.supports[k].map_or(0.0, |below| {
+                let o = &a.objects[below];
+                at(below).translation.z + o.shape.stack_height().unwrap_or(0.0)
+                    - o.shape.rest_height()
+            });
+            let rest = a.objects[k].shape.rest_height();
+            Placement {
+                at: pose.translation.vector,
+                off_mm: off.xy().norm() * 1e3,
+                rise_mm: (pose.translation.z - base - rest) * 1e3,
+                tilt_deg: (pose.rotation * Vector3::z())
+                    .dot(&Vector3::z())
+                    .clamp(-1.0, 1.0)
+                    .acos()
+                    .to_degrees(),
+            }
+        })
+        .collect()
 }
 
 /// The fingertip mapping's remaining tip distances.
@@ -144,15 +202,32 @@ pub(super) fn summarise(
     seed: u64,
     run: &RunStats,
 ) -> ArmHandSummary {
-    let pose = a.scene.object_pose(0).unwrap_or_else(Isometry3::identity);
-    let events = a.scene.object_events(0).unwrap_or_default();
-    let off = pose.translation.vector - a.place;
-    let placement_error_mm = (off.x.powi(2) + off.y.powi(2)).sqrt() * 1e3;
-    let tilt_deg = (pose.rotation * Vector3::z())
-        .dot(&Vector3::z())
-        .clamp(-1.0, 1.0)
-        .acos()
-        .to_degrees();
+    let placed = placements(a);
+    // The pick-place's object, or the tower's worst-placed block.
+    let worst = placed
+        .iter()
+        .copied()
+        .reduce(|w, p| if p.off_mm > w.off_mm { p } else { w })
+        .unwrap_or_default();
+    let (placement_error_mm, tilt_deg) = (
+        worst.off_mm,
+        placed.iter().fold(0.0, |m: f64, p| m.max(p.tilt_deg)),
+    );
+    let mut events = ObjectEvents::default();
+    for k in 0..a.goals.len() {
+        let e = a.scene.object_events(k).unwrap_or_default();
+        events.drops += e.drops;
+        events.slips += e.slips;
+        events.held |= e.held;
+        events.longest_hold_s = events.longest_hold_s.max(e.longest_hold_s);
+    }
+    let tower = (s.task.kind == TaskKind::Tower).then(|| {
+        let stacked = placed
+            .iter()
+            .take_while(|p| p.stacked(s.task.place_tolerance_m))
+            .count();
+        [stacked, placed.len()]
+    });
     let counts = a.servo.counts().clone();
     let invalid = counts.invalid_configurations_sent;
     let finished_at = match &a.inputs {
@@ -168,7 +243,7 @@ pub(super) fn summarise(
     } else if run.interrupted {
         Some(format!("stopped on request at t = {:.3} s", run.end_s))
     } else if finished_at.is_none() && events.longest_hold_s < 0.5 {
-        let p = pose.translation.vector;
+        let p = worst.at;
         Some(format!(
             "the hand never took the object (it lies at {:.3}, {:.3}, {:.3}); time limit {} s reached at `{step_name}`",
             p.x, p.y, p.z, s.time_limit_s
@@ -184,6 +259,15 @@ pub(super) fn summarise(
         Some(format!("the object was dropped {} times", events.drops))
     } else if events.held {
         Some("the object is still in the hand".into())
+    } else if let Some([stacked, of]) = tower.filter(|[k, n]| k < n) {
+        let p = placed[stacked];
+        Some(format!(
+            "{stacked} of {of} blocks stacked: block {} rests {:.1} mm off the tower's axis, {:.1} mm from its height, {:.0} deg from upright",
+            stacked + 1,
+            p.off_mm,
+            p.rise_mm,
+            p.tilt_deg
+        ))
     } else if placement_error_mm > s.task.place_tolerance_m * 1e3 {
         Some(format!(
             "the object rests {placement_error_mm:.1} mm from the mark (tolerance {:.0} mm)",
@@ -207,6 +291,8 @@ pub(super) fn summarise(
         task_time_s: finished_at.unwrap_or(run.end_s),
         placement_error_mm,
         tilt_deg,
+        blocks_stacked: tower,
+        objects_at_m: placed.iter().map(|p| [p.at.x, p.at.y, p.at.z]).collect(),
         drops: events.drops,
         slips: events.slips,
         longest_hold_s: events.longest_hold_s,
