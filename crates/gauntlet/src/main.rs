@@ -147,6 +147,17 @@ fn run_status(success: bool, interrupted: bool) -> Exit {
     }
 }
 
+/// The embedded scenario file of a scenario named in `scenarios::LIST`.
+fn embedded_scenario(scenario: &str) -> &'static str {
+    match scenario {
+        DUAL_ARM => dual_arm::DUAL_SCENARIO,
+        DUAL_HAND => dual_arm::DUAL_HAND_SCENARIO,
+        ARM_HAND => arm_hand::ARM_HAND_SCENARIO,
+        ARM_HAND_TOWER => arm_hand::ARM_HAND_TOWER_SCENARIO,
+        _ => DEFAULT_SCENARIO,
+    }
+}
+
 fn run(cli: Cli) -> Result<Exit> {
     match cli.command {
         Command::Run {
@@ -180,15 +191,22 @@ fn run(cli: Cli) -> Result<Exit> {
                 );
             }
             if show_default_config {
-                emit(match scenario.as_str() {
-                    DUAL_ARM => dual_arm::DUAL_SCENARIO,
-                    DUAL_HAND => dual_arm::DUAL_HAND_SCENARIO,
-                    ARM_HAND => arm_hand::ARM_HAND_SCENARIO,
-                    ARM_HAND_TOWER => arm_hand::ARM_HAND_TOWER_SCENARIO,
-                    _ => DEFAULT_SCENARIO,
-                })?;
+                emit(embedded_scenario(&scenario))?;
                 return Ok(Exit::Success);
             }
+            // The scenario file: `--config`, or the embedded one (named so in errors).
+            let scenario_text = || -> Result<(String, String)> {
+                Ok(match &config {
+                    Some(p) => (
+                        gauntlet::exit::read_text(p).context("reading the scenario")?,
+                        p.display().to_string(),
+                    ),
+                    None => (
+                        embedded_scenario(&scenario).to_owned(),
+                        format!("embedded {scenario}"),
+                    ),
+                })
+            };
             let faults = gauntlet_runtime::Faults(
                 fault
                     .iter()
@@ -227,20 +245,7 @@ fn run(cli: Cli) -> Result<Exit> {
                         "--controller chooses seed 000's joint-velocity controller; `arm-hand` servos the SpaceMouse's TCP target through IK and has none"
                     );
                 }
-                let (text_, origin) = match &config {
-                    Some(p) => (
-                        gauntlet::exit::read_text(p).context("reading the scenario")?,
-                        p.display().to_string(),
-                    ),
-                    None if scenario == ARM_HAND_TOWER => (
-                        arm_hand::ARM_HAND_TOWER_SCENARIO.to_owned(),
-                        "embedded arm-hand-tower".to_owned(),
-                    ),
-                    None => (
-                        arm_hand::ARM_HAND_SCENARIO.to_owned(),
-                        "embedded arm-hand".to_owned(),
-                    ),
-                };
+                let (text_, origin) = scenario_text()?;
                 let s = arm_hand::run(&text_, &origin, opts(&scenario), &mut bar)?;
                 let printed = if json {
                     serde_json::to_string_pretty(&s)? + "\n"
@@ -260,20 +265,7 @@ fn run(cli: Cli) -> Result<Exit> {
                         "--controller chooses seed 000's joint-velocity controller; `dual-arm` servos poses through IK and has none"
                     );
                 }
-                let (text_, origin) = match &config {
-                    Some(p) => (
-                        gauntlet::exit::read_text(p).context("reading the scenario")?,
-                        p.display().to_string(),
-                    ),
-                    None if scenario == DUAL_HAND => (
-                        dual_arm::DUAL_HAND_SCENARIO.to_owned(),
-                        "embedded dual-hand".to_owned(),
-                    ),
-                    None => (
-                        dual_arm::DUAL_SCENARIO.to_owned(),
-                        "embedded dual-arm".to_owned(),
-                    ),
-                };
+                let (text_, origin) = scenario_text()?;
                 let s = dual_arm::run(&text_, &origin, opts(&scenario), &mut bar)?;
                 let printed = if json {
                     serde_json::to_string_pretty(&s)? + "\n"

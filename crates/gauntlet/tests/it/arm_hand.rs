@@ -385,15 +385,14 @@ fn the_fingertip_mapping_drives_the_hand_in_the_scenario_and_replays_bit_for_bit
 }
 
 #[test]
-fn two_blocks_are_stacked_into_a_tower_and_the_run_replays_bit_for_bit() {
-    // Seed 001's tower, short: its first two blocks.
+fn two_blocks_are_stacked_into_a_tower_and_a_tower_replays_bit_for_bit() {
+    // Seed 001's tower, short: its first two blocks (unrecorded: the debug build's recording
+    // and replay of 50 s of it would double the longest test of the suite).
     let two = ARM_HAND_TOWER_SCENARIO
         .replace("blocks = 7", "blocks = 2")
         .replace("time_limit_s = 240.0", "time_limit_s = 70.0");
     assert_ne!(two, ARM_HAND_TOWER_SCENARIO);
-    let dir = temp("tower");
-    let path = dir.join("run.mcap");
-    let s = record(&two, &path);
+    let s = arm_hand::run(&two, "test", RunOptions::default(), &mut ()).expect("runs");
     assert!(s.task_success, "{:?}", s.failure);
     assert_eq!(s.blocks_stacked, Some([2, 2]));
     assert_eq!((s.drops, s.invalid_configurations_sent), (0, 0));
@@ -409,19 +408,23 @@ fn two_blocks_are_stacked_into_a_tower_and_the_run_replays_bit_for_bit() {
         );
     }
     assert!((b2[2] - b1[2] - 0.08).abs() < 0.005, "{:?}", s.objects_at_m);
-    // Each block's pose is recorded on its own topic.
+    // Recorded (its first 3 s: the buttons, the preshape, the descent begun), each block's pose
+    // is on its own topic, and the run replays bit for bit with every block in the physics.
+    let dir = temp("tower");
+    let path = dir.join("run.mcap");
+    let short = two.replace("time_limit_s = 70.0", "time_limit_s = 3.0");
+    let r = record(&short, &path);
     let all = messages(&path);
     for topic in ["/block1/pose", "/block2/pose"] {
         assert_eq!(
             all.iter().filter(|(t, _, _)| t == topic).count() as u64,
-            s.steps,
+            r.steps,
             "{topic}"
         );
     }
-    let rec = Recording::open(&path).expect("opens");
-    let report = replay(&rec).expect("replays");
+    let report = replay(&Recording::open(&path).expect("opens")).expect("replays");
     assert_eq!(report.scenario, "arm-hand");
-    assert_eq!(report.commands, 2 * s.steps);
+    assert_eq!(report.commands, 2 * r.steps);
     // (That a changed scenario does not replay is shown on the pick and place above.)
     assert!(report.reproduced(), "{:?}", report.first_mismatch);
     std::fs::remove_dir_all(&dir).ok();

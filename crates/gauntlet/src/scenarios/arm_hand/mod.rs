@@ -373,6 +373,23 @@ impl ArmHand {
         self.servo.base_in_world() * self.chain.forward(q.as_slice())
     }
 
+    /// Height of the top of what object `k` is to stand on: the table (0) or, in a tower, the
+    /// block below as it stands now, m.
+    fn support_top(&self, k: usize) -> f64 {
+        self.supports
+            .get(k)
+            .copied()
+            .flatten()
+            .map_or(0.0, |below| {
+                let at = self
+                    .scene
+                    .object_pose(below)
+                    .map_or(0.0, |p| p.translation.z);
+                let o = &self.objects[below];
+                at + o.shape.stack_height().unwrap_or(0.0) - o.shape.rest_height()
+            })
+    }
+
     /// The object the operator works on (a replay: the first).
     fn focus(&self) -> usize {
         match &self.inputs {
@@ -383,19 +400,7 @@ impl ArmHand {
 
     fn view(&self) -> View {
         let focus = self.focus();
-        let support_top = self
-            .supports
-            .get(focus)
-            .copied()
-            .flatten()
-            .map_or(0.0, |below| {
-                let at = self
-                    .scene
-                    .object_pose(below)
-                    .map_or(0.0, |p| p.translation.z);
-                let o = &self.objects[below];
-                at + o.shape.stack_height().unwrap_or(0.0) - o.shape.rest_height()
-            });
+        let support_top = self.support_top(focus);
         View {
             palm: self.palm(),
             object: self

@@ -1,11 +1,10 @@
 //! What an arm-hand run measured, from the scenario's state and the runtime's figures.
 
+use gauntlet_physics::ObjectEvents;
 use gauntlet_runtime::{Percentiles, RecordingSummary, RunStats};
 use gauntlet_servo::ServoCounts;
 use nalgebra::{Isometry3, Vector3};
 use serde::Serialize;
-
-use gauntlet_physics::ObjectEvents;
 
 use super::config::{TaskKind, Teleoperation};
 use super::{ArmHand, ArmHandScenario, HandCounts, Inputs};
@@ -109,7 +108,8 @@ struct Placement {
 }
 
 impl Placement {
-    /// On its goal: within `tolerance_m` of the axis, within 5 mm of its height, upright.
+    /// In place: within `tolerance_m` of its goal's vertical axis, standing on its support
+    /// (within 5 mm), upright (within 10 deg).
     fn stacked(&self, tolerance_m: f64) -> bool {
         self.off_mm <= tolerance_m * 1e3 && self.rise_mm.abs() <= 5.0 && self.tilt_deg <= 10.0
     }
@@ -117,19 +117,14 @@ impl Placement {
 
 /// Every object's placement.
 fn placements(a: &ArmHand) -> Vec<Placement> {
-    let at = |k: usize| a.scene.object_pose(k).unwrap_or_else(Isometry3::identity);
     a.goals
         .iter()
         .enumerate()
         .map(|(k, goal)| {
-            let pose = at(k);
+            let pose = a.scene.object_pose(k).unwrap_or_else(Isometry3::identity);
             let off = pose.translation.vector - goal;
             // Where it should stand: on the table, or on its support as that one ended.
-            let base = a.supports[k].map_or(0.0, |below| {
-                let o = &a.objects[below];
-                at(below).translation.z + o.shape.stack_height().unwrap_or(0.0)
-                    - o.shape.rest_height()
-            });
+            let base = a.support_top(k);
             let rest = a.objects[k].shape.rest_height();
             Placement {
                 at: pose.translation.vector,
