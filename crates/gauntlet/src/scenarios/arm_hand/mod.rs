@@ -13,6 +13,7 @@ mod devices;
 mod operator;
 mod plan;
 mod replay;
+mod station;
 mod streams;
 mod summary;
 
@@ -26,12 +27,11 @@ use gauntlet_kinematics::{Chain, DlsIk};
 use gauntlet_mapping::{PuckParams, TcpTarget};
 use gauntlet_physics::Scene;
 use gauntlet_runtime::{Distribution, Faults, FaultyArm, Progress};
-use gauntlet_safety::collision::{CollisionChecker, SceneBox};
-use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
+use gauntlet_safety::guard::ConfigurationGuard;
 use gauntlet_safety::{ArmLimits, Supervisor};
 use gauntlet_servo::{PoseServo, PoseServoConfig};
 use gauntlet_signal::Butterworth;
-use gauntlet_sim::{JointDrive, SimArm};
+use gauntlet_sim::SimArm;
 use nalgebra::{Isometry3, SVector, Vector3};
 use serde::Serialize;
 
@@ -45,6 +45,8 @@ use super::{RunOptions, run_on_runtime};
 use devices::DeviceFaults;
 use operator::{BUTTONS, Operator, Readings, View};
 use plan::waypoints;
+pub(crate) use station::scene_boxes;
+use station::{base_in_world, deg6, guard, tx60};
 
 /// The arm (seed 001's RX60; the TX60 is the nearest published model).
 pub const URDF: &str = include_str!("../../../../../assets/robots/staubli_tx60.urdf");
@@ -146,76 +148,6 @@ pub struct ArmHand {
     /// The objects, and what each is to stand on (a tower's block below; None: the table).
     objects: Vec<gauntlet_physics::ObjectSpec>,
     supports: Vec<Option<usize>>,
-}
-
-/// The guard over the arm and the table.
-fn guard(s: &ArmHandScenario, home: SVector<f64, 6>) -> Result<ConfigurationGuard<6>> {
-    let a = &s.arm;
-    let mut checker = CollisionChecker::new(a.collision_margin_m);
-    checker
-        .add_robot("arm", URDF, BASE, TIP, base_in_world(s))
-        .context("robot model")?;
-    for b in scene_boxes() {
-        checker.add_box(b)?;
-    }
-    if let Some(c) = checker.check(&[home.as_slice()]) {
-        bail!("the start configuration collides: {}", checker.describe(&c));
-    }
-    Ok(ConfigurationGuard::new(
-        checker,
-        vec![Workspace {
-            min: a.workspace_min,
-            max: a.workspace_max,
-        }],
-        vec![home],
-        GuardConfig {
-            joint_margin_rad: 3f64.to_radians(),
-            max_pose_error_m: MAX_POSE_ERROR_M,
-            ..GuardConfig::default()
-        },
-    ))
-}
-
-/// The table the hand works on (its top at z = 0), for the arm's collision guard. The hand and
-/// the objects are the physics' business.
-pub(super) fn scene_boxes() -> Vec<SceneBox> {
-    vec![SceneBox {
-        name: "table",
-        center: [0.0, 0.0, -0.02],
-        size: [0.8, 0.6, 0.04],
-    }]
-}
-
-fn base_in_world(s: &ArmHandScenario) -> Isometry3<f64> {
-    let [x, y, z] = s.arm.base;
-    Isometry3::translation(x, y, z)
-}
-
-fn deg6(v: [f64; 6]) -> SVector<f64, 6> {
-    SVector::from(v.map(f64::to_radians))
-}
-
-/// A TX60's joint drives: the published torque limits where REFERENCES.md has them (the URDF's
-/// `effort`s, the rest assumed there), inertias assumed.
-fn tx60(q: SVector<f64, 6>, chain: &Chain) -> SimArm {
-    let inertia = [0.6, 0.6, 0.2, 0.02, 0.02, 0.01];
-    let effort = [150.0, 150.0, 60.0, 20.0, 20.0, 10.0];
-    let drives = std::array::from_fn(|j| {
-        JointDrive::tuned(
-            inertia[j],
-            inertia[j] * 4.0,
-            effort[j] * 0.02,
-            effort[j],
-            15.0,
-        )
-    });
-    let lim = chain.limits();
-    SimArm::new(
-        q,
-        drives,
-        SVector::from_fn(|j, _| lim[j].lower),
-        SVector::from_fn(|j, _| lim[j].upper),
-    )
 }
 
 /// Assemble the scenario for `seed`, its arm failing as `faults` say; `recorded` replaces the

@@ -1,0 +1,81 @@
+//! The arm-hand station's arm: the TX60's joint drives, its collision guard over the table,
+//! where its base stands.
+
+use anyhow::{Context, Result, bail};
+use gauntlet_kinematics::Chain;
+use gauntlet_safety::collision::{CollisionChecker, SceneBox};
+use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
+use gauntlet_sim::{JointDrive, SimArm};
+use nalgebra::{Isometry3, SVector};
+
+use super::{ArmHandScenario, BASE, MAX_POSE_ERROR_M, TIP, URDF};
+
+/// The guard over the arm and the table.
+pub(super) fn guard(s: &ArmHandScenario, home: SVector<f64, 6>) -> Result<ConfigurationGuard<6>> {
+    let a = &s.arm;
+    let mut checker = CollisionChecker::new(a.collision_margin_m);
+    checker
+        .add_robot("arm", URDF, BASE, TIP, base_in_world(s))
+        .context("robot model")?;
+    for b in scene_boxes() {
+        checker.add_box(b)?;
+    }
+    if let Some(c) = checker.check(&[home.as_slice()]) {
+        bail!("the start configuration collides: {}", checker.describe(&c));
+    }
+    Ok(ConfigurationGuard::new(
+        checker,
+        vec![Workspace {
+            min: a.workspace_min,
+            max: a.workspace_max,
+        }],
+        vec![home],
+        GuardConfig {
+            joint_margin_rad: 3f64.to_radians(),
+            max_pose_error_m: MAX_POSE_ERROR_M,
+            ..GuardConfig::default()
+        },
+    ))
+}
+
+/// The table the hand works on (its top at z = 0), for the arm's collision guard. The hand and
+/// the objects are the physics' business.
+pub(crate) fn scene_boxes() -> Vec<SceneBox> {
+    vec![SceneBox {
+        name: "table",
+        center: [0.0, 0.0, -0.02],
+        size: [0.8, 0.6, 0.04],
+    }]
+}
+
+pub(super) fn base_in_world(s: &ArmHandScenario) -> Isometry3<f64> {
+    let [x, y, z] = s.arm.base;
+    Isometry3::translation(x, y, z)
+}
+
+pub(super) fn deg6(v: [f64; 6]) -> SVector<f64, 6> {
+    SVector::from(v.map(f64::to_radians))
+}
+
+/// A TX60's joint drives: the published torque limits where REFERENCES.md has them (the URDF's
+/// `effort`s, the rest assumed there), inertias assumed.
+pub(super) fn tx60(q: SVector<f64, 6>, chain: &Chain) -> SimArm {
+    let inertia = [0.6, 0.6, 0.2, 0.02, 0.02, 0.01];
+    let effort = [150.0, 150.0, 60.0, 20.0, 20.0, 10.0];
+    let drives = std::array::from_fn(|j| {
+        JointDrive::tuned(
+            inertia[j],
+            inertia[j] * 4.0,
+            effort[j] * 0.02,
+            effort[j],
+            15.0,
+        )
+    });
+    let lim = chain.limits();
+    SimArm::new(
+        q,
+        drives,
+        SVector::from_fn(|j, _| lim[j].lower),
+        SVector::from_fn(|j, _| lim[j].upper),
+    )
+}
