@@ -21,6 +21,21 @@ pub struct JointDrive {
 }
 
 impl JointDrive {
+    /// An industrial arm's drives from each joint's reflected inertia (kg·m²) and torque limit
+    /// (N·m): viscous friction 4 × the inertia, Coulomb friction 2 % of the limit, a 15 Hz
+    /// velocity loop.
+    pub fn arm<const N: usize>(inertia: [f64; N], effort: [f64; N]) -> [JointDrive; N] {
+        std::array::from_fn(|j| {
+            Self::tuned(
+                inertia[j],
+                inertia[j] * 4.0,
+                effort[j] * 0.02,
+                effort[j],
+                15.0,
+            )
+        })
+    }
+
     /// A drive tuned for a velocity-loop bandwidth of `bandwidth_hz`.
     pub fn tuned(
         inertia: f64,
@@ -58,17 +73,10 @@ impl SimArm<6> {
     /// A UR3e-like arm (torque limits 56, 56, 28, 12, 12, 12 N·m; REFERENCES.md) at rest at
     /// `q`, with its joint limits of ±2π (elbow ±π).
     pub fn ur3e(q: SVector<f64, 6>) -> Self {
-        let inertia = [0.35, 0.35, 0.12, 0.02, 0.02, 0.01];
-        let effort = [56.0, 56.0, 28.0, 12.0, 12.0, 12.0];
-        let drives = std::array::from_fn(|j| {
-            JointDrive::tuned(
-                inertia[j],
-                inertia[j] * 4.0,
-                effort[j] * 0.02,
-                effort[j],
-                15.0,
-            )
-        });
+        let drives = JointDrive::arm(
+            [0.35, 0.35, 0.12, 0.02, 0.02, 0.01],
+            [56.0, 56.0, 28.0, 12.0, 12.0, 12.0],
+        );
         let tau = 2.0 * std::f64::consts::PI;
         let max = SVector::from([tau, tau, std::f64::consts::PI, tau, tau, tau]);
         Self::new(q, drives, -max, max)

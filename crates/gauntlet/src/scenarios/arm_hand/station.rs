@@ -60,17 +60,10 @@ pub(super) fn deg6(v: [f64; 6]) -> SVector<f64, 6> {
 /// A TX60's joint drives: the published torque limits where REFERENCES.md has them (the URDF's
 /// `effort`s, the rest assumed there), inertias assumed.
 pub(super) fn tx60(q: SVector<f64, 6>, chain: &Chain) -> SimArm {
-    let inertia = [0.6, 0.6, 0.2, 0.02, 0.02, 0.01];
-    let effort = [150.0, 150.0, 60.0, 20.0, 20.0, 10.0];
-    let drives = std::array::from_fn(|j| {
-        JointDrive::tuned(
-            inertia[j],
-            inertia[j] * 4.0,
-            effort[j] * 0.02,
-            effort[j],
-            15.0,
-        )
-    });
+    let drives = JointDrive::arm(
+        [0.6, 0.6, 0.2, 0.02, 0.02, 0.01],
+        [150.0, 150.0, 60.0, 20.0, 20.0, 10.0],
+    );
     let lim = chain.limits();
     SimArm::new(
         q,
