@@ -201,6 +201,15 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
             "tower               {stacked} of {of} blocks stacked (placement: the worst block)"
         );
     }
+    if let Some(d) = s.drawer {
+        out!(
+            t,
+            "drawer              drawn {:.0} mm at most, {:.1} mm open at the end; the object {} the tray (placement: in the tray)",
+            d.drawn_max_mm,
+            d.open_at_end_mm,
+            if d.object_in_tray { "in" } else { "not in" }
+        );
+    }
     out!(
         t,
         "task time           {:.1} s (simulated; {} control steps in {:.2} s wall)",

@@ -27,12 +27,14 @@
 //! ```
 
 mod convert;
+mod drawer;
 mod hand;
 mod objects;
 mod scene;
 mod station;
 mod trial;
 
+pub use drawer::{DrawerSpec, HandleSpec};
 pub use gauntlet_hands::TaskState;
 pub use hand::SimHand;
 pub use objects::{GraspMonitor, ObjectEvents, ObjectSpec, SLIP_M, Shape};

@@ -5,6 +5,7 @@ use nalgebra::{Isometry3, Vector3};
 use rapier3d_f64::prelude::*;
 
 use crate::convert::{isometry, na_vector};
+use crate::drawer::{Drawer, DrawerSpec};
 use crate::hand::SimHand;
 use crate::objects::{GraspMonitor, ObjectEvents, ObjectSpec, Shape};
 
@@ -60,6 +61,9 @@ pub struct Scene {
     hand: SimHand,
     table: ColliderHandle,
     objects: Vec<Object>,
+    /// Fixed or jointed bodies something may stand on (a stand, the drawer's tray): supports.
+    fixtures: Vec<RigidBodyHandle>,
+    drawer: Option<Drawer>,
     dt: f64,
     angles: Vec<f64>,
     velocities: Vec<f64>,
@@ -126,6 +130,8 @@ impl Scene {
             hand,
             table,
             objects: out,
+            fixtures: Vec::new(),
+            drawer: None,
             dt,
             angles: vec![0.0; n],
             velocities: vec![0.0; n],
@@ -268,7 +274,9 @@ impl Scene {
                 let Some(body) = self.world.colliders.get(other).and_then(|c| c.parent()) else {
                     continue;
                 };
-                if body == self.hand.palm {
+                if self.fixtures.contains(&body) {
+                    supported = true;
+                } else if body == self.hand.palm {
                     palm_touch = true;
                 } else if let Some(li) = self.hand.link_of(body) {
                     self.touched[self.hand.links[li].finger] = true;
@@ -296,6 +304,44 @@ impl Scene {
             &mut w.soft_bodies,
             true,
         );
+    }
+
+    /// Add a fixed object (a stand something rests on): not watched, a support like the table.
+    pub fn add_fixture(&mut self, spec: &ObjectSpec) -> Result<(), PhysicsError> {
+        let spec = ObjectSpec {
+            fixed: true,
+            ..spec.clone()
+        };
+        let o = Self::insert_object(&mut self.world, &spec)?;
+        self.fixtures.push(o.body);
+        Ok(())
+    }
+
+    /// Add seed 001's drawer (one per scene): its tray and cabinet are supports.
+    pub fn add_drawer(&mut self, spec: &DrawerSpec) -> Result<(), PhysicsError> {
+        if self.drawer.is_some() {
+            return Err(PhysicsError::Parameter {
+                what: "drawer".into(),
+                value: 2.0,
+                why: "a scene takes one drawer",
+            });
+        }
+        let d = Drawer::insert(&mut self.world, spec)?;
+        self.fixtures.extend([d.cabinet, d.tray]);
+        self.drawer = Some(d);
+        Ok(())
+    }
+
+    /// The drawer: its specification, how far it is drawn (m), and its tray's pose (the
+    /// inside's centre on the floor, world).
+    pub fn drawer(&self) -> Option<(&DrawerSpec, f64, Isometry3<f64>)> {
+        self.drawer.as_ref().map(|d| {
+            (
+                &d.spec,
+                d.opening(&self.world),
+                isometry(self.world.bodies[d.tray].position()),
+            )
+        })
     }
 
     /// The hand's model.

@@ -24,11 +24,13 @@ pub const DUAL_ARM: &str = "dual-arm";
 pub const ARM_HAND: &str = "arm-hand";
 /// Name of seed 001's tower.
 pub const ARM_HAND_TOWER: &str = "arm-hand-tower";
+/// Name of seed 001's drawer and ball.
+pub const ARM_HAND_DRAWER: &str = "arm-hand-drawer";
 /// Name of seed 002's scenario with its hands.
 pub const DUAL_HAND: &str = "dual-hand";
 
 /// Every scenario: its name and one line on what it is.
-pub const LIST: [(&str, &str); 5] = [
+pub const LIST: [(&str, &str); 6] = [
     (
         GLOVE_FUZZY_UR3E,
         "seed 000: two data gloves -> Butterworth -> Eq. 1-2 -> Table 1 gestures -> fuzzy (Table 2) or piecewise (Eq. 4) joint velocities -> guarded UR3e; pick and place (default)",
@@ -48,6 +50,10 @@ pub const LIST: [(&str, &str); 5] = [
     (
         ARM_HAND_TOWER,
         "seed 001's tower (Sec. V-B): arm-hand's station and buttons; seven blocks picked one by one under the autonomous grasp and stacked",
+    ),
+    (
+        ARM_HAND_DRAWER,
+        "seed 001's drawer (Sec. V-A): arm-hand's station and buttons; a drawer drawn by its handle, a ball picked from its stand and put in, the drawer pushed closed",
     ),
 ];
 

@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result, bail};
 use gauntlet_hands::{GloveToHand, HandModel, JointMap, Preshapes};
-use gauntlet_physics::{ObjectSpec, Shape};
+use gauntlet_physics::{DrawerSpec, ObjectSpec, Shape};
 use serde::Deserialize;
 
 use crate::config::{Loop, check_loop, non_negative, positive, within};
@@ -13,6 +13,9 @@ pub const ARM_HAND_SCENARIO: &str = include_str!("../../../../../assets/scenario
 /// The embedded tower (seed 001 Sec. V-B) on the same station.
 pub const ARM_HAND_TOWER_SCENARIO: &str =
     include_str!("../../../../../assets/scenarios/arm-hand-tower.toml");
+/// The embedded drawer and ball (seed 001 Sec. V-A) on the same station.
+pub const ARM_HAND_DRAWER_SCENARIO: &str =
+    include_str!("../../../../../assets/scenarios/arm-hand-drawer.toml");
 
 /// The arm-hand scenario file.
 #[derive(Debug, Clone, Deserialize)]
@@ -227,6 +230,20 @@ pub enum TaskKind {
     /// Seed 001 Sec. V-B: `blocks` copies of the object in a row, stacked one by one on the
     /// mark.
     Tower,
+    /// Seed 001 Sec. V-A: draw the drawer by its handle, put the object (a ball) in it, close
+    /// it.
+    Drawer,
+}
+
+impl TaskKind {
+    /// The name the file gives it.
+    pub fn name(self) -> &'static str {
+        match self {
+            TaskKind::PickPlace => "pick-place",
+            TaskKind::Tower => "tower",
+            TaskKind::Drawer => "drawer",
+        }
+    }
 }
 
 /// Most blocks a tower takes.
@@ -245,8 +262,18 @@ pub struct TaskSettings {
     pub blocks: Option<usize>,
     /// From one block to the next on the table, m (`kind = "tower"` only).
     pub block_spacing_m: Option<[f64; 2]>,
-    /// Where it should end, m (x, y on the table).
-    pub place_at: [f64; 2],
+    /// Where it should end, m (x, y on the table; a pick-place or a tower).
+    pub place_at: Option<[f64; 2]>,
+    /// The drawer (`kind = "drawer"` only).
+    pub drawer: Option<DrawerSpec>,
+    /// How far the operator draws it, m (`kind = "drawer"` only).
+    pub draw_m: Option<f64>,
+    /// Where the object goes in the drawn tray, from its inside's centre (x, y), m
+    /// (`kind = "drawer"` only).
+    pub place_in_tray_m: Option<[f64; 2]>,
+    /// Height of a fixed stand the object rests on at the start, m (0: on the table).
+    #[serde(default)]
+    pub stand_m: f64,
     /// Height of the grasp centre, m.
     pub grasp_height_m: f64,
     /// Approach distance along −x, m.
@@ -271,18 +298,57 @@ impl TaskSettings {
     /// The objects on the table: the object, or a tower's blocks (the first where the object
     /// is, each next one `block_spacing_m` further on).
     pub fn objects(&self) -> Result<Vec<ObjectSpec>> {
-        let first = self.object.spec()?;
+        let mut first = self.object.spec()?;
+        non_negative("task.stand_m", self.stand_m)?;
+        first.base_z = self.stand_m;
+        let kind = self.kind.name();
+        let only = |key: &str, given: bool, for_kind: &str| {
+            if given && kind != for_kind {
+                bail!("`task.{key}` is for `task.kind = \"{for_kind}\"` (this task is a {kind})");
+            }
+            Ok(())
+        };
+        only("blocks", self.blocks.is_some(), "tower")?;
+        only("block_spacing_m", self.block_spacing_m.is_some(), "tower")?;
+        only("drawer", self.drawer.is_some(), "drawer")?;
+        only("draw_m", self.draw_m.is_some(), "drawer")?;
+        only("place_in_tray_m", self.place_in_tray_m.is_some(), "drawer")?;
+        if self.place_at.is_some() == (self.kind == TaskKind::Drawer) {
+            bail!(match self.kind {
+                TaskKind::Drawer => {
+                    "`task.place_at` is not for a drawer (the object goes in the tray: `task.place_in_tray_m`)"
+                }
+                _ => "`task.place_at` is needed: where the object should end",
+            });
+        }
         match self.kind {
-            TaskKind::PickPlace => {
-                for (key, given) in [
-                    ("blocks", self.blocks.is_some()),
-                    ("block_spacing_m", self.block_spacing_m.is_some()),
-                ] {
-                    if given {
-                        bail!(
-                            "`task.{key}` is for `task.kind = \"tower\"` (this task is a pick-place)"
-                        );
-                    }
+            TaskKind::PickPlace => Ok(vec![first]),
+            TaskKind::Drawer => {
+                let d = self
+                    .drawer
+                    .as_ref()
+                    .context("`[task.drawer]` is needed for a drawer")?;
+                d.check().context("`[task.drawer]`")?;
+                let draw = self
+                    .draw_m
+                    .context("`task.draw_m` is needed for a drawer")?;
+                positive("task.draw_m", draw)?;
+                within(
+                    "task.draw_m",
+                    draw,
+                    (0.0, d.travel_m),
+                    "m (`drawer.travel_m`)",
+                )?;
+                let [px, py] = self
+                    .place_in_tray_m
+                    .context("`task.place_in_tray_m` is needed for a drawer")?;
+                let r = first.shape.footprint_radius();
+                let [ix, iy] = d.inner_half_m;
+                if !(px.abs() + r <= ix && py.abs() + r <= iy) {
+                    bail!(
+                        "`task.place_in_tray_m` = [{px}, {py}]: the object ({:.0} mm across) would not fit inside the tray there",
+                        2e3 * r
+                    );
                 }
                 Ok(vec![first])
             }

@@ -35,7 +35,9 @@ use gauntlet_sim::SimArm;
 use nalgebra::{Isometry3, SVector, Vector3};
 use serde::Serialize;
 
-pub use config::{ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandScenario};
+pub use config::{
+    ARM_HAND_DRAWER_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandScenario,
+};
 pub use replay::replay;
 pub use streams::{GLOVE_SENSOR_NAMES, live_scene, recording_info};
 pub use summary::ArmHandSummary;
@@ -148,6 +150,8 @@ pub struct ArmHand {
     /// The objects, and what each is to stand on (a tower's block below; None: the table).
     objects: Vec<gauntlet_physics::ObjectSpec>,
     supports: Vec<Option<usize>>,
+    /// The farthest the drawer was drawn, m.
+    drawn_max_m: f64,
 }
 
 /// Assemble the scenario for `seed`, its arm failing as `faults` say; `recorded` replaces the
@@ -234,7 +238,25 @@ fn assemble(
     let mut map = parts.map;
     map.apply(operator.relaxed(), &mut start_posture)?;
     let tip_errors = map.tip_errors().map(|_| summary::TipErrors::default());
-    let scene = Scene::new(&model, &w.start, &start_posture, &objects, dt)?;
+    let mut scene = Scene::new(&model, &w.start, &start_posture, &objects, dt)?;
+    if s.task.stand_m > 0.0 {
+        // The object's stand: a fixed post under it, narrower than it.
+        for o in &objects {
+            scene.add_fixture(&gauntlet_physics::ObjectSpec {
+                name: format!("{}'s stand", o.name),
+                shape: gauntlet_physics::Shape::Cylinder {
+                    radius: 0.6 * o.shape.footprint_radius(),
+                    half_height: s.task.stand_m / 2.0,
+                },
+                base_z: 0.0,
+                fixed: true,
+                ..o.clone()
+            })?;
+        }
+    }
+    if let Some(d) = &s.task.drawer {
+        scene.add_drawer(d)?;
+    }
     let mut control = HandControl::new(&model, GraspParams::embedded(), dt, &start_posture)?;
     control.set_follow(&start_posture)?;
     control.teleoperate();
@@ -291,10 +313,11 @@ fn assemble(
         supports: (0..objects.len())
             .map(|k| match s.task.kind {
                 config::TaskKind::Tower => k.checked_sub(1),
-                config::TaskKind::PickPlace => None,
+                config::TaskKind::PickPlace | config::TaskKind::Drawer => None,
             })
             .collect(),
         objects,
+        drawn_max_m: 0.0,
     })
 }
 
@@ -305,9 +328,12 @@ impl ArmHand {
         self.servo.base_in_world() * self.chain.forward(q.as_slice())
     }
 
-    /// Height of the top of what object `k` is to stand on: the table (0) or, in a tower, the
-    /// block below as it stands now, m.
+    /// Height of the top of what object `k` is to stand on: the table (0), the drawer's floor,
+    /// or, in a tower, the block below as it stands now, m.
     fn support_top(&self, k: usize) -> f64 {
+        if let Some((_, _, tray)) = self.scene.drawer() {
+            return tray.translation.z;
+        }
         self.supports
             .get(k)
             .copied()
@@ -340,6 +366,7 @@ impl ArmHand {
                 .object_pose(focus)
                 .map_or(Vector3::zeros(), |p| p.translation.vector),
             support_top,
+            drawer_opening: self.scene.drawer().map_or(0.0, |d| d.1),
             mode: self.control.mode(),
             torque_joints: self.control.torque_joints(),
             closing: self.preshape.closing_dofs(),
@@ -595,15 +622,19 @@ impl gauntlet_runtime::Scenario for ArmHand {
         self.state.extend_from_slice(sc.velocities());
         self.state.extend_from_slice(sc.tau_ext());
         tap.record(Stage::HandState(0), t, &self.state);
-        for k in 0..self.goals.len() {
-            if let Some(p) = sc.object_pose(k) {
-                let (v, q) = (p.translation.vector, p.rotation);
-                tap.record(
-                    Stage::ObjectPose(k as u8),
-                    t,
-                    &[v.x, v.y, v.z, q.i, q.j, q.k, q.w],
-                );
-            }
+        let drawer = sc.drawer().map(|(_, opening, tray)| {
+            self.drawn_max_m = self.drawn_max_m.max(opening);
+            tray
+        });
+        // The objects' poses, then the drawer's tray's.
+        let poses = (0..self.goals.len()).filter_map(|k| sc.object_pose(k));
+        for (k, p) in poses.chain(drawer).enumerate() {
+            let (v, q) = (p.translation.vector, p.rotation);
+            tap.record(
+                Stage::ObjectPose(k as u8),
+                t,
+                &[v.x, v.y, v.z, q.i, q.j, q.k, q.w],
+            );
         }
         // The torques of a hold: closing joints, the object off the table in the hand, held
         // still (the operator keeping the arm still; a replay has no operator and no figure).

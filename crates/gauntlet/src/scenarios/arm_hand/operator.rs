@@ -46,6 +46,10 @@ pub enum Action {
     Keep(f64),
     /// Turn to object `k` (a tower's next block): the one the operator watches and carries.
     Focus(usize),
+    /// Move the drawer (drawing it by its handle in the hand, or pushing it with the palm) until
+    /// it is drawn this far, m: the operator watches the drawer, not the palm, and moves the
+    /// palm along x only.
+    Draw(f64),
 }
 
 /// The posture the operator holds the glove hand in.
@@ -82,6 +86,8 @@ pub struct View {
     pub object: Vector3<f64>,
     /// Height of the top of what that object is to stand on (the table: 0), m.
     pub support_top: f64,
+    /// How far the drawer is drawn (none: 0), m.
+    pub drawer_opening: f64,
     /// The hand's mode.
     pub mode: Mode,
     /// Joints in torque control, and how many the grasp closes.
@@ -256,7 +262,11 @@ impl Operator {
         let mut steer = None;
         if let Some(&(_, action)) = self.plan.get(self.at) {
             match action {
-                Action::Steer(_) | Action::Carry(_) | Action::SetDown(_) | Action::Withdraw(_) => {
+                Action::Steer(_)
+                | Action::Carry(_)
+                | Action::SetDown(_)
+                | Action::Withdraw(_)
+                | Action::Draw(_) => {
                     let palm = view.palm.translation.vector;
                     let e = match action {
                         Action::Carry(goal) => goal - view.object,
@@ -265,6 +275,8 @@ impl Operator {
                         }
                         Action::Steer(goal) => goal - palm,
                         Action::Withdraw(by) => *self.from.get_or_insert(palm + by) - palm,
+                        // Drawn further as the palm goes toward −x.
+                        Action::Draw(to) => Vector3::new(view.drawer_opening - to, 0.0, 0.0),
                         _ => unreachable!("only these are steered"),
                     };
                     steer = Some(e);

@@ -1,12 +1,13 @@
 //! The arm-hand task's waypoints and the plan the simulated operator follows: seed 001's pick
 //! and place with the buttons, the autograsp, and the holds that compare holding torques; or
-//! its tower, the same pick and place block after block, each set down on the one before.
+//! its tower, the same pick and place block after block, each set down on the one before; or
+//! its drawer: draw it by the handle, put the ball in, push it closed.
 
 use gauntlet_hands::Preshape;
 use gauntlet_physics::{ObjectSpec, from_the_side, grasp_pose};
 use nalgebra::{Isometry3, Vector3};
 
-use super::config::{ArmHandScenario, MAX_BLOCKS};
+use super::config::{ArmHandScenario, MAX_BLOCKS, TaskKind};
 use super::operator::{Action, Posture, Wait};
 
 /// The step that turns the operator to a tower's next block.
@@ -24,7 +25,22 @@ pub(super) struct Waypoints {
 /// Where each object should end: the mark, or for a tower's `k`-th block the top of the
 /// `k` below it (the object's centre, world, m).
 pub(super) fn goals(s: &ArmHandScenario, objects: &[ObjectSpec]) -> Vec<Vector3<f64>> {
-    let [px, py] = s.task.place_at;
+    if let (Some(d), Some(draw), Some([px, py])) =
+        (&s.task.drawer, s.task.draw_m, s.task.place_in_tray_m)
+    {
+        // In the tray drawn `draw_m`, on its floor.
+        return objects
+            .iter()
+            .map(|o| {
+                Vector3::new(
+                    d.at[0] - draw + px,
+                    d.at[1] + py,
+                    d.floor_z + o.shape.rest_height(),
+                )
+            })
+            .collect();
+    }
+    let [px, py] = s.task.place_at.unwrap_or_default();
     let mut floor = 0.0;
     objects
         .iter()
@@ -55,6 +71,9 @@ pub(super) fn waypoints(
     let up = Vector3::new(0.0, 0.0, t.lift_m);
     let above = Vector3::new(0.0, 0.0, t.start_above_m);
     let goals = goals(s, objects);
+    if let (TaskKind::Drawer, Some(object), Some(goal)) = (t.kind, objects.first(), goals.first()) {
+        return drawer(s, &at, object, goal);
+    }
     let mut start = None;
     let mut plan = Vec::new();
     for (k, (object, goal)) in objects.iter().zip(&goals).enumerate() {
@@ -120,6 +139,70 @@ pub(super) fn waypoints(
     }
     Waypoints {
         start: Isometry3::from_parts(start.unwrap_or_default().into(), rot),
+        plan,
+    }
+}
+
+/// Seed 001 Sec. V-A: the handle grasped like any object and drawn; the ball picked, carried
+/// over the tray, set down on its floor and let go; the palm behind the drawn handle pushes the
+/// drawer closed.
+fn drawer(
+    s: &ArmHandScenario,
+    at: &dyn Fn(f64, f64, f64) -> Isometry3<f64>,
+    object: &ObjectSpec,
+    goal: &Vector3<f64>,
+) -> Waypoints {
+    let t = &s.task;
+    let (draw, h) = (t.draw_m.unwrap_or_default(), t.grasp_height_m);
+    let back = Vector3::new(-t.approach_m, 0.0, 0.0);
+    let short = Vector3::new(t.standoff_m, 0.0, 0.0);
+    let up = Vector3::new(0.0, 0.0, t.lift_m);
+    let above = Vector3::new(0.0, 0.0, t.start_above_m);
+    let handle_at = |opening: f64| {
+        let [x, y] = t.drawer.as_ref().map_or([0.0; 2], |d| d.handle_at(opening));
+        at(x, y, h).translation.vector
+    };
+    let (handle, drawn) = (handle_at(0.0), handle_at(draw));
+    let [ox, oy] = object.at;
+    let grasp = at(ox, oy, h).translation.vector;
+    let mark = goal - Vector3::new(0.0, 0.0, 0.001);
+    let down = Vector3::new(goal.x, goal.y, object.shape.rest_height() - 0.001);
+    let plan = vec![
+        ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
+        ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
+        ("descend to the handle", Action::Steer(handle + back)),
+        ("approach the handle", Action::Steer(handle - short)),
+        ("grasp the handle (button 3)", Action::Press(2, Wait::Grasp)),
+        ("draw the drawer", Action::Draw(draw)),
+        (
+            "let go of the handle: full teleoperation (button 1)",
+            Action::Press(0, Wait::Open),
+        ),
+        ("withdraw", Action::Withdraw(back)),
+        ("clear", Action::Withdraw(up)),
+        ("over the ball", Action::Steer(grasp + back + above)),
+        ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
+        ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
+        ("descend", Action::Steer(grasp + back)),
+        ("approach", Action::Steer(grasp - short)),
+        ("autonomous grasp (button 3)", Action::Press(2, Wait::Grasp)),
+        ("lift", Action::Steer(grasp - short + up)),
+        ("carry over the tray", Action::Carry(mark + up)),
+        ("set down in the tray", Action::SetDown(down)),
+        (
+            "let go: full teleoperation (button 1)",
+            Action::Press(0, Wait::Open),
+        ),
+        // Up first: the palm is inside the tray's walls.
+        ("clear", Action::Withdraw(up)),
+        ("withdraw", Action::Withdraw(back)),
+        ("behind the handle", Action::Steer(drawn + back + above)),
+        ("down behind the handle", Action::Steer(drawn + back)),
+        ("close the drawer", Action::Draw(0.0)),
+        ("withdraw", Action::Withdraw(back)),
+    ];
+    Waypoints {
+        start: Isometry3::from_parts((handle + back + above).into(), from_the_side()),
         plan,
     }
 }

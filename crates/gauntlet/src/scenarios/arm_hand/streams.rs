@@ -200,7 +200,10 @@ pub fn streams(a: &ArmHand) -> Vec<StreamSpec> {
             joint_kind(vec!["hand_eye".to_owned()], JointField::Position),
         ),
     ];
-    let frames = object_frames(a.goals.len());
+    let mut frames = object_frames(a.goals.len());
+    if a.scene.drawer().is_some() {
+        frames.push("drawer".to_owned());
+    }
     streams.extend(frames.iter().enumerate().map(|(k, frame)| {
         StreamSpec::new(
             Stage::ObjectPose(k as u8),
@@ -263,15 +266,19 @@ pub fn live_scene(s: &ArmHandScenario) -> crate::live::Scene {
             rgba: [0.6, 0.45, 0.3, 1.0],
         })
         .collect();
-    let [px, py] = s.task.place_at;
-    boxes.push(ViewBox {
-        id: "place mark".into(),
-        frame: "world".into(),
-        locked: false,
-        center: [px, py, 0.0005],
-        size: [0.06, 0.06, 0.001],
-        rgba: [0.2, 0.8, 0.3, 0.8],
-    });
+    if let Some([px, py]) = s.task.place_at {
+        boxes.push(ViewBox {
+            id: "place mark".into(),
+            frame: "world".into(),
+            locked: false,
+            center: [px, py, 0.0005],
+            size: [0.06, 0.06, 0.001],
+            rgba: [0.2, 0.8, 0.3, 0.8],
+        });
+    }
+    if let Some(d) = &s.task.drawer {
+        boxes.extend(drawer_boxes(d));
+    }
     let objects = s.task.objects().unwrap_or_default();
     for (o, frame) in objects.iter().zip(object_frames(objects.len())) {
         let w = 2.0 * o.shape.footprint_radius();
@@ -303,4 +310,45 @@ pub fn live_scene(s: &ArmHandScenario) -> crate::live::Scene {
             tool: "arm/tool0".into(),
         },
     }
+}
+
+/// The drawer as the live view draws it: the cabinet's top (world), the tray and its handle
+/// (locked to the recorded `drawer` frame, the tray's inside centre on its floor).
+fn drawer_boxes(d: &gauntlet_physics::DrawerSpec) -> Vec<crate::live::ViewBox> {
+    let [ix, iy] = d.inner_half_m;
+    let (w, h) = (0.005, &d.handle);
+    let part =
+        |id: &str, frame: &str, center: [f64; 3], size: [f64; 3], rgba| crate::live::ViewBox {
+            id: id.into(),
+            frame: frame.into(),
+            locked: frame != "world",
+            center,
+            size,
+            rgba,
+        };
+    let wood = [0.55, 0.4, 0.25, 1.0];
+    let post_x = -ix - w - h.gap_m - h.radius;
+    vec![
+        part(
+            "cabinet top",
+            "world",
+            [d.at[0], d.at[1], d.floor_z + d.roof_clearance_m + w / 2.0],
+            [2.0 * (ix + w), 2.0 * (iy + w) + 0.02, w],
+            [0.5, 0.5, 0.55, 0.6],
+        ),
+        part(
+            "tray",
+            "drawer",
+            [0.0, 0.0, (d.wall_m - 0.01) / 2.0],
+            [2.0 * (ix + w), 2.0 * (iy + w), d.wall_m + 0.01],
+            wood,
+        ),
+        part(
+            "handle",
+            "drawer",
+            [post_x, 0.0, h.foot_z - d.floor_z + h.height / 2.0],
+            [2.0 * h.radius, 2.0 * h.radius, h.height],
+            wood,
+        ),
+    ]
 }

@@ -1,6 +1,6 @@
 //! What an arm-hand run measured, from the scenario's state and the runtime's figures.
 
-use gauntlet_physics::ObjectEvents;
+use gauntlet_physics::{ObjectEvents, Shape};
 use gauntlet_runtime::{Percentiles, RecordingSummary, RunStats};
 use gauntlet_servo::ServoCounts;
 use nalgebra::{Isometry3, Vector3};
@@ -36,6 +36,9 @@ pub struct ArmHandSummary {
     pub tilt_deg: f64,
     /// A tower: blocks stacked in order from the bottom, and how many there are.
     pub blocks_stacked: Option<[usize; 2]>,
+    /// The drawer (seed 001 Sec. V-A): how far it was drawn, how far open it was left, whether
+    /// the object lies in its tray.
+    pub drawer: Option<DrawerOutcome>,
     /// Where each object's centre ended (world, m).
     pub objects_at_m: Vec<[f64; 3]>,
     /// Times the object fell from the hand (a tower: any block).
@@ -93,6 +96,20 @@ pub struct ArmHandSummary {
     pub recording_error: Option<String>,
 }
 
+/// What became of the drawer.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct DrawerOutcome {
+    /// The farthest it was drawn, mm.
+    pub drawn_max_mm: f64,
+    /// How far open it was at the end, mm.
+    pub open_at_end_mm: f64,
+    /// The object lies inside its tray, on the floor.
+    pub object_in_tray: bool,
+}
+
+/// A drawer left open less than this is closed, m.
+const CLOSED_M: f64 = 0.005;
+
 /// Where an object ended against where it should.
 #[derive(Debug, Clone, Copy, Default)]
 struct Placement {
@@ -115,13 +132,19 @@ impl Placement {
     }
 }
 
-/// Every object's placement.
-fn placements(a: &ArmHand) -> Vec<Placement> {
+/// Every object's placement (in a drawer: against its place in the tray as the tray ended).
+fn placements(s: &ArmHandScenario, a: &ArmHand) -> Vec<Placement> {
     a.goals
         .iter()
         .enumerate()
         .map(|(k, goal)| {
             let pose = a.scene.object_pose(k).unwrap_or_else(Isometry3::identity);
+            let goal = match (a.scene.drawer(), s.task.place_in_tray_m) {
+                (Some((_, _, tray)), Some([px, py])) => {
+                    tray.translation.vector + Vector3::new(px, py, goal.z - tray.translation.z)
+                }
+                _ => *goal,
+            };
             let off = pose.translation.vector - goal;
             // Where it should stand: on the table, or on its support as that one ended.
             let base = a.support_top(k);
@@ -130,11 +153,15 @@ fn placements(a: &ArmHand) -> Vec<Placement> {
                 at: pose.translation.vector,
                 off_mm: off.xy().norm() * 1e3,
                 rise_mm: (pose.translation.z - base - rest) * 1e3,
-                tilt_deg: (pose.rotation * Vector3::z())
-                    .dot(&Vector3::z())
-                    .clamp(-1.0, 1.0)
-                    .acos()
-                    .to_degrees(),
+                // A ball has no upright.
+                tilt_deg: match a.objects[k].shape {
+                    Shape::Ball { .. } => 0.0,
+                    _ => (pose.rotation * Vector3::z())
+                        .dot(&Vector3::z())
+                        .clamp(-1.0, 1.0)
+                        .acos()
+                        .to_degrees(),
+                },
             }
         })
         .collect()
@@ -197,7 +224,7 @@ pub(super) fn summarise(
     seed: u64,
     run: &RunStats,
 ) -> ArmHandSummary {
-    let placed = placements(a);
+    let placed = placements(s, a);
     // The pick-place's object, or the tower's worst-placed block.
     let worst = placed
         .iter()
@@ -222,6 +249,18 @@ pub(super) fn summarise(
             .take_while(|p| p.stacked(s.task.place_tolerance_m))
             .count();
         [stacked, placed.len()]
+    });
+    let drawer = a.scene.drawer().map(|(spec, opening, tray)| {
+        let inside = (0..a.goals.len()).all(|k| {
+            let at = a.scene.object_pose(k).map(|p| p.translation.vector);
+            let rest = a.objects[k].shape.rest_height();
+            at.is_some_and(|p| spec.holds(&tray, &p, rest))
+        });
+        DrawerOutcome {
+            drawn_max_mm: a.drawn_max_m * 1e3,
+            open_at_end_mm: opening * 1e3,
+            object_in_tray: inside,
+        }
     });
     let counts = a.servo.counts().clone();
     let invalid = counts.invalid_configurations_sent;
@@ -263,6 +302,20 @@ pub(super) fn summarise(
             p.rise_mm,
             p.tilt_deg
         ))
+    } else if let Some(d) = drawer.filter(|d| !d.object_in_tray) {
+        let p = worst.at;
+        Some(format!(
+            "the object is not in the drawer (it lies at {:.3}, {:.3}, {:.3}; the drawer drawn {:.0} mm at most)",
+            p.x, p.y, p.z, d.drawn_max_mm
+        ))
+    } else if let Some(d) = drawer.filter(|d| d.open_at_end_mm > CLOSED_M * 1e3) {
+        Some(format!(
+            "the drawer was left {:.1} mm open",
+            d.open_at_end_mm
+        ))
+    } else if drawer.is_some() {
+        // In the tray and the tray closed: the ball rolls where the tray's moves take it.
+        None
     } else if placement_error_mm > s.task.place_tolerance_m * 1e3 {
         Some(format!(
             "the object rests {placement_error_mm:.1} mm from the mark (tolerance {:.0} mm)",
@@ -287,6 +340,7 @@ pub(super) fn summarise(
         placement_error_mm,
         tilt_deg,
         blocks_stacked: tower,
+        drawer,
         objects_at_m: placed.iter().map(|p| [p.at.x, p.at.y, p.at.z]).collect(),
         drops: events.drops,
         slips: events.slips,
