@@ -189,9 +189,14 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
     let t = &mut text;
     out!(t, "scenario            {} (seed {})", s.scenario, s.seed);
     task_line(t, &s.failure, s.interrupted, s.halted_in_s);
+    let from = if s.drawer.is_some() {
+        "where it was set down in the tray (it rolls as the tray moves)"
+    } else {
+        "the mark"
+    };
     out!(
         t,
-        "placement error     {:.1} mm from the mark, {:.1} deg from upright",
+        "placement error     {:.1} mm from {from}, {:.1} deg from upright",
         s.placement_error_mm,
         s.tilt_deg
     );
@@ -204,7 +209,7 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
     if let Some(d) = s.drawer {
         out!(
             t,
-            "drawer              drawn {:.0} mm at most, {:.1} mm open at the end; the object {} the tray (placement: in the tray)",
+            "drawer              drawn {:.0} mm at most, {:.1} mm open at the end; the object {} the tray",
             d.drawn_max_mm,
             d.open_at_end_mm,
             if d.object_in_tray { "in" } else { "not in" }

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use gauntlet::replay::{Recording, replay};
 use gauntlet::scenarios::RunOptions;
 use gauntlet::scenarios::arm_hand::{
-    self, ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandSummary,
+    self, ARM_HAND_DRAWER_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandSummary,
 };
 use gauntlet_record::JointStateMsg;
 
@@ -124,15 +124,7 @@ fn the_can_is_picked_by_the_autograsp_and_placed_and_the_run_replays_bit_for_bit
     // Every step's arm command and hand torques.
     assert_eq!(report.commands, 2 * s.steps);
     assert!(report.reproduced(), "{:?}", report.first_mismatch);
-
-    // The same readings through a SpaceMouse of another speed give other commands: the
-    // check can fail.
-    let other =
-        common::with_scenario_edited(&path, "translation_m_s = 0.12", "translation_m_s = 0.11");
-    let report = replay(&other).expect("replays");
-    assert!(!report.reproduced());
-    let m = report.first_mismatch.expect("a mismatch");
-    assert_eq!(m.topic, "/arm/command", "{m:?}");
+    // (That a changed scenario does not replay is shown on the tower's short recording below.)
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -425,8 +417,15 @@ fn two_blocks_are_stacked_into_a_tower_and_a_tower_replays_bit_for_bit() {
     let report = replay(&Recording::open(&path).expect("opens")).expect("replays");
     assert_eq!(report.scenario, "arm-hand");
     assert_eq!(report.commands, 2 * r.steps);
-    // (That a changed scenario does not replay is shown on the pick and place above.)
     assert!(report.reproduced(), "{:?}", report.first_mismatch);
+    // The same readings through a SpaceMouse of another speed give other commands: the
+    // check can fail.
+    let other =
+        common::with_scenario_edited(&path, "translation_m_s = 0.12", "translation_m_s = 0.11");
+    let report = replay(&other).expect("replays");
+    assert!(!report.reproduced());
+    let m = report.first_mismatch.expect("a mismatch");
+    assert_eq!(m.topic, "/arm/command", "{m:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -467,4 +466,81 @@ fn a_tower_is_refused_what_it_cannot_stack_by_name() {
     let (code, out, _) = gauntlet(&["run", "arm-hand-tower", "--show-default-config"], "");
     assert_eq!(code, 0);
     assert_eq!(out, ARM_HAND_TOWER_SCENARIO);
+}
+
+#[test]
+fn the_drawer_is_drawn_by_its_handle_and_stays_drawn_and_the_run_replays_bit_for_bit() {
+    // Seed 001's drawer, short: its first 11 s (the handle grasped, the drawer drawn 150 mm, the
+    // handle let go; the operator gives the autograsp 1.5 s instead of 3), recorded and
+    // replayed. The whole task (the ball put in, the drawer pushed closed) is measured in the
+    // README over twelve seeds, in release.
+    let dir = temp("drawer");
+    let path = dir.join("run.mcap");
+    let short = ARM_HAND_DRAWER_SCENARIO
+        .replace("time_limit_s = 120.0", "time_limit_s = 11.0")
+        .replace("grasp_wait_s = 3.0", "grasp_wait_s = 1.5");
+    assert!(short.contains("time_limit_s = 11.0") && short.contains("grasp_wait_s = 1.5"));
+    let s = record(&short, &path);
+    let failure = s.failure.clone().unwrap_or_default();
+    assert!(failure.contains("reached at `withdraw`"), "{failure}");
+    let d = s.drawer.expect("a drawer");
+    // Drawn as far as the operator meant, and left there by the slide's friction.
+    assert!((d.drawn_max_mm - 150.0).abs() < 5.0, "{d:?}");
+    assert!(d.open_at_end_mm > 140.0 && !d.object_in_tray, "{d:?}");
+    assert_eq!(s.hand.presses, [2, 1, 1]);
+    assert!(
+        s.hand_results.iter().any(|(_, what, _, _)| what == "grasp"),
+        "{:?}",
+        s.hand_results
+    );
+    assert_eq!((s.drops, s.invalid_configurations_sent), (0, 0));
+    let all = messages(&path);
+    for topic in ["/object/pose", "/drawer/pose"] {
+        assert_eq!(
+            all.iter().filter(|(t, _, _)| t == topic).count() as u64,
+            s.steps,
+            "{topic}"
+        );
+    }
+    let report = replay(&Recording::open(&path).expect("opens")).expect("replays");
+    assert_eq!(report.commands, 2 * s.steps);
+    assert!(report.reproduced(), "{:?}", report.first_mismatch);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_drawer_is_refused_what_does_not_fit_by_name() {
+    let refused = |from: &str, to: &str| {
+        let text = ARM_HAND_DRAWER_SCENARIO.replace(from, to);
+        assert_ne!(text, ARM_HAND_DRAWER_SCENARIO, "{from}");
+        let e = arm_hand::run(&text, "test", RunOptions::default(), &mut ()).expect_err("refused");
+        format!("{e:#}")
+    };
+    let err = refused("draw_m = 0.15", "draw_m = 0.2");
+    assert!(err.contains("task.draw_m") && err.contains("0.16"), "{err}");
+    let err = refused(
+        "place_in_tray_m = [0.01, 0.01]",
+        "place_in_tray_m = [0.05, 0.0]",
+    );
+    assert!(
+        err.contains("place_in_tray_m") && err.contains("not fit"),
+        "{err}"
+    );
+    let err = refused("draw_m = 0.15", "draw_m = 0.15\nplace_at = [0.1, 0.0]");
+    assert!(err.contains("`task.place_at` is not for a drawer"), "{err}");
+    let err = refused("gap_m = 0.045", "gap_m = 0.045, colour = 1");
+    assert!(err.contains("colour"), "{err}");
+    let err = refused("roof_clearance_m = 0.09", "roof_clearance_m = 0.01");
+    assert!(err.contains("drawer.roof_clearance_m"), "{err}");
+    // A pick-place has no drawer.
+    let text = ARM_HAND_SCENARIO.replace(
+        "kind = \"pick-place\"",
+        "kind = \"pick-place\"\ndraw_m = 0.1",
+    );
+    let e = arm_hand::run(&text, "test", RunOptions::default(), &mut ()).expect_err("refused");
+    let err = format!("{e:#}");
+    assert!(err.contains("`task.draw_m` is for"), "{err}");
+    let (code, out, _) = gauntlet(&["run", "arm-hand-drawer", "--show-default-config"], "");
+    assert_eq!(code, 0);
+    assert_eq!(out, ARM_HAND_DRAWER_SCENARIO);
 }
