@@ -1,6 +1,6 @@
-//! The seeds' objects (seed 001: a ball, a drawer with a handle, seven circular blocks for a
-//! tower; seed 002: a prism and a box; blocks and a cylinder for the preshapes) as data, and
-//! what happens to them in a hand: held, dropped, slipping.
+//! The seeds' objects (seed 001: a ball, seven circular blocks for a tower — its drawer is in
+//! `drawer.rs`; seed 002: a prism and a box; blocks and a cylinder for the preshapes) as data,
+//! and what happens to them in a hand: held, dropped, slipping.
 
 use nalgebra::Vector3;
 use serde::Deserialize;
