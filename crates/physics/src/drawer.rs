@@ -115,6 +115,19 @@ impl DrawerSpec {
         Ok(())
     }
 
+    /// The cabinet's top, a box over the closed tray: its centre and its full size (world, m).
+    pub fn cabinet_top(&self) -> ([f64; 3], [f64; 3]) {
+        let [ix, iy] = self.inner_half_m;
+        (
+            [
+                self.at[0],
+                self.at[1],
+                self.floor_z + self.roof_clearance_m + WALL_M / 2.0,
+            ],
+            [2.0 * (ix + WALL_M), 2.0 * (iy + WALL_M) + 0.02, WALL_M],
+        )
+    }
+
     /// The handle post's axis (x, y) when the tray is drawn `opening` m, world.
     pub fn handle_at(&self, opening: f64) -> [f64; 2] {
         let h = &self.handle;
@@ -163,8 +176,9 @@ impl Drawer {
         let (z, wall, h) = (spec.floor_z, spec.wall_m, &spec.handle);
         // The cabinet: its top over the closed tray, from the tray's front wall back.
         let cabinet = world.insert_body(RigidBodyBuilder::fixed());
-        let roof = ColliderBuilder::cuboid(ix + WALL_M, iy + WALL_M + 0.01, WALL_M / 2.0)
-            .translation(Vector::new(x, y, z + spec.roof_clearance_m + WALL_M / 2.0))
+        let ([cx, cy, cz], [sx, sy, sz]) = spec.cabinet_top();
+        let roof = ColliderBuilder::cuboid(sx / 2.0, sy / 2.0, sz / 2.0)
+            .translation(Vector::new(cx, cy, cz))
             .friction(0.6);
         world.insert_collider(roof, Some(cabinet));
         // The tray, its frame at the inside's centre on the floor.

@@ -429,14 +429,17 @@ fn two_blocks_are_stacked_into_a_tower_and_a_tower_replays_bit_for_bit() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// The error a scenario edited from `from` to `to` is refused with.
+fn refused_edit(scenario: &str, from: &str, to: &str) -> String {
+    let text = scenario.replace(from, to);
+    assert_ne!(text, scenario, "{from}");
+    let e = arm_hand::run(&text, "test", RunOptions::default(), &mut ()).expect_err("refused");
+    format!("{e:#}")
+}
+
 #[test]
 fn a_tower_is_refused_what_it_cannot_stack_by_name() {
-    let refused = |from: &str, to: &str| {
-        let text = ARM_HAND_TOWER_SCENARIO.replace(from, to);
-        assert_ne!(text, ARM_HAND_TOWER_SCENARIO, "{from}");
-        let e = arm_hand::run(&text, "test", RunOptions::default(), &mut ()).expect_err("refused");
-        format!("{e:#}")
-    };
+    let refused = |from: &str, to: &str| refused_edit(ARM_HAND_TOWER_SCENARIO, from, to);
     let err = refused("blocks = 7", "blocks = 0");
     assert!(
         err.contains("task.blocks") && err.contains("1 to 12"),
@@ -458,10 +461,11 @@ fn a_tower_is_refused_what_it_cannot_stack_by_name() {
     let err = refused("blocks = 7\n", "");
     assert!(err.contains("`task.blocks` is needed"), "{err}");
     // A pick-place has no blocks.
-    let text =
-        ARM_HAND_SCENARIO.replace("kind = \"pick-place\"", "kind = \"pick-place\"\nblocks = 3");
-    let e = arm_hand::run(&text, "test", RunOptions::default(), &mut ()).expect_err("refused");
-    let err = format!("{e:#}");
+    let err = refused_edit(
+        ARM_HAND_SCENARIO,
+        "kind = \"pick-place\"",
+        "kind = \"pick-place\"\nblocks = 3",
+    );
     assert!(err.contains("`task.blocks` is for"), "{err}");
     let (code, out, _) = gauntlet(&["run", "arm-hand-tower", "--show-default-config"], "");
     assert_eq!(code, 0);
@@ -510,12 +514,7 @@ fn the_drawer_is_drawn_by_its_handle_and_stays_drawn_and_the_run_replays_bit_for
 
 #[test]
 fn a_drawer_is_refused_what_does_not_fit_by_name() {
-    let refused = |from: &str, to: &str| {
-        let text = ARM_HAND_DRAWER_SCENARIO.replace(from, to);
-        assert_ne!(text, ARM_HAND_DRAWER_SCENARIO, "{from}");
-        let e = arm_hand::run(&text, "test", RunOptions::default(), &mut ()).expect_err("refused");
-        format!("{e:#}")
-    };
+    let refused = |from: &str, to: &str| refused_edit(ARM_HAND_DRAWER_SCENARIO, from, to);
     let err = refused("draw_m = 0.15", "draw_m = 0.2");
     assert!(err.contains("task.draw_m") && err.contains("0.16"), "{err}");
     let err = refused(
@@ -533,12 +532,11 @@ fn a_drawer_is_refused_what_does_not_fit_by_name() {
     let err = refused("roof_clearance_m = 0.09", "roof_clearance_m = 0.01");
     assert!(err.contains("drawer.roof_clearance_m"), "{err}");
     // A pick-place has no drawer.
-    let text = ARM_HAND_SCENARIO.replace(
+    let err = refused_edit(
+        ARM_HAND_SCENARIO,
         "kind = \"pick-place\"",
         "kind = \"pick-place\"\ndraw_m = 0.1",
     );
-    let e = arm_hand::run(&text, "test", RunOptions::default(), &mut ()).expect_err("refused");
-    let err = format!("{e:#}");
     assert!(err.contains("`task.draw_m` is for"), "{err}");
     let (code, out, _) = gauntlet(&["run", "arm-hand-drawer", "--show-default-config"], "");
     assert_eq!(code, 0);

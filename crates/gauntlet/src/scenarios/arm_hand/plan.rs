@@ -22,6 +22,26 @@ pub(super) struct Waypoints {
     pub(super) plan: Vec<(&'static str, Action)>,
 }
 
+/// The names of a take's last three steps (descend, approach, grasp) for an object.
+const TAKE: [&str; 3] = ["descend", "approach", "autonomous grasp (button 3)"];
+
+/// Taking an object as seed 001's operator does: button 1 (autonomous), button 2 (the
+/// preshape), down to the approach, up to the grasp pose, button 3 (the autograsp), the last
+/// three steps named `names`.
+fn take(
+    approach: Vector3<f64>,
+    grasp: Vector3<f64>,
+    names: [&'static str; 3],
+) -> [(&'static str, Action); 5] {
+    [
+        ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
+        ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
+        (names[0], Action::Steer(approach)),
+        (names[1], Action::Steer(grasp)),
+        (names[2], Action::Press(2, Wait::Grasp)),
+    ]
+}
+
 /// Where each object should end: the mark, or for a tower's `k`-th block the top of the
 /// `k` below it (the object's centre, world, m).
 pub(super) fn goals(s: &ArmHandScenario, objects: &[ObjectSpec]) -> Vec<Vector3<f64>> {
@@ -98,12 +118,8 @@ pub(super) fn waypoints(
             // From over the last one, back over this one's approach (above the others).
             plan.push(("over the next", Action::Steer(approach + above)));
         }
+        plan.extend(take(approach, grasp, TAKE));
         plan.extend([
-            ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
-            ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
-            ("descend", Action::Steer(approach)),
-            ("approach", Action::Steer(grasp)),
-            ("autonomous grasp (button 3)", Action::Press(2, Wait::Grasp)),
             ("lift", Action::Steer(grasp + rise)),
             ("carry", Action::Carry(mark + up)),
         ]);
@@ -167,12 +183,13 @@ fn drawer(
     let grasp = at(ox, oy, h).translation.vector;
     let mark = goal - Vector3::new(0.0, 0.0, 0.001);
     let down = Vector3::new(goal.x, goal.y, object.shape.rest_height() - 0.001);
-    let plan = vec![
-        ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
-        ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
-        ("descend to the handle", Action::Steer(handle + back)),
-        ("approach the handle", Action::Steer(handle - short)),
-        ("grasp the handle (button 3)", Action::Press(2, Wait::Grasp)),
+    let handle_names = [
+        "descend to the handle",
+        "approach the handle",
+        "grasp the handle (button 3)",
+    ];
+    let mut plan = Vec::from(take(handle + back, handle - short, handle_names));
+    plan.extend([
         ("draw the drawer", Action::Draw(draw)),
         (
             "let go of the handle: full teleoperation (button 1)",
@@ -181,11 +198,9 @@ fn drawer(
         ("withdraw", Action::Withdraw(back)),
         ("clear", Action::Withdraw(up)),
         ("over the ball", Action::Steer(grasp + back + above)),
-        ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
-        ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
-        ("descend", Action::Steer(grasp + back)),
-        ("approach", Action::Steer(grasp - short)),
-        ("autonomous grasp (button 3)", Action::Press(2, Wait::Grasp)),
+    ]);
+    plan.extend(take(grasp + back, grasp - short, TAKE));
+    plan.extend([
         ("lift", Action::Steer(grasp - short + up)),
         ("carry over the tray", Action::Carry(mark + up)),
         ("set down in the tray", Action::SetDown(down)),
@@ -200,7 +215,7 @@ fn drawer(
         ("down behind the handle", Action::Steer(drawn + back)),
         ("close the drawer", Action::Draw(0.0)),
         ("withdraw", Action::Withdraw(back)),
-    ];
+    ]);
     Waypoints {
         start: Isometry3::from_parts((handle + back + above).into(), from_the_side()),
         plan,

@@ -17,7 +17,7 @@ pub(super) fn guard(s: &ArmHandScenario, home: SVector<f64, 6>) -> Result<Config
     checker
         .add_robot("arm", URDF, BASE, TIP, base_in_world(s))
         .context("robot model")?;
-    for b in scene_boxes() {
+    for b in scene_boxes(s) {
         checker.add_box(b)?;
     }
     if let Some(c) = checker.check(&[home.as_slice()]) {
@@ -38,14 +38,24 @@ pub(super) fn guard(s: &ArmHandScenario, home: SVector<f64, 6>) -> Result<Config
     ))
 }
 
-/// The table the hand works on (its top at z = 0), for the arm's collision guard. The hand and
-/// the objects are the physics' business.
-pub(crate) fn scene_boxes() -> Vec<SceneBox> {
-    vec![SceneBox {
+/// The table the hand works on (its top at z = 0) and a drawer's cabinet top, for the arm's
+/// collision guard. The hand, the objects and the drawer's moving tray are the physics'
+/// business.
+pub(crate) fn scene_boxes(s: &ArmHandScenario) -> Vec<SceneBox> {
+    let mut boxes = vec![SceneBox {
         name: "table",
         center: [0.0, 0.0, -0.02],
         size: [0.8, 0.6, 0.04],
-    }]
+    }];
+    if let Some(d) = &s.task.drawer {
+        let (center, size) = d.cabinet_top();
+        boxes.push(SceneBox {
+            name: "cabinet top",
+            center,
+            size,
+        });
+    }
+    boxes
 }
 
 pub(super) fn base_in_world(s: &ArmHandScenario) -> Isometry3<f64> {

@@ -255,7 +255,7 @@ pub fn recording_info(
 /// flange.
 pub fn live_scene(s: &ArmHandScenario) -> crate::live::Scene {
     use crate::live::{CameraRule, Scene, ViewBox};
-    let mut boxes: Vec<ViewBox> = scene_boxes()
+    let mut boxes: Vec<ViewBox> = scene_boxes(s)
         .into_iter()
         .map(|b| ViewBox {
             id: b.name.to_owned(),
@@ -312,43 +312,31 @@ pub fn live_scene(s: &ArmHandScenario) -> crate::live::Scene {
     }
 }
 
-/// The drawer as the live view draws it: the cabinet's top (world), the tray and its handle
-/// (locked to the recorded `drawer` frame, the tray's inside centre on its floor).
+/// The drawer's tray and its handle as the live view draws them, locked to the recorded
+/// `drawer` frame (the tray's inside centre on its floor); the cabinet's top is a scene box.
 fn drawer_boxes(d: &gauntlet_physics::DrawerSpec) -> Vec<crate::live::ViewBox> {
     let [ix, iy] = d.inner_half_m;
     let (w, h) = (0.005, &d.handle);
-    let part =
-        |id: &str, frame: &str, center: [f64; 3], size: [f64; 3], rgba| crate::live::ViewBox {
-            id: id.into(),
-            frame: frame.into(),
-            locked: frame != "world",
-            center,
-            size,
-            rgba,
-        };
-    let wood = [0.55, 0.4, 0.25, 1.0];
-    let post_x = -ix - w - h.gap_m - h.radius;
+    let part = |id: &str, center: [f64; 3], size: [f64; 3]| crate::live::ViewBox {
+        id: id.into(),
+        frame: "drawer".into(),
+        locked: true,
+        center,
+        size,
+        rgba: [0.55, 0.4, 0.25, 1.0],
+    };
+    // The post's axis from the tray's frame (closed, both at the same y).
+    let post_x = d.handle_at(0.0)[0] - d.at[0];
     vec![
         part(
-            "cabinet top",
-            "world",
-            [d.at[0], d.at[1], d.floor_z + d.roof_clearance_m + w / 2.0],
-            [2.0 * (ix + w), 2.0 * (iy + w) + 0.02, w],
-            [0.5, 0.5, 0.55, 0.6],
-        ),
-        part(
             "tray",
-            "drawer",
             [0.0, 0.0, (d.wall_m - 0.01) / 2.0],
             [2.0 * (ix + w), 2.0 * (iy + w), d.wall_m + 0.01],
-            wood,
         ),
         part(
             "handle",
-            "drawer",
             [post_x, 0.0, h.foot_z - d.floor_z + h.height / 2.0],
             [2.0 * h.radius, 2.0 * h.radius, h.height],
-            wood,
         ),
     ]
 }
