@@ -48,7 +48,7 @@ use devices::DeviceFaults;
 use operator::{BUTTONS, Operator, Readings, View};
 use plan::waypoints;
 pub(crate) use station::scene_boxes;
-use station::{base_in_world, deg6, guard, tx60};
+use station::{base_in_world, deg6, furnish, guard, tx60};
 
 /// The arm (seed 001's RX60; the TX60 is the nearest published model).
 pub const URDF: &str = include_str!("../../../../../assets/robots/staubli_tx60.urdf");
@@ -147,11 +147,22 @@ pub struct ArmHand {
     time_limit_s: f64,
     /// Where each object should end (its centre).
     goals: Vec<Vector3<f64>>,
-    /// The objects, and what each is to stand on (a tower's block below; None: the table).
+    /// The objects, and what each is to stand on.
     objects: Vec<gauntlet_physics::ObjectSpec>,
-    supports: Vec<Option<usize>>,
+    supports: Vec<Support>,
     /// The farthest the drawer was drawn, m.
     drawn_max_m: f64,
+}
+
+/// What an object is to stand on when it is set down.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Support {
+    /// The table.
+    Table,
+    /// A tower's block below it.
+    Object(usize),
+    /// The drawer's tray.
+    Tray,
 }
 
 /// Assemble the scenario for `seed`, its arm failing as `faults` say; `recorded` replaces the
@@ -239,24 +250,7 @@ fn assemble(
     map.apply(operator.relaxed(), &mut start_posture)?;
     let tip_errors = map.tip_errors().map(|_| summary::TipErrors::default());
     let mut scene = Scene::new(&model, &w.start, &start_posture, &objects, dt)?;
-    if s.task.stand_m > 0.0 {
-        // The object's stand: a fixed post under it, narrower than it.
-        for o in &objects {
-            scene.add_fixture(&gauntlet_physics::ObjectSpec {
-                name: format!("{}'s stand", o.name),
-                shape: gauntlet_physics::Shape::Cylinder {
-                    radius: 0.6 * o.shape.footprint_radius(),
-                    half_height: s.task.stand_m / 2.0,
-                },
-                base_z: 0.0,
-                fixed: true,
-                ..o.clone()
-            })?;
-        }
-    }
-    if let Some(d) = &s.task.drawer {
-        scene.add_drawer(d)?;
-    }
+    furnish(s, &objects, &mut scene)?;
     let mut control = HandControl::new(&model, GraspParams::embedded(), dt, &start_posture)?;
     control.set_follow(&start_posture)?;
     control.teleoperate();
@@ -311,9 +305,10 @@ fn assemble(
         time_limit_s: s.time_limit_s,
         goals: plan::goals(s, &objects),
         supports: (0..objects.len())
-            .map(|k| match s.task.kind {
-                config::TaskKind::Tower => k.checked_sub(1),
-                config::TaskKind::PickPlace | config::TaskKind::Drawer => None,
+            .map(|k| match (s.task.kind, k.checked_sub(1)) {
+                (config::TaskKind::Tower, Some(below)) => Support::Object(below),
+                (config::TaskKind::Drawer, _) => Support::Tray,
+                _ => Support::Table,
             })
             .collect(),
         objects,
@@ -331,21 +326,18 @@ impl ArmHand {
     /// Height of the top of what object `k` is to stand on: the table (0), the drawer's floor,
     /// or, in a tower, the block below as it stands now, m.
     fn support_top(&self, k: usize) -> f64 {
-        if let Some((_, _, tray)) = self.scene.drawer() {
-            return tray.translation.z;
-        }
-        self.supports
-            .get(k)
-            .copied()
-            .flatten()
-            .map_or(0.0, |below| {
+        match self.supports.get(k).copied().unwrap_or(Support::Table) {
+            Support::Table => 0.0,
+            Support::Object(below) => {
                 let at = self
                     .scene
                     .object_pose(below)
                     .map_or(0.0, |p| p.translation.z);
                 let o = &self.objects[below];
                 at + o.shape.stack_height().unwrap_or(0.0) - o.shape.rest_height()
-            })
+            }
+            Support::Tray => self.scene.drawer().map_or(0.0, |d| d.2.translation.z),
+        }
     }
 
     /// The object the operator works on (a replay: the first).

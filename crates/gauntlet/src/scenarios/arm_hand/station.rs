@@ -1,8 +1,10 @@
-//! The arm-hand station's arm: the TX60's joint drives, its collision guard over the table,
-//! where its base stands.
+//! The arm-hand station: the TX60's joint drives, its collision guard over the table (and a
+//! drawer's cabinet), where its base stands, and what stands in the hand's scene besides the
+//! objects (stands, the drawer).
 
 use anyhow::{Context, Result, bail};
 use gauntlet_kinematics::Chain;
+use gauntlet_physics::{ObjectSpec, Scene, Shape};
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
 use gauntlet_sim::{JointDrive, SimArm};
@@ -56,6 +58,33 @@ pub(crate) fn scene_boxes(s: &ArmHandScenario) -> Vec<SceneBox> {
         });
     }
     boxes
+}
+
+/// What stands in the hand's scene besides the objects: each object's stand (a fixed post under
+/// it, narrower than it, `task.stand_m` tall) and the drawer.
+pub(super) fn furnish(
+    s: &ArmHandScenario,
+    objects: &[ObjectSpec],
+    scene: &mut Scene,
+) -> Result<()> {
+    if s.task.stand_m > 0.0 {
+        for o in objects {
+            scene.add_fixture(&ObjectSpec {
+                name: format!("{}'s stand", o.name),
+                shape: Shape::Cylinder {
+                    radius: 0.6 * o.shape.footprint_radius(),
+                    half_height: s.task.stand_m / 2.0,
+                },
+                base_z: 0.0,
+                fixed: true,
+                ..o.clone()
+            })?;
+        }
+    }
+    if let Some(d) = &s.task.drawer {
+        scene.add_drawer(d)?;
+    }
+    Ok(())
 }
 
 pub(super) fn base_in_world(s: &ArmHandScenario) -> Isometry3<f64> {

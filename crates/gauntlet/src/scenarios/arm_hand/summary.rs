@@ -3,7 +3,7 @@
 use gauntlet_physics::{ObjectEvents, Shape};
 use gauntlet_runtime::{Percentiles, RecordingSummary, RunStats};
 use gauntlet_servo::ServoCounts;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 use serde::Serialize;
 
 use super::config::{TaskKind, Teleoperation};
@@ -139,16 +139,16 @@ fn placements(s: &ArmHandScenario, a: &ArmHand) -> Vec<Placement> {
         .enumerate()
         .map(|(k, goal)| {
             let pose = a.scene.object_pose(k).unwrap_or_else(Isometry3::identity);
+            let rest = a.objects[k].shape.rest_height();
             let goal = match (a.scene.drawer(), s.task.place_in_tray_m) {
                 (Some((_, _, tray)), Some([px, py])) => {
-                    tray.translation.vector + Vector3::new(px, py, goal.z - tray.translation.z)
+                    tray.transform_point(&Point3::new(px, py, rest)).coords
                 }
                 _ => *goal,
             };
             let off = pose.translation.vector - goal;
             // Where it should stand: on the table, or on its support as that one ended.
             let base = a.support_top(k);
-            let rest = a.objects[k].shape.rest_height();
             Placement {
                 at: pose.translation.vector,
                 off_mm: off.xy().norm() * 1e3,
