@@ -86,7 +86,7 @@ pub fn autograsp(o: &AutograspOptions, mut progress: impl FnMut(&str)) -> Result
     let mut rows = Vec::new();
     let mut csv =
         String::from("grasp,mode,t_s,phase,dof,angle_rad,torque_nm,tau_ext_nm,torque_mode\n");
-    for spec in TrialSpec::seed001(&shapes)? {
+    for spec in TrialSpec::seed001(&model, &shapes)? {
         for mode in [
             HandMode::Autograsp,
             HandMode::Teleop {

@@ -31,7 +31,7 @@ fn hold(
 fn steps(c: &mut Criterion) {
     let model = HandModel::embedded("hit-dlr").expect("shipped hand");
     let shapes = Preshapes::embedded(&model, "hit-dlr").expect("shipped preshapes");
-    let specs = TrialSpec::seed001(&shapes).expect("seed 001 trials");
+    let specs = TrialSpec::seed001(&model, &shapes).expect("seed 001 trials");
     let bottle = specs
         .iter()
         .find(|s| s.name == "cylindrical power")

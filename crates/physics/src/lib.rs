@@ -42,5 +42,5 @@ pub use scene::{GRAVITY, LENGTH_UNIT_M, PhysicsError, SOLVER_SUBSTEPS, Scene};
 pub use station::HandStation;
 pub use trial::{
     HandMode, Sample, TREMOR_HZ, TrialResult, TrialSpec, from_above, from_the_side, grasp_pose,
-    run_trial,
+    pinch_from_above, run_trial,
 };

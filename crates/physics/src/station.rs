@@ -75,7 +75,7 @@ impl HandStation {
     pub fn seed001(dt: f64) -> Result<Self, PhysicsError> {
         let model = HandModel::embedded("hit-dlr").map_err(hand_error)?;
         let shapes = Preshapes::embedded(&model, "hit-dlr").map_err(hand_error)?;
-        let spec = TrialSpec::seed001(&shapes)?
+        let spec = TrialSpec::seed001(&model, &shapes)?
             .into_iter()
             .find(|s| s.preshape.name == "cylinder-power")
             .ok_or_else(|| PhysicsError::Parameter {

@@ -45,6 +45,8 @@ pub struct TrialSpec {
     pub preshape: Preshape,
     /// The object.
     pub object: ObjectSpec,
+    /// A fixed stand the object rests on (its base at the stand's top), if any.
+    pub stand: Option<ObjectSpec>,
     /// The palm's pose when it has reached the object.
     pub grasp_pose: Isometry3<f64>,
     /// Where the approach starts, relative to the grasp pose's position (world, m).
@@ -56,16 +58,20 @@ pub struct TrialSpec {
 }
 
 impl TrialSpec {
-    /// Seed 001's three autonomous grasps of its Fig. 10 with the HIT/DLR hand's `preshapes`:
-    /// a precise grasp of a small object (thumb and index on a 24 mm square bar, from the side,
-    /// near its top), a cylindrical power grasp (a 50 mm, 0.2 kg bottle from the side, against
-    /// the palm) and a sphere precise grasp (a 60 mm ball from above). From the side the
-    /// flexion axes are vertical and the fingertips close horizontally; from above they also
-    /// move up or down and can slide over the object. The arm places the palm as the seed's
-    /// operator does ("controls the robot arm to the appropriate position … adjusting the hand
-    /// palm's position and
-    /// orientation"): the preshape's grasp centre on the object's centre.
-    pub fn seed001(preshapes: &gauntlet_hands::Preshapes) -> Result<Vec<Self>, PhysicsError> {
+    /// Seed 001's three autonomous grasps of its Fig. 10 with the HIT/DLR hand (`model`) and
+    /// its `preshapes`: a precise grasp of a small object (thumb and index pinch a 24 mm square
+    /// bar 50 mm tall from above, the fingers pointing down, the palm tilted so that the two
+    /// fingertips are level: [`pinch_from_above`]), a cylindrical power grasp (a 50 mm, 0.2 kg
+    /// bottle from the side, against the palm) and a sphere precise grasp (a 60 mm ball from
+    /// above). From the side the flexion axes are vertical and the fingertips close
+    /// horizontally; from above with the palm down they also move up or down and can slide over
+    /// the object. The arm places the palm as the seed's operator does ("controls the robot arm
+    /// to the appropriate position … adjusting the hand palm's position and orientation"): the
+    /// preshape's grasp centre on the object's centre.
+    pub fn seed001(
+        model: &HandModel,
+        preshapes: &gauntlet_hands::Preshapes,
+    ) -> Result<Vec<Self>, PhysicsError> {
         let get = |name: &str| {
             preshapes
                 .get(name)
@@ -90,22 +96,24 @@ impl TrialSpec {
             fixed: false,
         };
         let small = get("small-precision")?;
+        let pinch = pinch_from_above(model, &small)?;
         let cylinder = get("cylinder-power")?;
         let sphere = get("sphere-precision")?;
         Ok(vec![
             Self {
                 name: "small precise".into(),
-                grasp_pose: place(&small, side, Vector3::new(0.0, 0.0, 0.08)),
+                // The fingertips 20 mm below the bar's top: lower, the index's tip meets the
+                // table.
+                grasp_pose: place(&small, pinch, Vector3::new(0.0, 0.0, 0.03)),
                 preshape: small,
                 object: object(
                     "24 mm bar",
                     crate::Shape::Cuboid {
-                        half_extents: [0.012, 0.012, 0.05],
+                        half_extents: [0.012, 0.012, 0.025],
                     },
                     0.03,
                 ),
-                // From above: the pinch line lies along the palm's normal, so an approach
-                // along it would push the bar over with the leading fingertip.
+                stand: None,
                 approach_from: Vector3::new(0.0, 0.0, 0.05),
                 lift_m: 0.1,
                 hold_s: 1.5,
@@ -122,6 +130,7 @@ impl TrialSpec {
                     },
                     0.2,
                 ),
+                stand: None,
                 approach_from: Vector3::new(-0.06, 0.0, 0.0),
                 lift_m: 0.1,
                 hold_s: 1.5,
@@ -131,6 +140,7 @@ impl TrialSpec {
                 grasp_pose: place(&sphere, top, Vector3::new(0.0, 0.0, 0.03)),
                 preshape: sphere,
                 object: object("60 mm ball", crate::Shape::Ball { radius: 0.03 }, 0.08),
+                stand: None,
                 approach_from: Vector3::new(0.0, 0.0, 0.05),
                 lift_m: 0.1,
                 hold_s: 1.5,
@@ -155,6 +165,43 @@ pub fn from_the_side() -> nalgebra::UnitQuaternion<f64> {
     ))
 }
 
+/// A palm orientation for pinching from above with `preshape`'s first two closing fingers (the
+/// thumb and the index of seed 001's small precise grasp): the fingers point down, the grasp
+/// side faces world +x, and the palm is turned about a horizontal axis until the two fingertips
+/// are level, so that they meet a standing object's sides at one height.
+pub fn pinch_from_above(
+    model: &HandModel,
+    preshape: &Preshape,
+) -> Result<nalgebra::UnitQuaternion<f64>, PhysicsError> {
+    let down = nalgebra::UnitQuaternion::from_rotation_matrix(
+        &nalgebra::Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_columns(&[
+            -Vector3::y(),
+            -Vector3::x(),
+            -Vector3::z(),
+        ])),
+    );
+    let [a, b] = match preshape.fingers.as_slice() {
+        [a, b, ..] => [*a, *b].map(|f| down * kin::fingertip(&model.fingers[f], &preshape.open)),
+        _ => {
+            return Err(PhysicsError::Parameter {
+                what: format!("preshape {:?}", preshape.name),
+                value: preshape.fingers.len() as f64,
+                why: "closes fewer than two fingers: nothing to pinch with",
+            });
+        }
+    };
+    let d = b - a;
+    let level = Vector3::new(d.x, d.y, 0.0);
+    match nalgebra::UnitQuaternion::rotation_between(&d, &level) {
+        Some(tilt) if level.norm() > 1e-3 => Ok(tilt * down),
+        _ => Err(PhysicsError::Parameter {
+            what: format!("preshape {:?} pinch", preshape.name),
+            value: d.norm(),
+            why: "has its two fingertips less than 1 mm apart across: no level pinch",
+        }),
+    }
+}
+
 /// The palm pose that puts `preshape`'s grasp centre on `centre` (world) with the palm turned
 /// `rotation`: where seed 001's operator places the hand before pressing the grasp button.
 pub fn grasp_pose(
@@ -177,13 +224,17 @@ impl TrialSpec {
     /// The trial's scene: `model` open in the preshape at the approach's start, the object on
     /// the table, stepped every `dt` s.
     pub fn scene(&self, model: &HandModel, dt: f64) -> Result<Scene, PhysicsError> {
-        Scene::new(
+        let mut scene = Scene::new(
             model,
             &self.approach_start(),
             &self.preshape.open,
             std::slice::from_ref(&self.object),
             dt,
-        )
+        )?;
+        if let Some(stand) = &self.stand {
+            scene.add_fixture(stand)?;
+        }
+        Ok(scene)
     }
 }
 
@@ -207,6 +258,8 @@ pub struct Sample {
     pub tau_ext: Vec<f64>,
     /// Which degrees of freedom are in torque control (autograsp).
     pub torque_mode: Vec<bool>,
+    /// The object's pose after the step (world).
+    pub object: Isometry3<f64>,
 }
 
 /// What a trial gave.
@@ -382,6 +435,7 @@ pub fn run_trial(
                 .iter()
                 .map(|m| *m == JointMode::Torque && mode == HandMode::Autograsp)
                 .collect(),
+            object: scene.object_pose(0).unwrap_or_else(Isometry3::identity),
         });
     }
     let rise = scene.object_pose(0).map_or(0.0, |p| p.translation.z) - object_z0;

@@ -8,7 +8,7 @@ use gauntlet_physics::{HandMode, TrialSpec, run_trial};
 fn the_bottle_is_lifted_and_held_and_the_autograsp_holds_steadier_torques() {
     let model = HandModel::embedded("hit-dlr").unwrap();
     let shapes = Preshapes::embedded(&model, "hit-dlr").unwrap();
-    let spec = TrialSpec::seed001(&shapes)
+    let spec = TrialSpec::seed001(&model, &shapes)
         .unwrap()
         .into_iter()
         .find(|s| s.name == "cylindrical power")
@@ -63,4 +63,72 @@ fn the_bottle_is_lifted_and_held_and_the_autograsp_holds_steadier_torques() {
     // Same inputs, same run.
     let again = run_trial(&model, &params, &spec, HandMode::Autograsp, 1e-3).unwrap();
     assert_eq!(again.rise_m.to_bits(), auto.rise_m.to_bits());
+}
+
+#[test]
+fn the_small_bar_is_pinched_from_above_between_level_fingertips_and_held() {
+    let model = HandModel::embedded("hit-dlr").unwrap();
+    let shapes = Preshapes::embedded(&model, "hit-dlr").unwrap();
+    let spec = TrialSpec::seed001(&model, &shapes)
+        .unwrap()
+        .into_iter()
+        .find(|s| s.name == "small precise")
+        .unwrap();
+    // The palm is tilted until the thumb's and the index's tips are level, 50 mm apart: the
+    // 24 mm bar fits between them.
+    let tips: Vec<_> = spec
+        .preshape
+        .fingers
+        .iter()
+        .map(|&f| {
+            spec.grasp_pose
+                * nalgebra::Point3::from(gauntlet_hands::kin::fingertip(
+                    &model.fingers[f],
+                    &spec.preshape.open,
+                ))
+        })
+        .collect();
+    assert!((tips[0].z - tips[1].z).abs() < 1e-9, "{tips:?}");
+    assert!(
+        ((tips[0] - tips[1]).norm() - 0.05).abs() < 0.003,
+        "{tips:?}"
+    );
+    let r = run_trial(
+        &model,
+        &GraspParams::embedded(),
+        &spec,
+        HandMode::Autograsp,
+        1e-3,
+    )
+    .unwrap();
+    assert!(r.success, "rise {}", r.rise_m);
+    assert_eq!(r.drops, 0);
+    // Nothing touched the bar on the way down: it stood still until the fingers closed.
+    let closing = r.samples.iter().position(|s| s.phase == "close").unwrap();
+    let z0 = r.samples[0].object.translation.vector;
+    let moved = (r.samples[closing].object.translation.vector - z0).norm();
+    assert!(moved < 1e-4, "the bar moved {moved} m before the grasp");
+    // Both fingers met it: a thumb and an index degree of freedom switched to torque control.
+    for finger in ["thumb", "index"] {
+        assert!(
+            r.switched.iter().any(|(d, _)| d.starts_with(finger)),
+            "{finger}: {:?}",
+            r.switched
+        );
+    }
+}
+
+#[test]
+fn a_pinch_needs_two_fingers() {
+    let model = HandModel::embedded("hit-dlr").unwrap();
+    let shapes = Preshapes::embedded(&model, "hit-dlr").unwrap();
+    let mut one = shapes.get("small-precision").unwrap().clone();
+    one.fingers.truncate(1);
+    let e = gauntlet_physics::pinch_from_above(&model, &one)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("small-precision") && e.contains("fewer than two"),
+        "{e}"
+    );
 }
