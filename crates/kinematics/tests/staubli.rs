@@ -48,3 +48,27 @@ fn tool0_matches_pinocchio_and_the_published_offsets() {
     let up = chain("staubli_tx60").forward(&[0.0; 6]).translation.vector;
     assert!((up - Vector3::new(0.0, 0.2175 - 0.1975, 0.375 + 0.29 + 0.31 + 0.07)).norm() < 1e-12);
 }
+
+#[test]
+fn the_tx90_with_its_gripper_is_the_tx90_with_the_grasp_point_14_cm_out() {
+    let path = format!(
+        "{}/../../assets/robots/staubli_tx90_gripper.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).expect("the URDF is there");
+    let flange = Chain::from_urdf(&text, "base_link", "tool0").expect("to the flange");
+    let tcp = Chain::from_urdf(&text, "base_link", "tcp").expect("to the grasp point");
+    let bare = chain("staubli_tx90");
+    for q in [
+        [0.0; 6],
+        [0.3, 0.9, 1.5, -0.4, 1.2, 2.0],
+        [-1.0, -0.5, 2.0, 3.0, -1.5, -4.0],
+    ] {
+        let (f, b) = (flange.forward(&q), bare.forward(&q));
+        assert!((f.translation.vector - b.translation.vector).norm() < 1e-12);
+        assert!(f.rotation.angle_to(&b.rotation) < 1e-12);
+        let t = tcp.forward(&q);
+        let want = f * nalgebra::Point3::new(0.0, 0.0, 0.14);
+        assert!((t.translation.vector - want.coords).norm() < 1e-12, "{q:?}");
+    }
+}

@@ -37,7 +37,7 @@ pub const LIST: [(&str, &str); 6] = [
     ),
     (
         DUAL_ARM,
-        "seed 002: two wrist trackers -> virtual coupling (Eqs. 1-2) -> IK -> guarded servo of two arms (collision, workspace, singularity; holds, re-sync, clutch, camera and scale changes)",
+        "seed 002: two wrist trackers -> virtual coupling (Eqs. 1-2) -> IK -> guarded servo of two Staubli TX90s (collision, workspace, singularity; holds, re-sync, clutch, camera and scale changes)",
     ),
     (
         DUAL_HAND,

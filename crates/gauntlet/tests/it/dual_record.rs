@@ -106,13 +106,7 @@ fn the_same_seed_records_the_same_run_and_it_replays_bit_for_bit() {
         .filter(|(t, _, _)| t == "/tf")
         .map(|(_, _, d)| d.clone())
         .collect();
-    for frame in [
-        "a/hand",
-        "b/hand",
-        "a/wrist",
-        "a/base_link",
-        "b/wrist_3_link",
-    ] {
+    for frame in ["a/hand", "b/hand", "a/wrist", "a/base_link", "b/link_6"] {
         assert!(
             tf.iter()
                 .any(|d| d.windows(frame.len()).any(|w| w == frame.as_bytes())),

@@ -25,7 +25,7 @@ use gauntlet_sim::{SimArm, SimTracker, Workcell};
 use nalgebra::{Isometry3, Point3, SVector};
 use serde::Serialize;
 
-pub use config::{DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualScenario};
+pub use config::{DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualRobot, DualScenario};
 pub use hands::{HandsConfig, HandsSummary};
 pub use replay::replay;
 pub use streams::{live_scene, recording_info, streams};
@@ -34,8 +34,6 @@ use super::{RunOptions, run_on_runtime};
 use config::{ArmConfig, SceneConfig, tracker_model};
 use operator::HandOperator;
 
-/// The robot both arms are (UR3e with a parallel gripper).
-const URDF: &str = crate::config::DEFAULT_URDF;
 /// The arms' names: the prefix of their topics and frames.
 pub const ARMS: [&str; 2] = ["a", "b"];
 
@@ -72,6 +70,8 @@ pub struct DualArm {
     pairs: usize,
     /// Seed 002's hands, in `dual-hand`.
     hands: Option<hands::Hands>,
+    /// What the arms are.
+    robot: DualRobot,
 }
 
 /// The configuration guard over both arms (at home), the table and the box.
@@ -81,7 +81,13 @@ pub fn guard(s: &DualScenario) -> Result<ConfigurationGuard<6>> {
     let arms_cfg = [&s.arm_a, &s.arm_b];
     for (k, a) in arms_cfg.iter().enumerate() {
         checker
-            .add_robot(ARMS[k], URDF, "base_link", "tcp", base_in_world(a))
+            .add_robot(
+                ARMS[k],
+                s.arm_robot().urdf(),
+                "base_link",
+                "tcp",
+                base_in_world(a),
+            )
             .context("robot model")?;
     }
     for b in scene_boxes(&s.scene) {
@@ -121,7 +127,22 @@ pub fn base_in_world(a: &ArmConfig) -> Isometry3<f64> {
     Isometry3::translation(a.base[0], a.base[1], a.base[2])
 }
 
-/// One arm's servo: a simulated UR3e behind its fault plan.
+/// A TX90's joint loops: the published torque limits (the URDF's `effort`s, REFERENCES.md),
+/// its joint limits, reflected inertias assumed (heavier than the UR3e's).
+fn tx90(q: SVector<f64, 6>, chain: &Chain) -> SimArm {
+    let lim = chain.limits();
+    SimArm::new(
+        q,
+        gauntlet_sim::JointDrive::arm(
+            [1.2, 1.2, 0.4, 0.04, 0.04, 0.02],
+            std::array::from_fn(|j| lim[j].effort),
+        ),
+        SVector::from_fn(|j, _| lim[j].lower),
+        SVector::from_fn(|j, _| lim[j].upper),
+    )
+}
+
+/// One arm's servo: a simulated arm behind its fault plan.
 pub type Servo = PoseServo<FaultyArm<SimArm>>;
 
 /// Where an arm's TCP (a hand's palm) is in the world, from its measured joints.
@@ -146,7 +167,7 @@ pub fn build(
     let dt = 1.0 / s.control.rate_hz;
     let arms_cfg = [&s.arm_a, &s.arm_b];
     let guard = guard(s)?;
-    let chain = Chain::from_urdf(URDF, "base_link", "tcp")?;
+    let chain = Chain::from_urdf(s.arm_robot().urdf(), "base_link", "tcp")?;
     let lim = chain.limits().to_vec();
     let filter = Butterworth::lowpass(
         s.tracker.filter_order,
@@ -165,7 +186,11 @@ pub fn build(
             deg6(a.acceleration_limit_deg_s2),
         )?;
         let home = deg6(a.home_deg);
-        let driver = FaultyArm::new(SimArm::ur3e(home), faults.plan(&format!("{}-arm", ARMS[k])));
+        let sim = match s.arm_robot() {
+            DualRobot::Ur3e => SimArm::ur3e(home),
+            DualRobot::Tx90 => tx90(home, &chain),
+        };
+        let driver = FaultyArm::new(sim, faults.plan(&format!("{}-arm", ARMS[k])));
         let arm = Supervisor::new(driver, limits, dt, s.control.watchdog_s)?;
         let config = PoseServoConfig {
             base_in_world: base_in_world(a),
@@ -200,7 +225,7 @@ pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Res
         .iter()
         .map(|a| faults.plan(&format!("{a}-tracker")))
         .collect();
-    let chain = Chain::from_urdf(URDF, "base_link", "tcp")?;
+    let chain = Chain::from_urdf(s.arm_robot().urdf(), "base_link", "tcp")?;
     let b = &servos[1];
     let b_home = b.base_in_world() * b.tcp_in_base(b.reference());
     let operators = operator::operators(s, Point3::from(b_home.translation.vector));
@@ -216,6 +241,7 @@ pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Res
     };
     Ok(DualArm {
         hands,
+        robot: s.arm_robot(),
         pairs: guard.checker().pair_count(),
         guard,
         servos,

@@ -6,7 +6,7 @@ use gauntlet_record::{JointField, Links, RecordingInfo, StreamKind, StreamSpec, 
 use gauntlet_safety::guard::HoldReason;
 use gauntlet_servo::ServoEvent;
 
-use super::{ARMS, DualArm, DualScenario, URDF, scene_boxes};
+use super::{ARMS, DualArm, DualScenario, scene_boxes};
 
 /// The streams of a dual-arm run: per arm (`/a/…`, `/b/…`) the tracker as read and filtered
 /// (`geometry_msgs/msg/PoseStamped`) and its clutch (`sensor_msgs/msg/Joy`), the coupling's
@@ -14,7 +14,7 @@ use super::{ARMS, DualArm, DualScenario, URDF, scene_boxes};
 /// command, the supervisor's decision, the joint states with the links on `/tf`; the gripper
 /// and the prism.
 pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
-    let chain = Chain::from_urdf(URDF, "base_link", "tcp").ok();
+    let chain = Chain::from_urdf(a.robot.urdf(), "base_link", "tcp").ok();
     let joints: Vec<String> = chain
         .as_ref()
         .map(|c| c.joint_names().to_vec())
@@ -215,7 +215,7 @@ pub fn recording_info(
         ),
         ("scenario_toml", text.to_owned()),
         ("scenario_origin", origin.to_owned()),
-        ("urdf", URDF.to_owned()),
+        ("urdf", a.robot.urdf().to_owned()),
         ("seed", seed.to_string()),
     ]
     .into_iter()
@@ -226,7 +226,7 @@ pub fn recording_info(
         streams: streams(a),
         latched: ARMS
             .iter()
-            .map(|p| (format!("/{p}/robot_description"), URDF.to_owned()))
+            .map(|p| (format!("/{p}/robot_description"), a.robot.urdf().to_owned()))
             .collect(),
     }
 }
@@ -272,7 +272,7 @@ pub fn live_scene(s: &DualScenario) -> crate::live::Scene {
     Scene {
         robots: ARMS
             .iter()
-            .map(|p| (URDF.to_owned(), format!("{p}/")))
+            .map(|p| (s.arm_robot().urdf().to_owned(), format!("{p}/")))
             .collect(),
         boxes,
         camera: CameraRule::ServoView {

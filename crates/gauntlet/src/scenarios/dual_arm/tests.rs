@@ -65,29 +65,41 @@ proptest! {
     }
 }
 
+/// The UR3e variant the README names (`gauntlet run dual-arm --config …`).
+const UR3E_SCENARIO: &str = include_str!("../../../../../assets/scenarios/dual-arm-ur3e.toml");
+
 #[test]
-fn the_embedded_run_holds_resyncs_and_places_the_prism() {
-    let s = run(DUAL_SCENARIO, "embedded", RunOptions::default(), &mut ()).expect("runs");
-    assert!(s.task_success, "{:?}", s.failure);
-    assert_eq!(s.invalid_configurations_sent, 0);
-    // The push into the table holds once, and sometimes once more on the way back up.
-    let table = s
-        .arm_a
-        .holds
-        .get("environment_collision")
-        .copied()
-        .unwrap_or(0);
-    assert!((1..=2).contains(&table), "{:?}", s.arm_a.holds);
-    assert_eq!(
-        s.arm_a.holds.get("workspace"),
-        Some(&1),
-        "{:?}",
-        s.arm_a.holds
-    );
-    assert!(s.arm_a.automatic_resyncs >= 2);
-    assert_eq!(s.arm_a.manual_resyncs, 1);
-    assert_eq!(s.arm_a.view_recouplings, 2);
-    assert!(s.placement_error_mm < 20.0);
+fn the_embedded_run_on_tx90s_and_the_ur3e_variant_hold_resync_and_place_the_prism() {
+    for (text, robot) in [
+        (DUAL_SCENARIO, DualRobot::Tx90),
+        (UR3E_SCENARIO, DualRobot::Ur3e),
+    ] {
+        assert_eq!(
+            DualScenario::parse(text, "x").expect("parses").arm_robot(),
+            robot
+        );
+        let s = run(text, "embedded", RunOptions::default(), &mut ()).expect("runs");
+        assert!(s.task_success, "{robot:?}: {:?}", s.failure);
+        assert_eq!(s.invalid_configurations_sent, 0);
+        // The push into the table holds once, and sometimes once more on the way back up.
+        let table = s
+            .arm_a
+            .holds
+            .get("environment_collision")
+            .copied()
+            .unwrap_or(0);
+        assert!((1..=2).contains(&table), "{robot:?}: {:?}", s.arm_a.holds);
+        assert_eq!(
+            s.arm_a.holds.get("workspace"),
+            Some(&1),
+            "{robot:?}: {:?}",
+            s.arm_a.holds
+        );
+        assert!(s.arm_a.automatic_resyncs >= 2);
+        assert_eq!(s.arm_a.manual_resyncs, 1);
+        assert_eq!(s.arm_a.view_recouplings, 2);
+        assert!(s.placement_error_mm < 20.0, "{robot:?}");
+    }
 }
 
 #[test]
@@ -119,4 +131,13 @@ fn bad_scenarios_are_refused_by_key() {
         .unwrap_err()
     );
     assert!(e.contains("vive") && e.contains("arm_a.tracker"), "{e}");
+    let e = format!(
+        "{:#}",
+        DualScenario::parse(
+            &DUAL_SCENARIO.replace("robot = \"staubli-tx90\"", "robot = \"kr6\""),
+            "x.toml"
+        )
+        .unwrap_err()
+    );
+    assert!(e.contains("kr6") && e.contains("staubli-tx90, ur3e"), "{e}");
 }
