@@ -140,4 +140,13 @@ fn bad_scenarios_are_refused_by_key() {
         .unwrap_err()
     );
     assert!(e.contains("kr6") && e.contains("staubli-tx90, ur3e"), "{e}");
+    // A scenario without the key (recordings made before it existed) is the UR3e's.
+    let old = DUAL_SCENARIO.replace("robot = \"staubli-tx90\"\n", "");
+    assert_ne!(old, DUAL_SCENARIO);
+    assert_eq!(
+        DualScenario::parse(&old, "x.toml")
+            .expect("parses")
+            .arm_robot(),
+        DualRobot::Ur3e
+    );
 }
