@@ -60,7 +60,7 @@ pub struct TrialSpec {
 impl TrialSpec {
     /// Seed 001's three autonomous grasps of its Fig. 10 with the HIT/DLR hand (`model`) and
     /// its `preshapes`: a precise grasp of a small object (thumb and index pinch a 24 mm square
-    /// bar 50 mm tall from above, the fingers pointing down, the palm tilted so that the two
+    /// bar 80 mm tall at its centre from above, the fingers pointing down, the palm tilted so that the two
     /// fingertips are level: [`pinch_from_above`]), a cylindrical power grasp (a 50 mm, 0.2 kg
     /// bottle from the side, against the palm) and a sphere precise grasp (a 60 mm ball from
     /// above). From the side the flexion axes are vertical and the fingertips close
@@ -102,14 +102,15 @@ impl TrialSpec {
         Ok(vec![
             Self {
                 name: "small precise".into(),
-                // The fingertips 20 mm below the bar's top: lower, the index's tip meets the
-                // table.
-                grasp_pose: place(&small, pinch, Vector3::new(0.0, 0.0, 0.03)),
+                // Pinched at its centre: the bar does not swing about the line between the
+                // fingertips (20 mm below the top of a 50 mm bar it turned 1 rad as it was lifted),
+                // and the index's tip stays clear of the table (at 20 mm it met it).
+                grasp_pose: place(&small, pinch, Vector3::new(0.0, 0.0, 0.04)),
                 preshape: small,
                 object: object(
                     "24 mm bar",
                     crate::Shape::Cuboid {
-                        half_extents: [0.012, 0.012, 0.025],
+                        half_extents: [0.012, 0.012, 0.04],
                     },
                     0.03,
                 ),

@@ -467,6 +467,15 @@ fn a_tower_is_refused_what_it_cannot_stack_by_name() {
         "kind = \"pick-place\"\nblocks = 3",
     );
     assert!(err.contains("`task.blocks` is for"), "{err}");
+    // A tower's blocks are taken from the side.
+    let err = refused(
+        "kind = \"tower\"",
+        "kind = \"tower\"\ngrasp_from = \"above\"",
+    );
+    assert!(
+        err.contains("grasp_from = \"above\"") && err.contains("pick-place"),
+        "{err}"
+    );
     let (code, out, _) = gauntlet(&["run", "arm-hand-tower", "--show-default-config"], "");
     assert_eq!(code, 0);
     assert_eq!(out, ARM_HAND_TOWER_SCENARIO);
@@ -510,6 +519,39 @@ fn the_drawer_is_drawn_by_its_handle_and_stays_drawn_and_the_run_replays_bit_for
     assert_eq!(report.commands, 2 * s.steps);
     assert!(report.reproduced(), "{:?}", report.first_mismatch);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Seed 001's small precise grasp in the scenario (`gauntlet run arm-hand --config
+/// assets/scenarios/arm-hand-pinch.toml`).
+const PINCH_SCENARIO: &str = include_str!("../../../../assets/scenarios/arm-hand-pinch.toml");
+
+#[test]
+fn the_small_bar_is_pinched_from_above_under_the_autograsp_and_lifted() {
+    // Short: its first 9.9 s (the preshape, the descent with the fingers pointing down, the
+    // autograsp, the lift). The whole pick and place is measured in the README over twelve
+    // seeds, in release.
+    let short = PINCH_SCENARIO.replace("time_limit_s = 40.0", "time_limit_s = 9.9");
+    assert_ne!(short, PINCH_SCENARIO);
+    let s = arm_hand::run(&short, "test", RunOptions::default(), &mut ()).expect("runs");
+    let failure = s.failure.clone().unwrap_or_default();
+    assert!(failure.contains("reached at `carry`"), "{failure}");
+    assert_eq!(s.hand.presses, [1, 1, 1]);
+    // Pinched by the thumb and the index (the preshape's closing fingers), and lifted with the
+    // arm: the bar's centre 40 mm up at rest.
+    for finger in ["thumb", "index"] {
+        assert!(
+            s.switched_to_torque
+                .iter()
+                .any(|(d, _)| d.starts_with(finger)),
+            "{finger}: {:?}",
+            s.switched_to_torque
+        );
+    }
+    let [_, _, z] = s.objects_at_m[0];
+    assert!(z > 0.04 + 0.06, "the bar is at {:?}", s.objects_at_m);
+    assert!(s.tilt_deg < 10.0, "{}", s.tilt_deg);
+    assert_eq!((s.drops, s.invalid_configurations_sent), (0, 0));
+    assert!(s.arm.holds.values().all(|&n| n == 0), "{:?}", s.arm.holds);
 }
 
 #[test]

@@ -246,6 +246,20 @@ impl TaskKind {
     }
 }
 
+/// `task.grasp_from`: which way the palm meets the object (seed 001's Fig. 10 grasps differ).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GraspFrom {
+    /// From the side: the grasp side faces +x, the flexion axes vertical, the palm comes along
+    /// +x (power grasps: the can, the bottle, the blocks, the handle, the ball).
+    #[default]
+    Side,
+    /// From above, the fingers pointing down, the palm tilted until the preshape's first two
+    /// closing fingertips are level (`gauntlet_physics::pinch_from_above`): the palm comes down
+    /// (seed 001's small precise grasp of a bar between thumb and index).
+    Above,
+}
+
 /// Most blocks a tower takes.
 pub const MAX_BLOCKS: usize = 12;
 
@@ -274,9 +288,12 @@ pub struct TaskSettings {
     /// Height of a fixed stand the object rests on at the start, m (0: on the table).
     #[serde(default)]
     pub stand_m: f64,
+    /// Which way the palm meets the object.
+    #[serde(default)]
+    pub grasp_from: GraspFrom,
     /// Height of the grasp centre, m.
     pub grasp_height_m: f64,
-    /// Approach distance along −x, m.
+    /// Approach distance (along +x from the side, down from above), m.
     pub approach_m: f64,
     /// How far short of the grasp pose the operator stops the palm, m.
     pub standoff_m: f64,
@@ -313,6 +330,11 @@ impl TaskSettings {
         only("drawer", self.drawer.is_some(), "drawer")?;
         only("draw_m", self.draw_m.is_some(), "drawer")?;
         only("place_in_tray_m", self.place_in_tray_m.is_some(), "drawer")?;
+        only(
+            "grasp_from = \"above\"",
+            self.grasp_from == GraspFrom::Above,
+            "pick-place",
+        )?;
         if self.place_at.is_some() == (self.kind == TaskKind::Drawer) {
             bail!(match self.kind {
                 TaskKind::Drawer => {

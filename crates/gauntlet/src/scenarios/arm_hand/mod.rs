@@ -186,7 +186,8 @@ fn assemble(
         .context("`hand.preshape`")?;
     let chain = Chain::from_urdf(URDF, BASE, TIP)?;
     let objects = s.task.objects()?;
-    let w = waypoints(s, &preshape, &objects);
+    let frame = plan::grasp_frame(s, &model, &preshape)?;
+    let w = waypoints(s, &preshape, &objects, frame);
     let base = base_in_world(s);
     // The start configuration: the palm at the start pose.
     let ik = DlsIk::default().solve_multi(

@@ -3,11 +3,11 @@
 //! its tower, the same pick and place block after block, each set down on the one before; or
 //! its drawer: draw it by the handle, put the ball in, push it closed.
 
-use gauntlet_hands::Preshape;
-use gauntlet_physics::{ObjectSpec, from_the_side, grasp_pose};
-use nalgebra::{Isometry3, Vector3};
+use gauntlet_hands::{HandModel, Preshape};
+use gauntlet_physics::{ObjectSpec, PhysicsError, from_the_side, grasp_pose, pinch_from_above};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
-use super::config::{ArmHandScenario, MAX_BLOCKS, TaskKind};
+use super::config::{ArmHandScenario, GraspFrom, MAX_BLOCKS, TaskKind};
 use super::operator::{Action, Posture, Wait};
 
 /// The step that turns the operator to a tower's next block.
@@ -72,13 +72,26 @@ pub(super) fn goals(s: &ArmHandScenario, objects: &[ObjectSpec]) -> Vec<Vector3<
         .collect()
 }
 
+/// The palm's orientation for the task's grasps, and the direction it comes from (unit, world):
+/// from the side along +x, or from above.
+pub(super) fn grasp_frame(
+    s: &ArmHandScenario,
+    model: &HandModel,
+    preshape: &Preshape,
+) -> Result<(UnitQuaternion<f64>, Vector3<f64>), PhysicsError> {
+    Ok(match s.task.grasp_from {
+        GraspFrom::Side => (from_the_side(), -Vector3::x()),
+        GraspFrom::Above => (pinch_from_above(model, preshape)?, Vector3::z()),
+    })
+}
+
 pub(super) fn waypoints(
     s: &ArmHandScenario,
     preshape: &Preshape,
     objects: &[ObjectSpec],
+    (rot, from): (UnitQuaternion<f64>, Vector3<f64>),
 ) -> Waypoints {
     let t = &s.task;
-    let rot = from_the_side();
     // The object sits `depth_m` deeper in the hand than the preshape's grasp centre (the
     // centroid of the open fingertips): a power grasp wraps it with the fingers' length.
     let deeper = rot * Vector3::new(0.0, 0.0, t.depth_m);
@@ -87,7 +100,7 @@ pub(super) fn waypoints(
         p.translation.vector += deeper;
         p
     };
-    let back = Vector3::new(-t.approach_m, 0.0, 0.0);
+    let back = from * t.approach_m;
     let up = Vector3::new(0.0, 0.0, t.lift_m);
     let above = Vector3::new(0.0, 0.0, t.start_above_m);
     let goals = goals(s, objects);
@@ -109,7 +122,7 @@ pub(super) fn waypoints(
         let rise = Vector3::new(0.0, 0.0, goal.z - object.shape.rest_height()) + up;
         let approach = grasp + back;
         // The operator stops the palm short of the object (pressing it would push it away).
-        let grasp = grasp - Vector3::new(t.standoff_m, 0.0, 0.0);
+        let grasp = grasp + from * t.standoff_m;
         start.get_or_insert(approach + above);
         if objects.len() > 1 {
             plan.push((BLOCKS[k], Action::Focus(k)));
