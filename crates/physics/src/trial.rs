@@ -45,8 +45,6 @@ pub struct TrialSpec {
     pub preshape: Preshape,
     /// The object.
     pub object: ObjectSpec,
-    /// A fixed stand the object rests on (its base at the stand's top), if any.
-    pub stand: Option<ObjectSpec>,
     /// The palm's pose when it has reached the object.
     pub grasp_pose: Isometry3<f64>,
     /// Where the approach starts, relative to the grasp pose's position (world, m).
@@ -60,10 +58,10 @@ pub struct TrialSpec {
 impl TrialSpec {
     /// Seed 001's three autonomous grasps of its Fig. 10 with the HIT/DLR hand (`model`) and
     /// its `preshapes`: a precise grasp of a small object (thumb and index pinch a 24 mm square
-    /// bar 80 mm tall at its centre from above, the fingers pointing down, the palm tilted so that the two
-    /// fingertips are level: [`pinch_from_above`]), a cylindrical power grasp (a 50 mm, 0.2 kg
-    /// bottle from the side, against the palm) and a sphere precise grasp (a 60 mm ball from
-    /// above). From the side the flexion axes are vertical and the fingertips close
+    /// bar 80 mm tall at its centre from above, the fingers pointing down, the palm tilted so
+    /// that the two fingertips are level: [`pinch_from_above`]), a cylindrical power grasp (a
+    /// 50 mm, 0.2 kg bottle from the side, against the palm) and a sphere precise grasp (a 60 mm
+    /// ball from above). From the side the flexion axes are vertical and the fingertips close
     /// horizontally; from above with the palm down they also move up or down and can slide over
     /// the object. The arm places the palm as the seed's operator does ("controls the robot arm
     /// to the appropriate position … adjusting the hand palm's position and orientation"): the
@@ -114,7 +112,6 @@ impl TrialSpec {
                     },
                     0.03,
                 ),
-                stand: None,
                 approach_from: Vector3::new(0.0, 0.0, 0.05),
                 lift_m: 0.1,
                 hold_s: 1.5,
@@ -131,7 +128,6 @@ impl TrialSpec {
                     },
                     0.2,
                 ),
-                stand: None,
                 approach_from: Vector3::new(-0.06, 0.0, 0.0),
                 lift_m: 0.1,
                 hold_s: 1.5,
@@ -141,7 +137,6 @@ impl TrialSpec {
                 grasp_pose: place(&sphere, top, Vector3::new(0.0, 0.0, 0.03)),
                 preshape: sphere,
                 object: object("60 mm ball", crate::Shape::Ball { radius: 0.03 }, 0.08),
-                stand: None,
                 approach_from: Vector3::new(0.0, 0.0, 0.05),
                 lift_m: 0.1,
                 hold_s: 1.5,
@@ -225,17 +220,13 @@ impl TrialSpec {
     /// The trial's scene: `model` open in the preshape at the approach's start, the object on
     /// the table, stepped every `dt` s.
     pub fn scene(&self, model: &HandModel, dt: f64) -> Result<Scene, PhysicsError> {
-        let mut scene = Scene::new(
+        Scene::new(
             model,
             &self.approach_start(),
             &self.preshape.open,
             std::slice::from_ref(&self.object),
             dt,
-        )?;
-        if let Some(stand) = &self.stand {
-            scene.add_fixture(stand)?;
-        }
-        Ok(scene)
+        )
     }
 }
 

@@ -24,8 +24,8 @@ pub struct DualScenario {
     pub time_limit_s: f64,
     /// The arms, both alike: `staubli-tx90` (seed 002's) or `ur3e` (absent: `ur3e`, what
     /// recordings made before the key existed ran).
-    #[serde(default = "default_robot")]
-    pub robot: String,
+    #[serde(default)]
+    pub robot: DualRobot,
     /// Control loop.
     #[serde(rename = "loop")]
     pub control: Loop,
@@ -48,36 +48,20 @@ pub struct DualScenario {
     pub hands: Option<super::hands::HandsConfig>,
 }
 
-fn default_robot() -> String {
-    "ur3e".into()
-}
-
 /// The arms `dual-arm` can drive, each with a parallel gripper: seed 002's Stäubli TX90, and
 /// the UR3e of seed 000.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
 pub enum DualRobot {
     /// `staubli-tx90` (`assets/robots/staubli_tx90_gripper.urdf`).
+    #[serde(rename = "staubli-tx90")]
     Tx90,
     /// `ur3e` (`assets/robots/ur3e_gripper.urdf`).
+    #[default]
+    #[serde(rename = "ur3e")]
     Ur3e,
 }
 
 impl DualRobot {
-    /// The names the scenario file takes.
-    pub const NAMES: [&str; 2] = ["staubli-tx90", "ur3e"];
-
-    /// From the scenario file's `robot`.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "staubli-tx90" => Ok(Self::Tx90),
-            "ur3e" => Ok(Self::Ur3e),
-            other => bail!(
-                "`robot` = {other:?}: expected one of {}",
-                Self::NAMES.join(", ")
-            ),
-        }
-    }
-
     /// The arm's description, base_link → tcp (the gripper's grasp point).
     pub fn urdf(self) -> &'static str {
         match self {
@@ -182,11 +166,6 @@ pub struct DualOperatorConfig {
 }
 
 impl DualScenario {
-    /// The arms (checked when parsed).
-    pub fn arm_robot(&self) -> DualRobot {
-        DualRobot::parse(&self.robot).unwrap_or(DualRobot::Ur3e)
-    }
-
     /// Parse and range-check; `origin` names the text in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
         crate::config::parse_checked(text, origin, Self::check)
@@ -199,7 +178,6 @@ impl DualScenario {
             self.control.rate_hz,
             self.control.watchdog_s,
         )?;
-        DualRobot::parse(&self.robot)?;
         positive("coupling.scale", self.coupling.scale)?;
         positive("tracker.cutoff_hz", self.tracker.cutoff_hz)?;
         let g = &self.guard;

@@ -83,7 +83,7 @@ pub fn guard(s: &DualScenario) -> Result<ConfigurationGuard<6>> {
         checker
             .add_robot(
                 ARMS[k],
-                s.arm_robot().urdf(),
+                s.robot.urdf(),
                 "base_link",
                 "tcp",
                 base_in_world(a),
@@ -167,7 +167,7 @@ pub fn build(
     let dt = 1.0 / s.control.rate_hz;
     let arms_cfg = [&s.arm_a, &s.arm_b];
     let guard = guard(s)?;
-    let chain = Chain::from_urdf(s.arm_robot().urdf(), "base_link", "tcp")?;
+    let chain = Chain::from_urdf(s.robot.urdf(), "base_link", "tcp")?;
     let lim = chain.limits().to_vec();
     let filter = Butterworth::lowpass(
         s.tracker.filter_order,
@@ -186,7 +186,7 @@ pub fn build(
             deg6(a.acceleration_limit_deg_s2),
         )?;
         let home = deg6(a.home_deg);
-        let sim = match s.arm_robot() {
+        let sim = match s.robot {
             DualRobot::Ur3e => SimArm::ur3e(home),
             DualRobot::Tx90 => tx90(home, &chain),
         };
@@ -225,7 +225,7 @@ pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Res
         .iter()
         .map(|a| faults.plan(&format!("{a}-tracker")))
         .collect();
-    let chain = Chain::from_urdf(s.arm_robot().urdf(), "base_link", "tcp")?;
+    let chain = Chain::from_urdf(s.robot.urdf(), "base_link", "tcp")?;
     let b = &servos[1];
     let b_home = b.base_in_world() * b.tcp_in_base(b.reference());
     let operators = operator::operators(s, Point3::from(b_home.translation.vector));
@@ -241,7 +241,7 @@ pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Res
     };
     Ok(DualArm {
         hands,
-        robot: s.arm_robot(),
+        robot: s.robot,
         pairs: guard.checker().pair_count(),
         guard,
         servos,

@@ -272,7 +272,7 @@ pub fn live_scene(s: &DualScenario) -> crate::live::Scene {
     Scene {
         robots: ARMS
             .iter()
-            .map(|p| (s.arm_robot().urdf().to_owned(), format!("{p}/")))
+            .map(|p| (s.robot.urdf().to_owned(), format!("{p}/")))
             .collect(),
         boxes,
         camera: CameraRule::ServoView {

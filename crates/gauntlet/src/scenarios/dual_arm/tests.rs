@@ -74,10 +74,7 @@ fn the_embedded_run_on_tx90s_and_the_ur3e_variant_hold_resync_and_place_the_pris
         (DUAL_SCENARIO, DualRobot::Tx90),
         (UR3E_SCENARIO, DualRobot::Ur3e),
     ] {
-        assert_eq!(
-            DualScenario::parse(text, "x").expect("parses").arm_robot(),
-            robot
-        );
+        assert_eq!(DualScenario::parse(text, "x").expect("parses").robot, robot);
         let s = run(text, "embedded", RunOptions::default(), &mut ()).expect("runs");
         assert!(s.task_success, "{robot:?}: {:?}", s.failure);
         assert_eq!(s.invalid_configurations_sent, 0);
@@ -139,14 +136,15 @@ fn bad_scenarios_are_refused_by_key() {
         )
         .unwrap_err()
     );
-    assert!(e.contains("kr6") && e.contains("staubli-tx90, ur3e"), "{e}");
+    assert!(
+        e.contains("kr6") && e.contains("staubli-tx90") && e.contains("ur3e"),
+        "{e}"
+    );
     // A scenario without the key (recordings made before it existed) is the UR3e's.
     let old = DUAL_SCENARIO.replace("robot = \"staubli-tx90\"\n", "");
     assert_ne!(old, DUAL_SCENARIO);
     assert_eq!(
-        DualScenario::parse(&old, "x.toml")
-            .expect("parses")
-            .arm_robot(),
+        DualScenario::parse(&old, "x.toml").expect("parses").robot,
         DualRobot::Ur3e
     );
 }
