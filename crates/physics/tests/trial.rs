@@ -1,18 +1,25 @@
 //! Seed 001's cylindrical power grasp end to end in contact physics: the autograsp switches
-//! its joints at τ_th, lifts the bottle and holds it with steadier torques than teleoperation.
+//! its joints at τ_th, lifts the bottle and holds it with steadier torques than teleoperation;
+//! its small precise grasp pinches a bar between level fingertips and holds it.
 
 use gauntlet_hands::{GraspParams, HandModel, Preshapes, SEED001_TAU_TH};
 use gauntlet_physics::{HandMode, TrialSpec, run_trial};
 
-#[test]
-fn the_bottle_is_lifted_and_held_and_the_autograsp_holds_steadier_torques() {
+/// The HIT/DLR hand and seed 001's trial `name`.
+fn seed001_trial(name: &str) -> (HandModel, TrialSpec) {
     let model = HandModel::embedded("hit-dlr").unwrap();
     let shapes = Preshapes::embedded(&model, "hit-dlr").unwrap();
     let spec = TrialSpec::seed001(&model, &shapes)
         .unwrap()
         .into_iter()
-        .find(|s| s.name == "cylindrical power")
+        .find(|s| s.name == name)
         .unwrap();
+    (model, spec)
+}
+
+#[test]
+fn the_bottle_is_lifted_and_held_and_the_autograsp_holds_steadier_torques() {
+    let (model, spec) = seed001_trial("cylindrical power");
     let params = GraspParams::embedded();
     let auto = run_trial(&model, &params, &spec, HandMode::Autograsp, 1e-3).unwrap();
     let teleop = run_trial(
@@ -67,13 +74,7 @@ fn the_bottle_is_lifted_and_held_and_the_autograsp_holds_steadier_torques() {
 
 #[test]
 fn the_small_bar_is_pinched_from_above_between_level_fingertips_and_held() {
-    let model = HandModel::embedded("hit-dlr").unwrap();
-    let shapes = Preshapes::embedded(&model, "hit-dlr").unwrap();
-    let spec = TrialSpec::seed001(&model, &shapes)
-        .unwrap()
-        .into_iter()
-        .find(|s| s.name == "small precise")
-        .unwrap();
+    let (model, spec) = seed001_trial("small precise");
     // The palm is tilted until the thumb's and the index's tips are level, 50 mm apart: the
     // 24 mm bar fits between them.
     let tips: Vec<_> = spec

@@ -379,10 +379,13 @@ fn the_fingertip_mapping_drives_the_hand_in_the_scenario_and_replays_bit_for_bit
 #[test]
 fn two_blocks_are_stacked_into_a_tower_and_a_tower_replays_bit_for_bit() {
     // Seed 001's tower, short: its first two blocks (unrecorded: the debug build's recording
-    // and replay of 50 s of it would double the longest test of the suite).
+    // and replay of 50 s of it would double the longest test of the suite), the operator
+    // giving the autograsp 1.5 s instead of 3 (44.7 s simulated instead of 47.6).
     let two = ARM_HAND_TOWER_SCENARIO
         .replace("blocks = 7", "blocks = 2")
-        .replace("time_limit_s = 240.0", "time_limit_s = 70.0");
+        .replace("time_limit_s = 240.0", "time_limit_s = 70.0")
+        .replace("grasp_wait_s = 3.0", "grasp_wait_s = 1.5");
+    assert!(two.contains("grasp_wait_s = 1.5"));
     assert_ne!(two, ARM_HAND_TOWER_SCENARIO);
     let s = arm_hand::run(&two, "test", RunOptions::default(), &mut ()).expect("runs");
     assert!(s.task_success, "{:?}", s.failure);
