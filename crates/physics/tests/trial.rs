@@ -7,13 +7,13 @@ use gauntlet_physics::{HandMode, TrialSpec, run_trial};
 
 /// The HIT/DLR hand and seed 001's trial `name`.
 fn seed001_trial(name: &str) -> (HandModel, TrialSpec) {
-    let model = HandModel::embedded("hit-dlr").unwrap();
-    let shapes = Preshapes::embedded(&model, "hit-dlr").unwrap();
+    let model = HandModel::embedded("hit-dlr").expect("the shipped hand");
+    let shapes = Preshapes::embedded(&model, "hit-dlr").expect("its preshapes");
     let spec = TrialSpec::seed001(&model, &shapes)
-        .unwrap()
+        .expect("seed 001's trials")
         .into_iter()
         .find(|s| s.name == name)
-        .unwrap();
+        .expect("the trial");
     (model, spec)
 }
 
