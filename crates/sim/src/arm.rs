@@ -103,6 +103,25 @@ impl<const N: usize> SimArm<N> {
         }
     }
 
+    /// The arm `chain` describes, at rest at `q`: its joint limits and, as the drives' torque
+    /// limits, its joints' `effort`s (the URDF's), each joint's reflected inertia (kg·m²)
+    /// given ([`JointDrive::arm`]). `None` if the chain has not `N` joints.
+    pub fn from_chain(
+        q: SVector<f64, N>,
+        inertia: [f64; N],
+        chain: &gauntlet_kinematics::Chain,
+    ) -> Option<Self> {
+        let lim = chain.limits();
+        (lim.len() == N).then(|| {
+            Self::new(
+                q,
+                JointDrive::arm(inertia, std::array::from_fn(|j| lim[j].effort)),
+                SVector::from_fn(|j, _| lim[j].lower),
+                SVector::from_fn(|j, _| lim[j].upper),
+            )
+        })
+    }
+
     /// Simulate a cable pull: later commands fail with `Disconnected`.
     pub fn disconnect(&mut self) {
         self.connected = false;
@@ -166,6 +185,22 @@ impl<const N: usize> ArmDriver<N> for SimArm<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_arm_from_its_chain_takes_the_chains_limits_and_efforts() {
+        let urdf = include_str!("../../../assets/robots/staubli_tx90.urdf");
+        let chain = gauntlet_kinematics::Chain::from_urdf(urdf, "base_link", "tool0").unwrap();
+        let arm = SimArm::<6>::from_chain(SVector::zeros(), [1.0; 6], &chain).unwrap();
+        for (j, lim) in chain.limits().iter().enumerate() {
+            assert_eq!(arm.drives[j].torque_max, lim.effort);
+            assert_eq!(
+                (arm.position_min[j], arm.position_max[j]),
+                (lim.lower, lim.upper)
+            );
+        }
+        // A chain of another length is not this arm.
+        assert!(SimArm::<5>::from_chain(SVector::zeros(), [1.0; 5], &chain).is_none());
+    }
 
     #[test]
     fn tracks_a_step_and_stops_at_hard_limits() {

@@ -214,7 +214,7 @@ fn assemble(
         SVector::from_fn(|j, _| lim[j].velocity),
         deg6(a.acceleration_limit_deg_s2),
     )?;
-    let driver = FaultyArm::new(tx60(home, &chain), faults.plan("arm"));
+    let driver = FaultyArm::new(tx60(home, &chain)?, faults.plan("arm"));
     let arm = Supervisor::new(driver, limits, dt, s.control.watchdog_s)?;
     let m = &s.spacemouse;
     let filter = Butterworth::lowpass(m.filter_order, m.cutoff_hz, s.control.rate_hz)

@@ -105,7 +105,7 @@ pub(super) fn waypoints(
     let above = Vector3::new(0.0, 0.0, t.start_above_m);
     let goals = goals(s, objects);
     if let (TaskKind::Drawer, Some(object), Some(goal)) = (t.kind, objects.first(), goals.first()) {
-        return drawer(s, &at, object, goal);
+        return drawer(s, &at, (rot, from), object, goal);
     }
     let mut start = None;
     let mut plan = Vec::new();
@@ -178,13 +178,14 @@ pub(super) fn waypoints(
 fn drawer(
     s: &ArmHandScenario,
     at: &dyn Fn(f64, f64, f64) -> Isometry3<f64>,
+    (rot, from): (UnitQuaternion<f64>, Vector3<f64>),
     object: &ObjectSpec,
     goal: &Vector3<f64>,
 ) -> Waypoints {
     let t = &s.task;
     let (draw, h) = (t.draw_m.unwrap_or_default(), t.grasp_height_m);
-    let back = Vector3::new(-t.approach_m, 0.0, 0.0);
-    let short = Vector3::new(t.standoff_m, 0.0, 0.0);
+    let back = from * t.approach_m;
+    let short = -from * t.standoff_m;
     let up = Vector3::new(0.0, 0.0, t.lift_m);
     let above = Vector3::new(0.0, 0.0, t.start_above_m);
     let handle_at = |opening: f64| {
@@ -230,7 +231,7 @@ fn drawer(
         ("withdraw", Action::Withdraw(back)),
     ]);
     Waypoints {
-        start: Isometry3::from_parts((handle + back + above).into(), from_the_side()),
+        start: Isometry3::from_parts((handle + back + above).into(), rot),
         plan,
     }
 }

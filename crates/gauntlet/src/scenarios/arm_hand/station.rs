@@ -7,7 +7,7 @@ use gauntlet_kinematics::Chain;
 use gauntlet_physics::{ObjectSpec, Scene, Shape};
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
-use gauntlet_sim::{JointDrive, SimArm};
+use gauntlet_sim::SimArm;
 use nalgebra::{Isometry3, SVector};
 
 use super::{ArmHandScenario, BASE, MAX_POSE_ERROR_M, TIP, URDF};
@@ -98,16 +98,7 @@ pub(super) fn deg6(v: [f64; 6]) -> SVector<f64, 6> {
 
 /// A TX60's joint drives: the published torque limits where REFERENCES.md has them (the URDF's
 /// `effort`s, the rest assumed there), inertias assumed.
-pub(super) fn tx60(q: SVector<f64, 6>, chain: &Chain) -> SimArm {
-    let drives = JointDrive::arm(
-        [0.6, 0.6, 0.2, 0.02, 0.02, 0.01],
-        [150.0, 150.0, 60.0, 20.0, 20.0, 10.0],
-    );
-    let lim = chain.limits();
-    SimArm::new(
-        q,
-        drives,
-        SVector::from_fn(|j, _| lim[j].lower),
-        SVector::from_fn(|j, _| lim[j].upper),
-    )
+pub(super) fn tx60(q: SVector<f64, 6>, chain: &Chain) -> Result<SimArm> {
+    SimArm::from_chain(q, [0.6, 0.6, 0.2, 0.02, 0.02, 0.01], chain)
+        .context("the TX60's chain has not six joints")
 }

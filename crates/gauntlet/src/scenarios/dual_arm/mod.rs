@@ -129,17 +129,9 @@ pub fn base_in_world(a: &ArmConfig) -> Isometry3<f64> {
 
 /// A TX90's joint loops: the published torque limits (the URDF's `effort`s, REFERENCES.md),
 /// its joint limits, reflected inertias assumed (heavier than the UR3e's).
-fn tx90(q: SVector<f64, 6>, chain: &Chain) -> SimArm {
-    let lim = chain.limits();
-    SimArm::new(
-        q,
-        gauntlet_sim::JointDrive::arm(
-            [1.2, 1.2, 0.4, 0.04, 0.04, 0.02],
-            std::array::from_fn(|j| lim[j].effort),
-        ),
-        SVector::from_fn(|j, _| lim[j].lower),
-        SVector::from_fn(|j, _| lim[j].upper),
-    )
+fn tx90(q: SVector<f64, 6>, chain: &Chain) -> Result<SimArm> {
+    SimArm::from_chain(q, [1.2, 1.2, 0.4, 0.04, 0.04, 0.02], chain)
+        .context("the TX90's chain has not six joints")
 }
 
 /// One arm's servo: a simulated arm behind its fault plan.
@@ -188,7 +180,7 @@ pub fn build(
         let home = deg6(a.home_deg);
         let sim = match s.robot {
             DualRobot::Ur3e => SimArm::ur3e(home),
-            DualRobot::Tx90 => tx90(home, &chain),
+            DualRobot::Tx90 => tx90(home, &chain)?,
         };
         let driver = FaultyArm::new(sim, faults.plan(&format!("{}-arm", ARMS[k])));
         let arm = Supervisor::new(driver, limits, dt, s.control.watchdog_s)?;

@@ -101,41 +101,19 @@ fn the_embedded_run_on_tx90s_and_the_ur3e_variant_hold_resync_and_place_the_pris
 
 #[test]
 fn bad_scenarios_are_refused_by_key() {
-    let e = format!(
-        "{:#}",
-        DualScenario::parse(
-            &DUAL_SCENARIO.replace("scale = 1.0", "scale = -1.0"),
-            "x.toml"
-        )
-        .unwrap_err()
-    );
+    // The error the embedded scenario edited from `from` to `to` is refused with.
+    let refused = |from: &str, to: &str| {
+        let text = DUAL_SCENARIO.replace(from, to);
+        assert_ne!(text, DUAL_SCENARIO, "{from}");
+        format!("{:#}", DualScenario::parse(&text, "x.toml").unwrap_err())
+    };
+    let e = refused("scale = 1.0", "scale = -1.0");
     assert!(e.contains("coupling.scale"), "{e}");
-    let e = format!(
-        "{:#}",
-        DualScenario::parse(
-            &DUAL_SCENARIO.replace("[guard]", "[guard]\ntypo = 1"),
-            "x.toml"
-        )
-        .unwrap_err()
-    );
+    let e = refused("[guard]", "[guard]\ntypo = 1");
     assert!(e.contains("typo"), "{e}");
-    let e = format!(
-        "{:#}",
-        DualScenario::parse(
-            &DUAL_SCENARIO.replace("tracker = \"fastrak\"", "tracker = \"vive\""),
-            "x.toml"
-        )
-        .unwrap_err()
-    );
+    let e = refused("tracker = \"fastrak\"", "tracker = \"vive\"");
     assert!(e.contains("vive") && e.contains("arm_a.tracker"), "{e}");
-    let e = format!(
-        "{:#}",
-        DualScenario::parse(
-            &DUAL_SCENARIO.replace("robot = \"staubli-tx90\"", "robot = \"kr6\""),
-            "x.toml"
-        )
-        .unwrap_err()
-    );
+    let e = refused("robot = \"staubli-tx90\"", "robot = \"kr6\"");
     assert!(
         e.contains("kr6") && e.contains("staubli-tx90") && e.contains("ur3e"),
         "{e}"
