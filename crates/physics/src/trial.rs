@@ -60,8 +60,8 @@ impl TrialSpec {
     /// its `preshapes`: a precise grasp of a small object (thumb and index pinch a 24 mm square
     /// bar 80 mm tall at its centre from above, the fingers pointing down, the palm tilted so
     /// that the two fingertips are level: [`pinch_from_above`]), a cylindrical power grasp (a
-    /// 50 mm, 0.2 kg bottle from the side, against the palm) and a sphere precise grasp (a 60 mm
-    /// ball from above). From the side the flexion axes are vertical and the fingertips close
+    /// 50 mm, 0.2 kg bottle from the side, against the palm) and a sphere precise grasp (the
+    /// thumb and three fingertips around a 40 mm, 40 g ball from above, the palm down). From the side the flexion axes are vertical and the fingertips close
     /// horizontally; from above with the palm down they also move up or down and can slide over
     /// the object. The arm places the palm as the seed's operator does ("controls the robot arm
     /// to the appropriate position … adjusting the hand palm's position and orientation"): the
@@ -134,9 +134,12 @@ impl TrialSpec {
             },
             Self {
                 name: "sphere precise".into(),
-                grasp_pose: place(&sphere, top, Vector3::new(0.0, 0.0, 0.03)),
+                // The preshape's grasp centre lies 5 mm below the ball's centre.
+                grasp_pose: place(&sphere, top, Vector3::new(0.0, 0.0, 0.015)),
                 preshape: sphere,
-                object: object("60 mm ball", crate::Shape::Ball { radius: 0.03 }, 0.08),
+                // 60 mm is too large for a fingertip grasp of this hand: the thumb reaches that
+                // depth below the palm only nearly straight, at most 67 mm from the other tips.
+                object: object("40 mm ball", crate::Shape::Ball { radius: 0.02 }, 0.04),
                 approach_from: Vector3::new(0.0, 0.0, 0.05),
                 lift_m: 0.1,
                 hold_s: 1.5,

@@ -1,6 +1,7 @@
 //! Seed 001's cylindrical power grasp end to end in contact physics: the autograsp switches
 //! its joints at τ_th, lifts the bottle and holds it with steadier torques than teleoperation;
-//! its small precise grasp pinches a bar between level fingertips and holds it.
+//! its small precise grasp pinches a bar between level fingertips and holds it; its sphere
+//! precise grasp holds a small ball in four fingertips.
 
 use gauntlet_hands::{GraspParams, HandModel, Preshapes, SEED001_TAU_TH};
 use gauntlet_physics::{HandMode, TrialSpec, run_trial};
@@ -115,6 +116,56 @@ fn the_small_bar_is_pinched_from_above_between_level_fingertips_and_held() {
             r.switched.iter().any(|(d, _)| d.starts_with(finger)),
             "{finger}: {:?}",
             r.switched
+        );
+    }
+}
+
+#[test]
+fn the_small_ball_is_held_by_four_fingertips_from_above() {
+    let (model, spec) = seed001_trial("sphere precise");
+    let gauntlet_physics::Shape::Ball { radius } = spec.object.shape else {
+        panic!("{:?}", spec.object.shape)
+    };
+    // The open fingertips lie on a circle around the ball's centre, 4 mm from its surface, 5 mm
+    // below its centre, the thumb's opposite the middle's.
+    let centre = nalgebra::Point3::new(0.0, 0.0, radius);
+    let tips: Vec<_> = spec
+        .preshape
+        .fingers
+        .iter()
+        .map(|&f| {
+            let tip = spec.grasp_pose
+                * nalgebra::Point3::from(gauntlet_hands::kin::fingertip(
+                    &model.fingers[f],
+                    &spec.preshape.open,
+                ));
+            let rho = radius + model.fingers[f].joints.last().unwrap().radius + 0.004;
+            let off = tip - centre;
+            assert!((off.xy().norm() - rho).abs() < 1e-3, "{tip:?}");
+            assert!((off.z + 0.005).abs() < 1e-3, "{tip:?}");
+            off.xy()
+        })
+        .collect();
+    let opposed = tips[0].normalize().dot(&tips[2].normalize());
+    assert!(opposed < -0.99, "thumb·middle {opposed}");
+    let params = GraspParams::embedded();
+    for mode in [
+        HandMode::Autograsp,
+        HandMode::Teleop {
+            tremor_rad: 0.02,
+            seed: 1,
+        },
+    ] {
+        let r = run_trial(&model, &params, &spec, mode, 1e-3).unwrap();
+        assert!(r.success, "{mode:?}: rise {}", r.rise_m);
+        assert_eq!(r.drops, 0, "{mode:?}");
+        // The middle's outer phalanges meet the ball as the palm arrives; it rolls a little.
+        let closing = r.samples.iter().position(|s| s.phase == "close").unwrap();
+        let p0 = r.samples[0].object.translation.vector;
+        let moved = (r.samples[closing].object.translation.vector - p0).norm();
+        assert!(
+            moved < 0.005,
+            "{mode:?}: the ball moved {moved} m before the grasp"
         );
     }
 }
