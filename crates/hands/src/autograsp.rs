@@ -136,6 +136,8 @@ pub struct ParallelControl {
     mode: Vec<JointMode>,
     switched_at: Vec<Option<f64>>,
     imp: Vec<Impedance>,
+    /// The closing fingers' closing degrees of freedom, per finger (model index, dofs).
+    fingers: Vec<(usize, Vec<usize>)>,
     t: f64,
 }
 
@@ -156,7 +158,20 @@ impl ParallelControl {
             });
         }
         let imp = Impedance::new(params.impedance, dt)?;
+        let fingers = preshape
+            .fingers
+            .iter()
+            .filter_map(|&f| {
+                let dofs: Vec<usize> = model.fingers.get(f)?.dofs();
+                let closing: Vec<usize> = dofs
+                    .into_iter()
+                    .filter(|&d| preshape.closing_sign(d) != 0.0)
+                    .collect();
+                (!closing.is_empty()).then_some((f, closing))
+            })
+            .collect();
         Ok(Self {
+            fingers,
             params,
             dt,
             start: preshape.open.clone(),
@@ -251,12 +266,19 @@ impl ParallelControl {
         &self.switched_at
     }
 
-    /// Whether every closing degree of freedom is in contact (torque control).
+    /// Whether the grasp encloses the object: each closing finger in contact (seed 001: "it
+    /// encloses each finger"), some closing joint of it in torque control — a finger whose
+    /// proximal link presses the object grips it though its outer joint touches nothing.
     pub fn enclosed(&self) -> bool {
-        self.sign
+        self.untouched().next().is_none()
+    }
+
+    /// The closing fingers (model indices) none of whose closing joints has made contact.
+    pub fn untouched(&self) -> impl Iterator<Item = usize> + '_ {
+        self.fingers
             .iter()
-            .zip(&self.mode)
-            .all(|(s, m)| *s == 0.0 || *m == JointMode::Torque)
+            .filter(|(_, dofs)| dofs.iter().all(|&d| self.mode[d] != JointMode::Torque))
+            .map(|(f, _)| *f)
     }
 }
 
@@ -315,7 +337,37 @@ mod tests {
         // A torque pulling the finger closed (no contact) never switches a joint.
         let other = model.dof("thumb_proximal").unwrap();
         assert_eq!(c.modes()[other], JointMode::Position);
+        // The index, the only closing finger, touches with its proximal joint: enclosed,
+        // though its medial joint is still in position control.
+        assert!(c.enclosed());
+    }
+
+    #[test]
+    fn a_grasp_is_enclosed_when_every_closing_finger_touches() {
+        let (model, mut p, params) = setup();
+        let n = model.dofs();
+        let thumb = model.dof("thumb_proximal").unwrap();
+        p.close[thumb] += 0.6;
+        p.fingers.insert(0, model.finger("thumb").unwrap());
+        let mut c = ParallelControl::new(&model, params, 1e-3, &p).unwrap();
+        let (mut torque, zeros) = (vec![0.0; n], vec![0.0; n]);
+        let mut tau = vec![0.0; n];
+        let press = |d: usize, tau: &mut [f64]| tau[d] = -p.closing_sign(d) * 2.0 * params.tau_th;
         assert!(!c.enclosed());
+        // The index's medial joint meets the object: the thumb has not.
+        press(model.dof("index_medial").unwrap(), &mut tau);
+        c.step(&model, &p.open, &zeros, &tau, &zeros, &mut torque)
+            .unwrap();
+        assert!(!c.enclosed());
+        assert_eq!(
+            c.untouched().collect::<Vec<_>>(),
+            [model.finger("thumb").unwrap()]
+        );
+        press(thumb, &mut tau);
+        c.step(&model, &p.open, &zeros, &tau, &zeros, &mut torque)
+            .unwrap();
+        assert!(c.enclosed());
+        assert_eq!(c.untouched().count(), 0);
     }
 
     #[test]

@@ -307,14 +307,19 @@ impl HandControl {
                     Some((
                         true,
                         format!(
-                            "holding: {torque_joints} of {closing} closing joints regulate their contact torque"
+                            "holding: every closing finger in contact, {torque_joints} of {closing} closing joints regulate their contact torque"
                         ),
                     ))
                 } else if elapsed > self.params.close_time_s + GRASP_SLACK_S {
+                    let untouched: Vec<&str> = ctl
+                        .untouched()
+                        .filter_map(|f| model.fingers.get(f).map(|f| f.name.as_str()))
+                        .collect();
                     Some((
                         false,
                         format!(
-                            "not enclosed: {torque_joints} of {closing} closing joints made contact"
+                            "not enclosed: the {} made no contact ({torque_joints} of {closing} closing joints did)",
+                            untouched.join(" and ")
                         ),
                     ))
                 } else {
