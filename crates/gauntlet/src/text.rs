@@ -275,10 +275,11 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
     let h = &s.hand;
     out!(
         t,
-        "buttons             pressed {} / {} / {} (1 mode, 2 preshape, 3 grasp); {} ignored under full teleoperation",
+        "buttons             pressed {} / {} / {} / {} (1 mode, 2 preshape, 3 grasp, 4 select a preshape); {} ignored under full teleoperation",
         h.presses[0],
         h.presses[1],
         h.presses[2],
+        h.presses[3],
         h.ignored_presses
     );
     out!(

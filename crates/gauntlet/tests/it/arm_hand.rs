@@ -49,7 +49,7 @@ fn the_can_is_picked_by_the_autograsp_and_placed_and_the_run_replays_bit_for_bit
     assert!(s.placement_error_mm < 20.0 && s.tilt_deg < 10.0, "{s:?}");
     assert_eq!((s.drops, s.invalid_configurations_sent), (0, 0));
     // The seed's buttons: 1 to the autonomous mode and back, 2 once, 3 once.
-    assert_eq!(s.hand.presses, [2, 1, 1]);
+    assert_eq!(s.hand.presses, [2, 1, 1, 0]);
     assert!(
         s.hand_results
             .iter()
@@ -392,7 +392,7 @@ fn two_blocks_are_stacked_into_a_tower_and_a_tower_replays_bit_for_bit() {
     assert_eq!(s.blocks_stacked, Some([2, 2]));
     assert_eq!((s.drops, s.invalid_configurations_sent), (0, 0));
     // Per block: button 1 into the autonomous mode and back to let go, 2 and 3 once.
-    assert_eq!(s.hand.presses, [4, 2, 2]);
+    assert_eq!(s.hand.presses, [4, 2, 2, 0]);
     // The second block stands on the first, on the mark (0.05, 0.21), each 80 mm tall.
     let [b1, b2] = [s.objects_at_m[0], s.objects_at_m[1]];
     for b in [b1, b2] {
@@ -503,7 +503,7 @@ fn the_drawer_is_drawn_by_its_handle_and_stays_drawn_and_the_run_replays_bit_for
     // Drawn as far as the operator meant, and left there by the slide's friction.
     assert!((d.drawn_max_mm - 150.0).abs() < 5.0, "{d:?}");
     assert!(d.open_at_end_mm > 140.0 && !d.object_in_tray, "{d:?}");
-    assert_eq!(s.hand.presses, [2, 1, 1]);
+    assert_eq!(s.hand.presses, [2, 1, 1, 0]);
     assert!(
         s.hand_results.iter().any(|(_, what, _, _)| what == "grasp"),
         "{:?}",
@@ -538,7 +538,7 @@ fn the_small_bar_is_pinched_from_above_under_the_autograsp_and_lifted() {
     let s = arm_hand::run(&short, "test", RunOptions::default(), &mut ()).expect("runs");
     let failure = s.failure.clone().unwrap_or_default();
     assert!(failure.contains("reached at `carry`"), "{failure}");
-    assert_eq!(s.hand.presses, [1, 1, 1]);
+    assert_eq!(s.hand.presses, [1, 1, 1, 0]);
     // Pinched by the thumb and the index (the preshape's closing fingers), and lifted with the
     // arm: the bar's centre 40 mm up at rest.
     for finger in ["thumb", "index"] {

@@ -90,7 +90,7 @@ mod tests {
 
     fn readings() -> Readings {
         Readings {
-            puck: Some(([1.0; 6], [true, false, false])),
+            puck: Some(([1.0; 6], [true, false, false, false])),
             glove: Some(vec![0.5; 22]),
         }
     }
@@ -103,7 +103,7 @@ mod tests {
         let r = d.apply(1.2, readings()).unwrap();
         assert!(r.puck.unwrap().0.iter().all(|a| a.is_nan()));
         // The buttons come through as they were; the scenario ignores a report it refuses.
-        assert_eq!(r.puck.unwrap().1, [true, false, false]);
+        assert_eq!(r.puck.unwrap().1, [true, false, false, false]);
         assert_eq!(r.glove, readings().glove);
         let r = d.apply(1.6, readings()).unwrap();
         assert_eq!(r.glove, None);

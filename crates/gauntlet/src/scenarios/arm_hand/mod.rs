@@ -45,7 +45,7 @@ use summary::summarise;
 
 use super::{RunOptions, run_on_runtime};
 use devices::DeviceFaults;
-use operator::{BUTTONS, Operator, Readings, View};
+use operator::{BUTTONS, Operator, Readings, SELECT, View};
 use plan::waypoints;
 pub(crate) use station::scene_boxes;
 use station::{base_in_world, deg6, furnish, guard, tx60};
@@ -80,7 +80,7 @@ enum Inputs {
 /// Counts of the hand's inputs and modes.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct HandCounts {
-    /// Button presses, per button (1, 2, 3).
+    /// Button presses, per button (1, 2, 3, 4).
     pub presses: [u64; BUTTONS],
     /// Presses of buttons 2 and 3 under full teleoperation (the seed's buttons act in the
     /// autonomous mode only): ignored.
@@ -108,7 +108,9 @@ pub struct ArmHand {
     scene: Scene,
     control: HandControl,
     map: GloveToHand,
-    preshape: Preshape,
+    /// The hand's preshapes, and the one selected (button 4 selects the next).
+    preshapes: Vec<Preshape>,
+    selected: usize,
     puck: PuckParams,
     target: TcpTarget,
     inputs: Inputs,
@@ -179,15 +181,17 @@ fn assemble(
     let dt = 1.0 / s.control.rate_hz;
     let parts = s.hand_parts()?;
     let model: HandModel = parts.model;
-    let preshape = parts
+    let selected = parts
         .preshapes
-        .get(&s.hand.preshape)
-        .cloned()
+        .shapes
+        .iter()
+        .position(|p| p.name == s.hand.preshape)
         .context("`hand.preshape`")?;
+    let preshape = parts.preshapes.shapes[selected].clone();
     let chain = Chain::from_urdf(URDF, BASE, TIP)?;
     let objects = s.task.objects()?;
     let frame = plan::grasp_frame(s, &model, &preshape)?;
-    let w = waypoints(s, &preshape, &objects, frame);
+    let w = waypoints(s, (&preshape, selected), &objects, frame);
     let base = base_in_world(s);
     // The start configuration: the palm at the start pose.
     let ik = DlsIk::default().solve_multi(
@@ -270,7 +274,8 @@ fn assemble(
         scene,
         control,
         map,
-        preshape,
+        preshapes: parts.preshapes.shapes,
+        selected,
         puck,
         target: TcpTarget::new(w.start),
         inputs,
@@ -342,6 +347,11 @@ impl ArmHand {
     }
 
     /// The object the operator works on (a replay: the first).
+    /// The selected preshape.
+    fn preshape(&self) -> &Preshape {
+        &self.preshapes[self.selected]
+    }
+
     fn focus(&self) -> usize {
         match &self.inputs {
             Inputs::Operator(op, _) => op.focus,
@@ -362,7 +372,8 @@ impl ArmHand {
             drawer_opening: self.scene.drawer().map_or(0.0, |d| d.1),
             mode: self.control.mode(),
             torque_joints: self.control.torque_joints(),
-            closing: self.preshape.closing_dofs(),
+            closing: self.preshape().closing_dofs(),
+            selected: self.selected,
         }
     }
 
@@ -377,10 +388,20 @@ impl ArmHand {
             match k {
                 0 if teleop => self.control.hold(self.scene.angles()),
                 0 => self.control.teleoperate(),
+                // Selecting moves nothing: it is taken in either mode.
+                SELECT => {
+                    self.selected = (self.selected + 1) % self.preshapes.len();
+                    let name = format!("selected {:?}", self.preshape().name);
+                    self.results.push((t, "selection", true, name));
+                }
                 _ if teleop => self.counts.ignored_presses += 1,
-                1 => self.control.preshape(&self.preshape, self.scene.angles()),
+                1 => {
+                    let p = &self.preshapes[self.selected];
+                    self.control.preshape(p, self.scene.angles());
+                }
                 _ => {
-                    if let Err(e) = self.control.grasp(&self.preshape, None) {
+                    let p = &self.preshapes[self.selected];
+                    if let Err(e) = self.control.grasp(p, None) {
                         self.results.push((t, "grasp", false, e));
                     }
                 }
@@ -640,7 +661,7 @@ impl gauntlet_runtime::Scenario for ArmHand {
         };
         if let (true, Some(k)) = (held, k) {
             for d in 0..n {
-                if self.preshape.closing_sign(d) != 0.0 {
+                if self.preshape().closing_sign(d) != 0.0 {
                     self.hold[k][d].add(self.torque[d]);
                 }
             }

@@ -13,8 +13,12 @@ use rand_distr::{Distribution, Normal};
 
 use super::config::ArmHandScenario;
 
-/// SpaceMouse buttons the seed uses: (1) mode switch, (2) preshape, (3) grasp.
-pub const BUTTONS: usize = 3;
+/// SpaceMouse buttons: the seed's three — (1) mode switch, (2) preshape, (3) grasp — and (4)
+/// select the next preshape (the seed's operator selects one; it does not say how).
+pub const BUTTONS: usize = 4;
+
+/// The button that selects the next preshape (0-based).
+pub const SELECT: usize = 3;
 /// Sensors of a CyberGlove (22-sensor model).
 pub const GLOVE_SENSORS: usize = 22;
 /// How long the operator takes to open or close the glove hand, s.
@@ -46,6 +50,8 @@ pub enum Action {
     Keep(f64),
     /// Turn to object `k` (a tower's next block): the one the operator watches and carries.
     Focus(usize),
+    /// Press button 4 until the hand's preshape `k` (its index in the hand's file) is selected.
+    Select(usize),
     /// Move the drawer (drawing it by its handle in the hand, or pushing it with the palm) until
     /// it is drawn this far, m: the operator watches the drawer, not the palm, and moves the
     /// palm along x only.
@@ -94,6 +100,8 @@ pub struct View {
     pub torque_joints: usize,
     /// Degrees of freedom the selected preshape closes.
     pub closing: usize,
+    /// Which preshape is selected (its index in the hand's file).
+    pub selected: usize,
 }
 
 /// The devices' readings the operator produced at a step (each only when the device reports).
@@ -317,6 +325,15 @@ impl Operator {
                     self.focus = k;
                     self.next_step(t);
                 }
+                Action::Select(k) => match self.pressed_at {
+                    // One press at a time, each seen before the next.
+                    Some(p) if t - p < PRESS_S.max(self.pause) => buttons[SELECT] = t - p < PRESS_S,
+                    _ if view.selected == k => self.next_step(t),
+                    _ => {
+                        self.pressed_at = Some(t);
+                        buttons[SELECT] = true;
+                    }
+                },
                 Action::Keep(wait_s) => {
                     if t - self.since >= wait_s {
                         self.next_step(t);

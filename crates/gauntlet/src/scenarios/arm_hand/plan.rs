@@ -25,16 +25,19 @@ pub(super) struct Waypoints {
 /// The names of a take's last three steps (descend, approach, grasp) for an object.
 const TAKE: [&str; 3] = ["descend", "approach", "autonomous grasp (button 3)"];
 
-/// Taking an object as seed 001's operator does: button 1 (autonomous), button 2 (the
+/// Taking an object as seed 001's operator does: button 1 (autonomous), button 4 until the
+/// task's preshape (`select`, its index in the hand's file) is selected, button 2 (the
 /// preshape), down to the approach, up to the grasp pose, button 3 (the autograsp), the last
 /// three steps named `names`.
 fn take(
+    select: usize,
     approach: Vector3<f64>,
     grasp: Vector3<f64>,
     names: [&'static str; 3],
-) -> [(&'static str, Action); 5] {
+) -> [(&'static str, Action); 6] {
     [
         ("autonomous mode (button 1)", Action::Press(0, Wait::Pause)),
+        ("select the preshape (button 4)", Action::Select(select)),
         ("preshape (button 2)", Action::Press(1, Wait::Preshape)),
         (names[0], Action::Steer(approach)),
         (names[1], Action::Steer(grasp)),
@@ -87,7 +90,7 @@ pub(super) fn grasp_frame(
 
 pub(super) fn waypoints(
     s: &ArmHandScenario,
-    preshape: &Preshape,
+    (preshape, select): (&Preshape, usize),
     objects: &[ObjectSpec],
     (rot, from): (UnitQuaternion<f64>, Vector3<f64>),
 ) -> Waypoints {
@@ -105,7 +108,7 @@ pub(super) fn waypoints(
     let above = Vector3::new(0.0, 0.0, t.start_above_m);
     let goals = goals(s, objects);
     if let (TaskKind::Drawer, Some(object), Some(goal)) = (t.kind, objects.first(), goals.first()) {
-        return drawer(s, &at, (rot, from), object, goal);
+        return drawer(s, &at, select, (rot, from), object, goal);
     }
     let mut start = None;
     let mut plan = Vec::new();
@@ -131,7 +134,7 @@ pub(super) fn waypoints(
             // From over the last one, back over this one's approach (above the others).
             plan.push(("over the next", Action::Steer(approach + above)));
         }
-        plan.extend(take(approach, grasp, TAKE));
+        plan.extend(take(select, approach, grasp, TAKE));
         plan.extend([
             ("lift", Action::Steer(grasp + rise)),
             ("carry", Action::Carry(mark + up)),
@@ -178,6 +181,7 @@ pub(super) fn waypoints(
 fn drawer(
     s: &ArmHandScenario,
     at: &dyn Fn(f64, f64, f64) -> Isometry3<f64>,
+    select: usize,
     (rot, from): (UnitQuaternion<f64>, Vector3<f64>),
     object: &ObjectSpec,
     goal: &Vector3<f64>,
@@ -202,7 +206,7 @@ fn drawer(
         "approach the handle",
         "grasp the handle (button 3)",
     ];
-    let mut plan = Vec::from(take(handle + back, handle - short, handle_names));
+    let mut plan = Vec::from(take(select, handle + back, handle - short, handle_names));
     plan.extend([
         ("draw the drawer", Action::Draw(draw)),
         (
@@ -213,7 +217,7 @@ fn drawer(
         ("clear", Action::Withdraw(up)),
         ("over the ball", Action::Steer(grasp + back + above)),
     ]);
-    plan.extend(take(grasp + back, grasp - short, TAKE));
+    plan.extend(take(select, grasp + back, grasp - short, TAKE));
     plan.extend([
         ("lift", Action::Steer(grasp - short + up)),
         ("carry over the tray", Action::Carry(mark + up)),
