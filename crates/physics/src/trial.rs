@@ -61,11 +61,12 @@ impl TrialSpec {
     /// bar 80 mm tall at its centre from above, the fingers pointing down, the palm tilted so
     /// that the two fingertips are level: [`pinch_from_above`]), a cylindrical power grasp (a
     /// 50 mm, 0.2 kg bottle from the side, against the palm) and a sphere precise grasp (the
-    /// thumb and three fingertips around a 40 mm, 40 g ball from above, the palm down). From the side the flexion axes are vertical and the fingertips close
-    /// horizontally; from above with the palm down they also move up or down and can slide over
-    /// the object. The arm places the palm as the seed's operator does ("controls the robot arm
-    /// to the appropriate position … adjusting the hand palm's position and orientation"): the
-    /// preshape's grasp centre on the object's centre.
+    /// thumb and three fingertips around a 40 mm, 40 g ball from above, the palm down). From
+    /// the side the flexion axes are vertical and the fingertips close horizontally; from above
+    /// with the palm down they also move up or down and can slide over the object. The arm
+    /// places the palm as the seed's operator does ("controls the robot arm to the appropriate
+    /// position … adjusting the hand palm's position and orientation"): the preshape's grasp
+    /// centre on the object's centre (the ball's: 5 mm below it, where the fingertips close).
     pub fn seed001(
         model: &HandModel,
         preshapes: &gauntlet_hands::Preshapes,

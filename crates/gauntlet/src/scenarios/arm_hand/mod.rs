@@ -346,12 +346,12 @@ impl ArmHand {
         }
     }
 
-    /// The object the operator works on (a replay: the first).
     /// The selected preshape.
     fn preshape(&self) -> &Preshape {
         &self.preshapes[self.selected]
     }
 
+    /// The object the operator works on (a replay: the first).
     fn focus(&self) -> usize {
         match &self.inputs {
             Inputs::Operator(op, _) => op.focus,

@@ -22,7 +22,7 @@ fn button_4_selects_the_next_preshape_and_buttons_2_and_3_take_the_selected_one(
     let mut a = assemble(&s, 1, &Faults::default(), None).expect("assembles");
     let names: Vec<String> = a.preshapes.iter().map(|p| p.name.clone()).collect();
     assert_eq!(names, gauntlet_hands::SEED001_PRESHAPES);
-    // The run starts with the file's preshape selected.
+    // The run starts with the scenario's `hand.preshape` selected.
     assert_eq!(a.preshape().name, "cylinder-power");
     let press = |a: &mut ArmHand, t: f64, k: usize| {
         let mut b = [false; BUTTONS];
