@@ -348,6 +348,10 @@ pub enum ExperimentCommand {
         /// Where autograsp.csv goes.
         #[arg(long, value_name = "DIR", default_value = "runs/experiment-autograsp")]
         out: PathBuf,
+        /// Also run every trial with the palm misplaced by −MM, 0 and +MM along the table's x
+        /// and y (nine placements) and report how many held (0: not run; 9× the trials).
+        #[arg(long, value_name = "MM", default_value_t = 0.0)]
+        placement_error: f64,
         /// Print the table as JSON.
         #[arg(long)]
         json: bool,

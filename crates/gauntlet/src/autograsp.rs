@@ -21,6 +21,9 @@ pub struct AutograspOptions {
     pub seed: u64,
     /// Where autograsp.csv goes.
     pub out: PathBuf,
+    /// Palm placement error to test each grasp against, m (0: not tested): every trial again
+    /// with the palm moved by −e, 0 and +e along the table's x and y (nine placements).
+    pub placement_error_m: f64,
 }
 
 /// Control period of the hand loop, s (seed 001's 1 kHz).
@@ -51,6 +54,8 @@ pub struct Row {
     pub hold_torque_std: f64,
     /// Physics step wall time p50 and p99, µs.
     pub step_us: (f64, f64),
+    /// Of the nine placements (`--placement-error`), how many held (None: not tested).
+    pub held_at_placements: Option<u32>,
 }
 
 fn row(r: &TrialResult) -> Row {
@@ -69,7 +74,15 @@ fn row(r: &TrialResult) -> Row {
         hold_torque_mean: r.hold_torque_mean,
         hold_torque_std: r.hold_torque_std,
         step_us: (r.step_s.0 * 1e6, r.step_s.1 * 1e6),
+        held_at_placements: None,
     }
+}
+
+/// The palm's nine placements of `--placement-error` `e` m: −e, 0, +e along x and y.
+fn placements(e: f64) -> impl Iterator<Item = nalgebra::Vector3<f64>> {
+    [-e, 0.0, e]
+        .into_iter()
+        .flat_map(move |x| [-e, 0.0, e].map(|y| nalgebra::Vector3::new(x, y, 0.0)))
 }
 
 /// Run the six trials (three grasps × two modes), write autograsp.csv, return the table.
@@ -79,6 +92,10 @@ pub fn autograsp(o: &AutograspOptions, mut progress: impl FnMut(&str)) -> Result
             "--tremor {}: a standard deviation in 0…0.2 rad",
             o.tremor_rad
         );
+    }
+    let e = o.placement_error_m;
+    if !(e.is_finite() && (0.0..=0.02).contains(&e)) {
+        anyhow::bail!("--placement-error {} mm: in 0…20 mm", e * 1e3);
     }
     let model = HandModel::embedded("hit-dlr")?;
     let shapes = Preshapes::embedded(&model, "hit-dlr")?;
@@ -95,7 +112,16 @@ pub fn autograsp(o: &AutograspOptions, mut progress: impl FnMut(&str)) -> Result
             },
         ] {
             let r = run_trial(&model, &params, &spec, mode, PERIOD_S)?;
-            let out = row(&r);
+            let mut out = row(&r);
+            if e > 0.0 {
+                let mut held = 0;
+                for offset in placements(e) {
+                    let mut moved = spec.clone();
+                    moved.grasp_pose.translation.vector += offset;
+                    held += u32::from(run_trial(&model, &params, &moved, mode, PERIOD_S)?.success);
+                }
+                out.held_at_placements = Some(held);
+            }
             progress(&format!(
                 "{} ({}): {}",
                 out.grasp,
@@ -135,7 +161,7 @@ pub fn table(rows: &[Row]) -> String {
          grasp              mode           held  rise m  drops slips switched  hold torque N·m mean ± std   step µs p50/p99\n",
     );
     for r in rows {
-        let _ = writeln!(
+        let _ = write!(
             t,
             "{:<18} {:<14} {:<5} {:>6.3} {:>6} {:>5} {:>8}  {:>8.4} ± {:<8.4}        {:>6.0}/{:<6.0}",
             r.grasp,
@@ -150,10 +176,43 @@ pub fn table(rows: &[Row]) -> String {
             r.step_us.0,
             r.step_us.1
         );
+        match r.held_at_placements {
+            Some(k) => {
+                let _ = writeln!(t, "  held at {k} of 9 placements");
+            }
+            None => t.push('\n'),
+        }
     }
     t.push_str(
         "seed 001 claims the autograsp \"can hold more stable joint torques than fully teleoperation mode\";\n\
          compare the std column of the rows that held. Tremor and every gain are assumptions (README).\n",
     );
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_placements_are_the_nine_points_of_a_grid_and_a_bad_error_is_refused_by_name() {
+        let p: Vec<_> = placements(0.003).collect();
+        assert_eq!(p.len(), 9);
+        assert!(p.contains(&nalgebra::Vector3::zeros()));
+        for (i, a) in p.iter().enumerate() {
+            assert_eq!(a.z, 0.0);
+            assert!(a.x.abs().max(a.y.abs()) <= 0.003 + 1e-12);
+            assert!(p[..i].iter().all(|b| (a - b).norm() > 1e-9), "{a:?} twice");
+        }
+        for bad in [0.025, -0.001, f64::NAN] {
+            let o = AutograspOptions {
+                tremor_rad: 0.02,
+                seed: 1,
+                out: PathBuf::from("unused"),
+                placement_error_m: bad,
+            };
+            let e = autograsp(&o, |_| {}).unwrap_err().to_string();
+            assert!(e.contains("--placement-error"), "{e}");
+        }
+    }
 }

@@ -613,6 +613,7 @@ fn run(cli: Cli) -> Result<Exit> {
                     tremor,
                     seed,
                     out,
+                    placement_error,
                     json,
                 },
         } => {
@@ -620,6 +621,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 tremor_rad: tremor,
                 seed,
                 out,
+                placement_error_m: placement_error * 1e-3,
             };
             let rows = gauntlet::autograsp::autograsp(&o, |line| eprintln!("{line}"))?;
             emit(&if json {
