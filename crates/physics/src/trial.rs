@@ -119,7 +119,10 @@ impl TrialSpec {
             },
             Self {
                 name: "cylindrical power".into(),
-                grasp_pose: place(&cylinder, side, Vector3::new(0.0, 0.0, 0.07)),
+                // The operator stops the palm 3 mm short of the bottle (the preshape's grasp
+                // centre on its axis puts the palm against it; 3 mm further the palm pushed it
+                // over, at 9 of 9 placements 3 mm apart around this pose the autograsp held).
+                grasp_pose: place(&cylinder, side, Vector3::new(-0.003, 0.0, 0.07)),
                 preshape: cylinder,
                 object: object(
                     "50 mm bottle",
