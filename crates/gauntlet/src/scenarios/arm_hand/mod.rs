@@ -7,6 +7,7 @@
 //! rate (F = J_F⁻ᵀ τ per finger). This file assembles it and runs its pipeline; the loop is the
 //! runtime's.
 
+mod buttons;
 mod camera;
 mod config;
 mod devices;
@@ -45,7 +46,7 @@ use summary::summarise;
 
 use super::{RunOptions, run_on_runtime};
 use devices::DeviceFaults;
-use operator::{BUTTONS, Operator, Readings, SELECT, View};
+use operator::{BUTTONS, Operator, Readings, View};
 use plan::waypoints;
 pub(crate) use station::scene_boxes;
 use station::{base_in_world, deg6, furnish, guard, tx60};
@@ -346,11 +347,6 @@ impl ArmHand {
         }
     }
 
-    /// The selected preshape.
-    fn preshape(&self) -> &Preshape {
-        &self.preshapes[self.selected]
-    }
-
     /// The object the operator works on (a replay: the first).
     fn focus(&self) -> usize {
         match &self.inputs {
@@ -375,39 +371,6 @@ impl ArmHand {
             closing: self.preshape().closing_dofs(),
             selected: self.selected,
         }
-    }
-
-    /// The SpaceMouse's buttons: act on each press (a released → pressed edge).
-    fn on_buttons(&mut self, t: f64, now: [bool; BUTTONS]) {
-        for (k, (&was, &is)) in self.buttons.iter().zip(now.iter()).enumerate() {
-            if was || !is {
-                continue;
-            }
-            self.counts.presses[k] += 1;
-            let teleop = self.control.mode() == Mode::Teleoperation;
-            match k {
-                0 if teleop => self.control.hold(self.scene.angles()),
-                0 => self.control.teleoperate(),
-                // Selecting moves nothing: it is taken in either mode.
-                SELECT => {
-                    self.selected = (self.selected + 1) % self.preshapes.len();
-                    let name = format!("selected {:?}", self.preshape().name);
-                    self.results.push((t, "selection", true, name));
-                }
-                _ if teleop => self.counts.ignored_presses += 1,
-                1 => {
-                    let p = &self.preshapes[self.selected];
-                    self.control.preshape(p, self.scene.angles());
-                }
-                _ => {
-                    let p = &self.preshapes[self.selected];
-                    if let Err(e) = self.control.grasp(p, None) {
-                        self.results.push((t, "grasp", false, e));
-                    }
-                }
-            }
-        }
-        self.buttons = now;
     }
 
     fn hand_step(&mut self, t: f64, tap: &mut impl Tap) {

@@ -1,3 +1,4 @@
+use super::operator::SELECT;
 use super::*;
 use gauntlet_runtime::Faults;
 
