@@ -76,8 +76,8 @@ pub enum Wait {
     Pause,
     /// The hand to finish its preshape (its mode back to holding).
     Preshape,
-    /// The autonomous grasp to enclose the object (every closing joint in torque control), or
-    /// the operator's patience to run out.
+    /// Every closing joint of the autonomous grasp in torque control (stricter than the hand's
+    /// own report, which asks one per closing finger), or the operator's patience to run out.
     Grasp,
     /// The hand to open after returning to full teleoperation.
     Open,
