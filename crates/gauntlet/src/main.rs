@@ -1,14 +1,14 @@
 //! The `gauntlet` command.
 
 mod args;
+mod fuzzy;
 mod kin;
+mod offline;
 
 use std::io::IsTerminal;
 
 use anyhow::{Context, Result};
-use args::{
-    Cli, Command, ExperimentCommand, FuzzyCommand, HandActionArg, MineCommand, SignalCommand,
-};
+use args::{Cli, Command, HandActionArg, SignalCommand};
 use clap::Parser;
 use gauntlet::config::{DEFAULT_SCENARIO, Loaded};
 use gauntlet::exit::{Exit, Internal, status_of, write_file};
@@ -569,118 +569,8 @@ fn run(cli: Cli) -> Result<Exit> {
                 (false, false) => Exit::Failed,
             });
         }
-        Command::Experiment {
-            command:
-                ExperimentCommand::Tracking {
-                    trials,
-                    seed,
-                    drive,
-                    rules,
-                    tuning_rounds,
-                    out,
-                    json,
-                },
-        } => {
-            let o = gauntlet::experiment::TrackingOptions {
-                trials,
-                seed,
-                drive,
-                rules,
-                tuning_rounds: tuning_rounds as usize,
-                out,
-            };
-            let t = gauntlet::experiment::tracking(&o, |k, n| {
-                if k == n || k % 5 == 0 {
-                    eprintln!("trial {k}/{n}");
-                }
-            })?;
-            emit(&if json {
-                serde_json::to_string_pretty(&t)? + "\n"
-            } else {
-                gauntlet::experiment::table(&t.tracking)
-                    + "\n"
-                    + &gauntlet::experiment::budget_text(&t.latency)
-            })?;
-            eprintln!(
-                "wrote {0}/tracking.csv, {0}/tracking.json, {0}/tracking.html",
-                o.out.display()
-            );
-            return Ok(Exit::Success);
-        }
-        Command::Experiment {
-            command:
-                ExperimentCommand::Autograsp {
-                    tremor,
-                    seed,
-                    out,
-                    placement_error,
-                    json,
-                },
-        } => {
-            let o = gauntlet::autograsp::AutograspOptions {
-                tremor_rad: tremor,
-                seed,
-                out,
-                placement_error_m: placement_error * 1e-3,
-            };
-            let rows = gauntlet::autograsp::autograsp(&o, |line| eprintln!("{line}"))?;
-            emit(&if json {
-                serde_json::to_string_pretty(&rows)? + "\n"
-            } else {
-                gauntlet::autograsp::table(&rows)
-            })?;
-            eprintln!("wrote {}/autograsp.csv", o.out.display());
-            return Ok(Exit::Success);
-        }
-        Command::Mine { command } => {
-            match command {
-                MineCommand::Grasps {
-                    files,
-                    topic_suffix,
-                    components,
-                    k,
-                    seed,
-                    out,
-                } => {
-                    let p = gauntlet::mine::read_postures(&files, &topic_suffix)?;
-                    let g = gauntlet::mine::grasps(p, components, k, seed)?;
-                    emit(&gauntlet::mine::grasps_text(&g)?)?;
-                    if let Some(out) = out {
-                        write_file(&out, gauntlet::mine::grasps_csv(&g)?)?;
-                        eprintln!("wrote {}", out.display());
-                    }
-                }
-                MineCommand::Rules {
-                    file,
-                    min_support,
-                    min_confidence,
-                    top,
-                } => {
-                    let (t, rules) = gauntlet::mine::rules(&file, min_support, min_confidence)?;
-                    emit(&gauntlet::mine::rules_text(&t, &rules, top))?;
-                }
-                MineCommand::Tune {
-                    scans,
-                    rules,
-                    cells,
-                    trials,
-                    seed,
-                    out,
-                } => {
-                    if !(2..=gauntlet::experiment::MAX_TRIALS).contains(&trials) {
-                        anyhow::bail!(
-                            "--trials {trials}: between 2 and {}",
-                            gauntlet::experiment::MAX_TRIALS
-                        );
-                    }
-                    let t = gauntlet::mine::tune(&scans, rules.as_deref(), cells, trials, seed)?;
-                    gauntlet::mine::write_tuned(&t, &out)?;
-                    emit(&gauntlet::mine::tune_text(&t))?;
-                    eprintln!("wrote {}", out.display());
-                }
-            }
-            return Ok(Exit::Success);
-        }
+        Command::Experiment { command } => offline::experiment(command)?,
+        Command::Mine { command } => offline::mine(command)?,
         Command::Replay { file, json } => {
             let rec = gauntlet::replay::Recording::open(&file)?;
             let r = gauntlet::replay::replay(&rec)?;
@@ -724,97 +614,7 @@ fn run(cli: Cli) -> Result<Exit> {
             eprintln!("report written to {}", out.display());
             return Ok(whole_or_partial(&rec));
         }
-        Command::Fuzzy {
-            command:
-                FuzzyCommand::Eval {
-                    file,
-                    resolution,
-                    exact,
-                },
-        } => {
-            gauntlet::tools::fuzzy_eval(
-                &file,
-                resolution,
-                exact,
-                std::io::stdin().lock(),
-                std::io::stdout().lock(),
-            )?;
-        }
-        Command::Fuzzy {
-            command:
-                FuzzyCommand::Surface {
-                    file,
-                    x,
-                    y,
-                    output,
-                    points,
-                    at,
-                    csv,
-                    svg,
-                },
-        } => {
-            let mut engine = gauntlet::tools::load_engine(&file)?;
-            let at = at
-                .iter()
-                .map(|a| {
-                    let (n, v) = a
-                        .split_once('=')
-                        .with_context(|| format!("--at `{a}`: expected NAME=VALUE"))?;
-                    let v: f64 = v
-                        .parse()
-                        .with_context(|| format!("--at `{a}`: `{v}` is not a number"))?;
-                    Ok((n.to_owned(), v))
-                })
-                .collect::<Result<Vec<_>>>()?;
-            let spec = gauntlet::surface::SurfaceSpec {
-                x,
-                y,
-                output,
-                points,
-                at,
-            };
-            let surface = gauntlet::surface::sample(&mut engine, &spec)?;
-            let text = surface.to_csv();
-            match csv {
-                Some(p) => write_file(&p, text)?,
-                None => emit(&text)?,
-            }
-            if let Some(p) = svg {
-                write_file(&p, gauntlet::surface::to_svg(&engine, &surface)?)?;
-            }
-        }
-        Command::Fuzzy {
-            command: FuzzyCommand::Convert { from, to },
-        } => gauntlet::tools::convert(&from, &to)?,
-        Command::Fuzzy {
-            command: FuzzyCommand::Compile { file, points, out },
-        } => {
-            let mut engine = gauntlet::tools::load_engine(&file)?;
-            let n: Vec<usize> = points
-                .split(',')
-                .map(|p| {
-                    p.trim()
-                        .parse::<usize>()
-                        .with_context(|| format!("--points `{points}`: `{p}` is not a count"))
-                })
-                .collect::<Result<_>>()?;
-            let n = if n.len() == 1 {
-                vec![n[0]; engine.inputs.len()]
-            } else {
-                n
-            };
-            let table = engine.compile(&n)?;
-            match out {
-                Some(p) => write_file(&p, table.to_csv())?,
-                None => emit(&table.to_csv())?,
-            }
-            for (o, e) in table.outputs.iter().zip(&table.max_error) {
-                eprintln!(
-                    "{o}: grid {n:?}, largest error {e:.3e} over {} probe points (cell centres and random points)",
-                    table.probes
-                );
-            }
-        }
+        Command::Fuzzy { command } => fuzzy::run(command)?,
         Command::Kin { command } => kin::run(command)?,
         Command::Signal {
             command:
