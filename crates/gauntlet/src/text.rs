@@ -162,6 +162,16 @@ pub fn dual_summary(s: &DualSummary) -> String {
                 h.rejected_glove[k]
             );
         }
+        let p = &h.prism;
+        out!(
+            t,
+            "prism               in arm a's hand: {} drops, {} slips, held {:.1} s at most{}; ends {:.1} deg from upright",
+            p.drops,
+            p.slips,
+            p.longest_hold_s,
+            if p.held { ", still held" } else { "" },
+            p.tilt_deg
+        );
     }
     let pairs = format!(" (two arms, {} collision pairs)", s.collision_pairs);
     control_step(t, &s.control_step_us, &pairs, s.deadline_misses);

@@ -12,6 +12,10 @@ pub const DUAL_SCENARIO: &str = include_str!("../../../../../assets/scenarios/du
 /// The embedded dual-hand scenario: the dual-arm one with seed 002's hands.
 pub const DUAL_HAND_SCENARIO: &str = include_str!("../../../../../assets/scenarios/dual-hand.toml");
 
+/// Arm A's description in `dual-hand`: the TX90 carrying the SAH, its `tcp` the hand's grasp
+/// point.
+pub const TX90_SAH_URDF: &str = include_str!("../../../../../assets/robots/staubli_tx90_sah.urdf");
+
 /// The dual-arm scenario file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -166,6 +170,16 @@ pub struct DualOperatorConfig {
 }
 
 impl DualScenario {
+    /// Arm `k`'s description, `base_link` → `tcp`: in `dual-hand` arm A carries the SAH, else
+    /// each arm its gripper (arm B's SDH sits on the gripper's grasp point).
+    pub fn urdf(&self, k: usize) -> &'static str {
+        if k == 0 && self.hands.is_some() {
+            TX90_SAH_URDF
+        } else {
+            self.robot.urdf()
+        }
+    }
+
     /// Parse and range-check; `origin` names the text in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
         crate::config::parse_checked(text, origin, Self::check)
@@ -218,6 +232,11 @@ impl DualScenario {
             self.operator.reach_past_edge_m,
         )?;
         if let Some(h) = &self.hands {
+            if self.robot != DualRobot::Tx90 {
+                bail!(
+                    "`[hands]` needs `robot = \"staubli-tx90\"`: the SAH's mount is described for the TX90 only (assets/robots/staubli_tx90_sah.urdf)"
+                );
+            }
             h.check()?;
         }
         Ok(())

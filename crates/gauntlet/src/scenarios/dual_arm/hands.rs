@@ -3,19 +3,24 @@
 //! physics with its palm on its arm's TCP. As seed 002's SinCybTrac nodes do, each glove sample
 //! is paired with its wrist tracker by time stamp — the tracker's pose interpolated at the
 //! glove's time, the skew bounded, stale never paired with fresh — and the pair is the operator's
-//! input: the arm's servo is fed the paired wrist pose, the hand the glove's posture.
+//! input: the arm's servo is fed the paired wrist pose, the hand the glove's posture. Arm A's
+//! SAH stands over the table with the prism and the box: the operator takes the prism with it
+//! (the arm's guard knows the hand as two boxes, `assets/robots/staubli_tx90_sah.urdf`); arm
+//! B's SDH, on the gripper's grasp point, touches nothing.
 
 use anyhow::{Context, Result};
 use gauntlet_core::{Stage, Tap, TrackerSample};
 use gauntlet_hands::{GraspParams, HandControl, HandModel, JointMap, kin};
-use gauntlet_physics::Scene;
+use gauntlet_kinematics::Chain;
+use gauntlet_physics::{ObjectSpec, Scene, Shape};
 use gauntlet_signal::{SyncCounts, SyncParams, Synchroniser};
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Vector3};
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
+use super::config::SceneConfig;
 use crate::config::{non_negative, positive};
 
 /// The CyberGlove's sensors.
@@ -37,8 +42,24 @@ pub struct HandsConfig {
     pub open_deg: f64,
     /// With the hand closed (the grip), deg.
     pub closed_deg: f64,
+    /// The operator's thumb roll (the glove's sensor c, Table 1's thumb base) with the hand
+    /// open and closed, deg.
+    pub thumb_roll_open_deg: f64,
+    /// Closed, deg.
+    pub thumb_roll_closed_deg: f64,
+    /// The operator's thumb flexion (sensors e and f) open and closed, deg.
+    pub thumb_open_deg: f64,
+    /// Closed, deg.
+    pub thumb_closed_deg: f64,
     /// How long the operator's hand takes to close or open, s (first order).
     pub close_s: f64,
+    /// The prism arm A's hand takes: its size (x, y, height), m. It stands on the table under
+    /// `scene.prism` (the grasp point, which the operator aims the hand's `tcp` at).
+    pub prism_size_m: [f64; 3],
+    /// Its mass, kg.
+    pub prism_mass_kg: f64,
+    /// Its Coulomb friction coefficient.
+    pub prism_friction: f64,
 }
 
 impl HandsConfig {
@@ -49,7 +70,16 @@ impl HandsConfig {
         positive("hands.max_gap_ms", self.max_gap_ms)?;
         non_negative("hands.open_deg", self.open_deg)?;
         positive("hands.closed_deg", self.closed_deg)?;
+        non_negative("hands.thumb_roll_open_deg", self.thumb_roll_open_deg)?;
+        non_negative("hands.thumb_roll_closed_deg", self.thumb_roll_closed_deg)?;
+        non_negative("hands.thumb_open_deg", self.thumb_open_deg)?;
+        non_negative("hands.thumb_closed_deg", self.thumb_closed_deg)?;
         positive("hands.close_s", self.close_s)?;
+        for (i, v) in self.prism_size_m.iter().enumerate() {
+            positive(&format!("hands.prism_size_m[{i}]"), *v)?;
+        }
+        positive("hands.prism_mass_kg", self.prism_mass_kg)?;
+        non_negative("hands.prism_friction", self.prism_friction)?;
         Ok(())
     }
 }
@@ -63,8 +93,12 @@ pub(super) struct ArmHand {
     pub(super) control: HandControl,
     pub(super) scene: Scene,
     pub(super) sync: Synchroniser,
-    /// The operator's own finger flexion now (first order toward open or closed), rad.
-    flexion: f64,
+    /// The operator's own hand now: 0 open … 1 closed (first order toward either).
+    closure: f64,
+    /// Where the palm is in the arm's `tcp` frame.
+    tcp_from_palm: Isometry3<f64>,
+    /// Where the palm was at the end of the last period (world).
+    palm_was: Isometry3<f64>,
     next_glove: u64,
     /// Scratch.
     sensors: Vec<f64>,
@@ -76,6 +110,11 @@ pub(super) struct ArmHand {
 }
 
 impl ArmHand {
+    /// The palm in the world with the arm's `tcp` at `tcp`.
+    fn palm(&self, tcp: &Isometry3<f64>) -> Isometry3<f64> {
+        tcp * self.tcp_from_palm
+    }
+
     /// The glove reading in `sensors` through the table to the hand's reference (a refused one
     /// is counted and the hand holds).
     fn read_glove(&mut self) {
@@ -85,6 +124,51 @@ impl ArmHand {
             }
             Err(_) => self.rejected_glove += 1,
         }
+    }
+}
+
+/// What the operator's glove reads with the hand `closure` of the way from open (0) to closed
+/// (1), noise aside, into `out` (the CyberGlove's 22 sensors): every finger's flexion sensors
+/// bent alike, the thumb's roll and flexions as configured, abductions and the wrist at 0.
+pub(super) fn glove_posture<'a>(cfg: &HandsConfig, closure: f64, out: &'a mut [f64]) -> &'a [f64] {
+    let at = |open: f64, closed: f64| (open + (closed - open) * closure).to_radians();
+    for (i, s) in out.iter_mut().enumerate() {
+        *s = match i {
+            0 => at(cfg.thumb_roll_open_deg, cfg.thumb_roll_closed_deg),
+            1 | 2 => at(cfg.thumb_open_deg, cfg.thumb_closed_deg),
+            4..=9 | 11..=13 | 15..=17 => at(cfg.open_deg, cfg.closed_deg),
+            _ => 0.0,
+        };
+    }
+    out
+}
+
+/// Where a hand's palm frame is in its arm's `tcp` frame: from the arm's description when it
+/// carries the hand (`sah_palm`), else on the grasp point itself (arm B's SDH on the gripper).
+pub(super) fn palm_in_tcp(urdf: &str) -> Result<Isometry3<f64>> {
+    let tcp = Chain::from_urdf(urdf, "base_link", "tcp")?;
+    let q = vec![0.0; tcp.dof()];
+    Ok(match Chain::from_urdf(urdf, "base_link", PALM_LINK) {
+        Ok(palm) => tcp.forward(&q).inverse() * palm.forward(&q),
+        Err(_) => Isometry3::identity(),
+    })
+}
+
+/// The link of arm A's description that is the SAH's palm frame.
+pub const PALM_LINK: &str = "sah_palm";
+
+/// The prism of `cfg` standing on the table under the grasp point `scene.prism`.
+fn prism(cfg: &HandsConfig, scene: &SceneConfig) -> ObjectSpec {
+    ObjectSpec {
+        name: "prism".into(),
+        shape: Shape::Cuboid {
+            half_extents: cfg.prism_size_m.map(|v| v / 2.0),
+        },
+        mass: cfg.prism_mass_kg,
+        at: [scene.prism[0], scene.prism[1]],
+        base_z: 0.0,
+        friction: cfg.prism_friction,
+        fixed: false,
     }
 }
 
@@ -117,11 +201,55 @@ pub struct HandsSummary {
     /// When a hand's simulation diverged (left its joint limits by more than a radian), per
     /// arm: the run fails.
     pub diverged_at_s: [Option<f64>; 2],
+    /// What happened to the prism in arm A's hand: held now, drops, slips, the longest hold.
+    pub prism: PrismSummary,
+}
+
+/// The prism in arm A's hand, from its physics.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct PrismSummary {
+    /// Whether the hand holds it at the end.
+    pub held: bool,
+    /// Times it fell from the hand (touching no finger, standing on nothing).
+    pub drops: u32,
+    /// Times it moved more than 5 mm in the hand while held.
+    pub slips: u32,
+    /// The longest hold, s.
+    pub longest_hold_s: f64,
+    /// Where it ends, world, m.
+    pub at: [f64; 3],
+    /// How far its axis ends from upright, deg.
+    pub tilt_deg: f64,
+}
+
+impl PrismSummary {
+    fn of(scene: &Scene) -> Self {
+        let e = scene.object_events(0).unwrap_or_default();
+        let pose = scene.object_pose(0).unwrap_or_else(Isometry3::identity);
+        let up = pose.rotation * Vector3::z();
+        Self {
+            held: e.held,
+            drops: e.drops,
+            slips: e.slips,
+            longest_hold_s: e.longest_hold_s,
+            at: pose.translation.vector.into(),
+            tilt_deg: up.z.clamp(-1.0, 1.0).acos().to_degrees(),
+        }
+    }
 }
 
 impl Hands {
-    /// The two hands open, their palms at `palms` (world), stepped every `dt` s.
-    pub fn new(cfg: &HandsConfig, palms: [Isometry3<f64>; 2], dt: f64, seed: u64) -> Result<Self> {
+    /// The two hands open on their arms (`urdfs`, A then B) with the arms' `tcp`s at `tcps`
+    /// (world), stepped every `dt` s; arm A's over the table with the prism and the box of
+    /// `scene`.
+    pub fn new(
+        cfg: &HandsConfig,
+        scene_cfg: &SceneConfig,
+        urdfs: [&str; 2],
+        tcps: [Isometry3<f64>; 2],
+        dt: f64,
+        seed: u64,
+    ) -> Result<Self> {
         let substeps = (dt / PHYSICS_DT_MAX).ceil().max(1.0) as usize;
         let mut arms = Vec::new();
         for (k, (hand, table)) in HANDS.iter().enumerate() {
@@ -129,14 +257,35 @@ impl Hands {
             let (map, _) = JointMap::embedded(table)?;
             let n = model.dofs();
             let mut posture = vec![0.0; n];
-            let open = vec![cfg.open_deg.to_radians(); SENSORS];
-            map.apply(&open, &mut posture)?;
-            let mut scene = Scene::new(&model, &palms[k], &posture, &[], dt / substeps as f64)
+            map.apply(&glove_posture(cfg, 0.0, &mut [0.0; SENSORS]), &mut posture)?;
+            let tcp_from_palm = palm_in_tcp(urdfs[k])
+                .with_context(|| format!("where arm {}'s hand sits", super::ARMS[k]))?;
+            let palm = tcps[k] * tcp_from_palm;
+            let objects = if k == 0 { vec![prism(cfg, scene_cfg)] } else { vec![] };
+            let mut scene = Scene::new(&model, &palm, &posture, &objects, dt / substeps as f64)
                 .with_context(|| format!("the {hand} hand's scene"))?;
-            // The arms' guard keeps their links off the table but knows nothing of the hands,
-            // and the prism is still taken by the gripper model: in these scenes the hands
-            // touch nothing (Fig. 5's push into the table crushed the SAH's fingers on it).
-            scene.remove_table();
+            if k == 0 {
+                // The box's walls (the table is the scene's own, its top at z = 0 as the
+                // guard's).
+                for b in super::scene_boxes(scene_cfg).iter().skip(1) {
+                    scene.add_fixture(&ObjectSpec {
+                        name: b.name.to_owned(),
+                        shape: Shape::Cuboid {
+                            half_extents: b.size.map(|v| v / 2.0),
+                        },
+                        mass: 1.0,
+                        at: [b.center[0], b.center[1]],
+                        base_z: b.center[2] - b.size[2] / 2.0,
+                        friction: 0.6,
+                        fixed: true,
+                    })?;
+                }
+            } else {
+                // Arm B's SDH sits on the gripper's grasp point, which the guard keeps off the
+                // table, not the hand: it touches nothing (Fig. 5's push into the table crushed
+                // a hand's fingers on it).
+                scene.remove_table();
+            }
             let mut control = HandControl::new(&model, GraspParams::embedded(), dt, &posture)?;
             control.set_follow(&posture)?;
             control.teleoperate();
@@ -148,7 +297,9 @@ impl Hands {
                     max_skew_s: cfg.max_skew_ms * 1e-3,
                     max_gap_s: cfg.max_gap_ms * 1e-3,
                 }),
-                flexion: cfg.open_deg.to_radians(),
+                closure: 0.0,
+                tcp_from_palm,
+                palm_was: palm,
                 next_glove: 0,
                 sensors: vec![0.0; SENSORS],
                 posture,
@@ -187,18 +338,17 @@ impl Hands {
     ) -> Option<TrackerSample> {
         let cfg = &self.cfg;
         let a = &mut self.arms[k];
-        let goal = if grip { cfg.closed_deg } else { cfg.open_deg }.to_radians();
-        a.flexion += (goal - a.flexion) * (dt / cfg.close_s).min(1.0);
+        let goal = if grip { 1.0 } else { 0.0 };
+        a.closure += (goal - a.closure) * (dt / cfg.close_s).min(1.0);
         let due = ((t + 1e-9) / self.period).floor();
         if due < a.next_glove as f64 {
             return None;
         }
         a.next_glove = due as u64 + 1;
-        // Every flexion sensor bent as the operator's fingers are; abductions and the thumb
-        // roll held at 0, each with the glove's noise.
-        for (i, s) in a.sensors.iter_mut().enumerate() {
-            let flexes = matches!(i, 1 | 2 | 4..=9 | 11..=13 | 15..=17);
-            *s = if flexes { a.flexion } else { 0.0 } + self.noise.sample(&mut self.rng);
+        // The glove reads the operator's hand, each sensor with its noise.
+        glove_posture(cfg, a.closure, &mut a.sensors);
+        for s in &mut a.sensors {
+            *s += self.noise.sample(&mut self.rng);
         }
         tap.record(Stage::GloveAngles(k as u8), t, &a.sensors);
         a.read_glove();
@@ -238,12 +388,18 @@ impl Hands {
         }
     }
 
-    /// The hands' physics with their palms at `palms` (world).
-    pub(super) fn physics(&mut self, t: f64, palms: [Isometry3<f64>; 2], tap: &mut impl Tap) {
+    /// The hands' physics with the arms' `tcp`s at `tcps` (world).
+    pub(super) fn physics(&mut self, t: f64, tcps: [Isometry3<f64>; 2], tap: &mut impl Tap) {
         for (k, a) in self.arms.iter_mut().enumerate() {
-            for _ in 0..self.substeps {
-                a.scene.step(&palms[k], &a.torque);
+            // The arm moves through the period, not in one jump at its start: each physics
+            // substep takes the palm its share of the way (a palm that jumped once a period and
+            // rested between shook the prism out of the SAH's grasp).
+            let palm = a.palm(&tcps[k]);
+            for i in 1..=self.substeps {
+                let f = i as f64 / self.substeps as f64;
+                a.scene.step(&a.palm_was.lerp_slerp(&palm, f), &a.torque);
             }
+            a.palm_was = palm;
             let sc = &a.scene;
             let limits = &a.control.model().dof_limits;
             let wild = sc
@@ -262,6 +418,24 @@ impl Hands {
         }
     }
 
+    /// The prism in arm A's hand now.
+    pub fn prism(&self) -> PrismSummary {
+        PrismSummary::of(&self.arms[0].scene)
+    }
+
+    /// Tap the operator's hand closure and whether arm A's hand holds the prism (the gripper's
+    /// stream in `dual-arm`), and where the prism is (its centre, world).
+    pub(super) fn record_prism(&self, t: f64, tap: &mut impl Tap) {
+        let a = &self.arms[0];
+        let e = a.scene.object_events(0).unwrap_or_default();
+        tap.record(Stage::Gripper, t, &[a.closure, f64::from(u8::from(e.held))]);
+        let p = a
+            .scene
+            .object_pose(0)
+            .map_or(Vector3::zeros(), |p| p.translation.vector);
+        tap.record(Stage::ObjectPosition, t, &[p.x, p.y, p.z]);
+    }
+
     /// What the hands measured.
     pub fn summary(&self) -> HandsSummary {
         HandsSummary {
@@ -269,6 +443,7 @@ impl Hands {
             sync: [0, 1].map(|k| self.arms[k].sync.counts()),
             rejected_glove: [0, 1].map(|k| self.arms[k].rejected_glove),
             diverged_at_s: self.diverged_at,
+            prism: self.prism(),
         }
     }
 }

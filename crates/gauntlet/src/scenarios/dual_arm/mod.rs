@@ -70,8 +70,8 @@ pub struct DualArm {
     pairs: usize,
     /// Seed 002's hands, in `dual-hand`.
     hands: Option<hands::Hands>,
-    /// What the arms are.
-    robot: DualRobot,
+    /// Each arm's description (in `dual-hand` arm A carries the SAH).
+    urdfs: [&'static str; 2],
 }
 
 /// The configuration guard over both arms (at home), the table and the box.
@@ -83,7 +83,7 @@ pub fn guard(s: &DualScenario) -> Result<ConfigurationGuard<6>> {
         checker
             .add_robot(
                 ARMS[k],
-                s.robot.urdf(),
+                s.urdf(k),
                 "base_link",
                 "tcp",
                 base_in_world(a),
@@ -159,8 +159,6 @@ pub fn build(
     let dt = 1.0 / s.control.rate_hz;
     let arms_cfg = [&s.arm_a, &s.arm_b];
     let guard = guard(s)?;
-    let chain = Chain::from_urdf(s.robot.urdf(), "base_link", "tcp")?;
-    let lim = chain.limits().to_vec();
     let filter = Butterworth::lowpass(
         s.tracker.filter_order,
         s.tracker.cutoff_hz,
@@ -171,6 +169,8 @@ pub fn build(
     let mut servos = Vec::new();
     let mut trackers = Vec::new();
     for (k, a) in arms_cfg.iter().enumerate() {
+        let chain = Chain::from_urdf(s.urdf(k), "base_link", "tcp")?;
+        let lim = chain.limits().to_vec();
         let limits = ArmLimits::new(
             SVector::from_fn(|j, _| lim[j].lower),
             SVector::from_fn(|j, _| lim[j].upper),
@@ -217,7 +217,7 @@ pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Res
         .iter()
         .map(|a| faults.plan(&format!("{a}-tracker")))
         .collect();
-    let chain = Chain::from_urdf(s.robot.urdf(), "base_link", "tcp")?;
+    let chain = Chain::from_urdf(s.urdf(0), "base_link", "tcp")?;
     let b = &servos[1];
     let b_home = b.base_in_world() * b.tcp_in_base(b.reference());
     let operators = operator::operators(s, Point3::from(b_home.translation.vector));
@@ -225,6 +225,8 @@ pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Res
     let hands = match &s.hands {
         Some(h) => Some(hands::Hands::new(
             h,
+            &s.scene,
+            [s.urdf(0), s.urdf(1)],
             [0, 1].map(|k| tcp_in_world(&servos[k])),
             1.0 / s.control.rate_hz,
             seed,
@@ -233,7 +235,7 @@ pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Res
     };
     Ok(DualArm {
         hands,
-        robot: s.robot,
+        urdfs: [s.urdf(0), s.urdf(1)],
         pairs: guard.checker().pair_count(),
         guard,
         servos,
@@ -314,13 +316,16 @@ impl gauntlet_runtime::Scenario for DualArm {
             let after = servo.arm().state();
             tap.record(Stage::JointStates(k as u8), t, after.values(&mut [0.0; 12]));
         }
-        let qa = self.servos[0].arm().state().position;
-        self.workcell
-            .advance(self.dt, qa.as_slice(), self.operators[0].grip);
-        self.workcell.record(t, tap);
         if let Some(h) = &mut self.hands {
-            let palms = [0, 1].map(|k| tcp_in_world(&self.servos[k]));
-            h.physics(t, palms, tap);
+            // The prism is arm A's hand's to take: no gripper model.
+            let tcps = [0, 1].map(|k| tcp_in_world(&self.servos[k]));
+            h.physics(t, tcps, tap);
+            h.record_prism(t, tap);
+        } else {
+            let qa = self.servos[0].arm().state().position;
+            self.workcell
+                .advance(self.dt, qa.as_slice(), self.operators[0].grip);
+            self.workcell.record(t, tap);
         }
     }
 
@@ -401,6 +406,9 @@ pub struct DualSummary {
     pub hands: Option<HandsSummary>,
 }
 
+/// A placed prism standing further from upright than this has fallen over, deg.
+const MAX_TILT_DEG: f64 = 10.0;
+
 pub(super) fn scene_boxes(sc: &SceneConfig) -> Vec<SceneBox> {
     let [cx, cy, cz] = sc.box_center;
     let [ix, iy] = sc.box_inner;
@@ -460,12 +468,22 @@ pub fn run(
 fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSummary {
     let sc = &a.scene;
     let box_floor = Point3::from(sc.box_center);
-    let w = a.workcell.state();
-    let inside = (w.object_in_world.x - box_floor.x).abs() <= sc.box_inner[0] / 2.0
-        && (w.object_in_world.y - box_floor.y).abs() <= sc.box_inner[1] / 2.0
-        && w.object_in_world.z <= box_floor.z + sc.box_wall_height;
-    let placement_error_mm = ((w.object_in_world.x - box_floor.x).powi(2)
-        + (w.object_in_world.y - box_floor.y).powi(2))
+    // Where the prism is and whether it is still held: the gripper model's, or in `dual-hand`
+    // the physics' of arm A's hand (its centre; drops and tilt counted there).
+    let prism = a.hands.as_ref().map(hands::Hands::prism);
+    let (object, holding) = match &prism {
+        Some(p) => (Point3::from(p.at), p.held),
+        None => {
+            let w = a.workcell.state();
+            (w.object_in_world, w.holding)
+        }
+    };
+    let top = box_floor.z + sc.box_wall_height;
+    let inside = (object.x - box_floor.x).abs() <= sc.box_inner[0] / 2.0
+        && (object.y - box_floor.y).abs() <= sc.box_inner[1] / 2.0
+        && object.z <= top;
+    let placement_error_mm = ((object.x - box_floor.x).powi(2)
+        + (object.y - box_floor.y).powi(2))
     .sqrt()
         * 1e3;
     let invalid: u64 = a
@@ -496,12 +514,26 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
             "the simulation of arm {}'s hand diverged at t = {at:.3} s",
             ARMS[k]
         ))
-    } else if w.holding {
-        Some("the prism is still in the gripper".into())
+    } else if holding {
+        Some(format!(
+            "the prism is still in the {}",
+            if prism.is_some() { "hand" } else { "gripper" }
+        ))
     } else if !inside {
         Some(format!(
             "the prism rests at ({:.3}, {:.3}, {:.3}), outside the box",
-            w.object_in_world.x, w.object_in_world.y, w.object_in_world.z
+            object.x, object.y, object.z
+        ))
+    } else if let Some(p) = prism.filter(|p| p.drops > 0) {
+        Some(format!(
+            "the prism fell from the hand {} time{}",
+            p.drops,
+            if p.drops == 1 { "" } else { "s" }
+        ))
+    } else if let Some(p) = prism.filter(|p| p.tilt_deg > MAX_TILT_DEG) {
+        Some(format!(
+            "the prism lies {:.0} deg from upright in the box",
+            p.tilt_deg
         ))
     } else {
         None

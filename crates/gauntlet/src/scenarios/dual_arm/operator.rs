@@ -175,41 +175,39 @@ pub(super) fn operators(s: &DualScenario, b_home: Point3<f64>) -> [HandOperator;
     );
     let o = &s.operator;
     let wa = &s.arm_a;
-    let plan_a = vec![
-        ("pause", Step::Pause(o.pause_s)),
-        ("move above the prism", Step::Move(over(prism))),
-        ("descend to the prism", Step::Move(prism)),
-        ("grasp", Step::Grip(true)),
-        ("wait for the grip", Step::Pause(1.0)),
-        ("lift", Step::Move(over(prism))),
-        (
-            "push into the table",
-            Step::Move(Point3::new(prism.x, prism.y + 0.05, -o.overshoot_m)),
-        ),
-        ("notice the hold", Step::Pause(o.pause_s)),
-        ("come back up", Step::Move(over(prism))),
-        (
-            "reach past the workspace edge",
-            Step::Move(Point3::new(
-                wa.workspace_max[0] + o.reach_past_edge_m,
-                prism.y,
-                0.15,
-            )),
-        ),
-        ("notice the hold", Step::Pause(o.pause_s)),
-        ("come back", Step::Move(over(prism))),
-        (
-            "clutch: re-centre the hand",
-            Step::Clutch(Vector3::new(-0.12, 0.0, -0.05)),
-        ),
-        ("switch to the side camera", Step::View(90.0, 1.0)),
-        ("move above the box", Step::Move(over(box_floor))),
-        ("fine scale for the placement", Step::View(90.0, 0.5)),
-        ("lower into the box", Step::Move(place)),
-        ("release", Step::Grip(false)),
-        ("wait for the release", Step::Pause(1.0)),
-        ("lift clear", Step::Move(over(box_floor))),
-    ];
+    let edge = Point3::new(wa.workspace_max[0] + o.reach_past_edge_m, prism.y, 0.15);
+    let plan_a = if s.hands.is_some() {
+        hand_plan(s, prism, box_floor, edge)
+    } else {
+        vec![
+            ("pause", Step::Pause(o.pause_s)),
+            ("move above the prism", Step::Move(over(prism))),
+            ("descend to the prism", Step::Move(prism)),
+            ("grasp", Step::Grip(true)),
+            ("wait for the grip", Step::Pause(1.0)),
+            ("lift", Step::Move(over(prism))),
+            (
+                "push into the table",
+                Step::Move(Point3::new(prism.x, prism.y + 0.05, -o.overshoot_m)),
+            ),
+            ("notice the hold", Step::Pause(o.pause_s)),
+            ("come back up", Step::Move(over(prism))),
+            ("reach past the workspace edge", Step::Move(edge)),
+            ("notice the hold", Step::Pause(o.pause_s)),
+            ("come back", Step::Move(over(prism))),
+            (
+                "clutch: re-centre the hand",
+                Step::Clutch(Vector3::new(-0.12, 0.0, -0.05)),
+            ),
+            ("switch to the side camera", Step::View(90.0, 1.0)),
+            ("move above the box", Step::Move(over(box_floor))),
+            ("fine scale for the placement", Step::View(90.0, 0.5)),
+            ("lower into the box", Step::Move(place)),
+            ("release", Step::Grip(false)),
+            ("wait for the release", Step::Pause(1.0)),
+            ("lift clear", Step::Move(over(box_floor))),
+        ]
+    };
     let b0 = b_home;
     let plan_b = vec![
         ("pause", Step::Pause(2.0)),
@@ -228,6 +226,65 @@ pub(super) fn operators(s: &DualScenario, b_home: Point3<f64>) -> [HandOperator;
         HandOperator::new(plan_b, b, o.speed_m_s),
     ]
 }
+
+/// Arm A's plan in `dual-hand`, where the SAH takes the prism: Fig. 5's push into the table and
+/// reach past the workspace edge come first, with the hand empty (the guard knows the hand, not
+/// what it holds: a prism held in it would meet the table before the hand's boxes do), 0.18 m
+/// beside the prism (the open thumb reaches 0.11 m sideways, over it); then the pick and place
+/// as in `dual-arm`, the hand's grasp point (`tcp`) aimed at the prism's and set down 5 mm
+/// lower in the box (the prism's foot meets the floor).
+fn hand_plan(
+    s: &DualScenario,
+    prism: Point3<f64>,
+    box_floor: Point3<f64>,
+    edge: Point3<f64>,
+) -> Vec<(&'static str, Step)> {
+    let o = &s.operator;
+    let over = |p: Point3<f64>| Point3::new(p.x, p.y, 0.15);
+    // Carrying, the prism's foot clears the box's walls: the grasp point `CARRY_M` over its own
+    // height (the gripper's prism, held at its middle, clears them from 0.15 m).
+    let carry = |p: Point3<f64>| Point3::new(p.x, p.y, prism.z + CARRY_M);
+    let aside = Point3::new(prism.x, prism.y + 0.18, prism.z);
+    let place = Point3::new(box_floor.x, box_floor.y, box_floor.z + prism.z - 0.005);
+    vec![
+        ("pause", Step::Pause(o.pause_s)),
+        ("move beside the prism", Step::Move(over(aside))),
+        (
+            "push into the table",
+            Step::Move(Point3::new(aside.x, aside.y, -o.overshoot_m)),
+        ),
+        ("notice the hold", Step::Pause(o.pause_s)),
+        ("come back up", Step::Move(over(aside))),
+        ("reach past the workspace edge", Step::Move(edge)),
+        ("notice the hold", Step::Pause(o.pause_s)),
+        ("move above the prism", Step::Move(over(prism))),
+        ("descend to the prism", Step::Move(prism)),
+        // The arm follows the tracker through its filter: the operator waits for the palm to
+        // come to rest on the prism before closing the hand.
+        ("let the palm settle on the prism", Step::Pause(SETTLE_S)),
+        ("grasp", Step::Grip(true)),
+        ("wait for the grip", Step::Pause(1.0)),
+        ("lift", Step::Move(carry(prism))),
+        (
+            "clutch: re-centre the hand",
+            Step::Clutch(Vector3::new(-0.12, 0.0, -0.05)),
+        ),
+        ("switch to the side camera", Step::View(90.0, 1.0)),
+        ("move above the box", Step::Move(carry(box_floor))),
+        ("fine scale for the placement", Step::View(90.0, 0.5)),
+        ("lower into the box", Step::Move(place)),
+        ("release", Step::Grip(false)),
+        ("wait for the release", Step::Pause(1.0)),
+        ("lift clear", Step::Move(carry(box_floor))),
+    ]
+}
+
+/// How long the operator waits for the arm to settle on the prism before closing the hand, s.
+const SETTLE_S: f64 = 0.5;
+
+/// How high arm A's hand carries the prism: its grasp point this far over where it was taken,
+/// m (its foot 0.12 m over the table, 0.05 m over the box's walls).
+const CARRY_M: f64 = 0.12;
 
 /// Where the operator's hands start, tracker frames.
 pub(super) fn hand_start() -> [Isometry3<f64>; 2] {

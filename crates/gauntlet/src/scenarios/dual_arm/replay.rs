@@ -77,9 +77,16 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     }
     let (mut guard, mut servos, _) = build(&s, seed, &Default::default())?;
     let dt = 1.0 / s.control.rate_hz;
-    let palms = |servos: &[super::Servo]| [0, 1].map(|k| super::tcp_in_world(&servos[k]));
+    let tcps = |servos: &[super::Servo]| [0, 1].map(|k| super::tcp_in_world(&servos[k]));
     let mut hands = match &s.hands {
-        Some(h) => Some(Hands::new(h, palms(&servos), dt, seed)?),
+        Some(h) => Some(Hands::new(
+            h,
+            &s.scene,
+            [s.urdf(0), s.urdf(1)],
+            tcps(&servos),
+            dt,
+            seed,
+        )?),
         None => None,
     };
     // The tick whose hand torques have been computed (both hands' at once, as the run does).
@@ -140,7 +147,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
                 // After the last hand's command of the tick, the step's physics: both arms have
                 // moved (above), the palms ride on them.
                 if k + 1 == HANDS.len() {
-                    h.physics(t, palms(&servos), &mut NullTap);
+                    h.physics(t, tcps(&servos), &mut NullTap);
                 }
             }
         }

@@ -14,8 +14,12 @@ use super::{ARMS, DualArm, DualScenario, scene_boxes};
 /// command, the supervisor's decision, the joint states with the links on `/tf`; the gripper
 /// and the prism.
 pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
-    let chain = Chain::from_urdf(a.robot.urdf(), "base_link", "tcp").ok();
-    let joints: Vec<String> = chain
+    // Each arm's chain (in `dual-hand` arm A's ends at the SAH's grasp point); the joints are
+    // the same six.
+    let chains: Vec<Option<Chain>> = (0..ARMS.len())
+        .map(|k| Chain::from_urdf(a.urdfs[k], "base_link", "tcp").ok())
+        .collect();
+    let joints: Vec<String> = chains[0]
         .as_ref()
         .map(|c| c.joint_names().to_vec())
         .unwrap_or_default();
@@ -109,7 +113,7 @@ pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
                 StreamKind::Joints {
                     names: joints.clone(),
                     field: JointField::PositionVelocity,
-                    links: chain.as_ref().map(|c| Links {
+                    links: chains[k].as_ref().map(|c| Links {
                         chain: c.clone(),
                         prefix: format!("{p}/"),
                         base_in_world: Some(*a.servos[k].base_in_world()),
@@ -215,7 +219,8 @@ pub fn recording_info(
         ),
         ("scenario_toml", text.to_owned()),
         ("scenario_origin", origin.to_owned()),
-        ("urdf", a.robot.urdf().to_owned()),
+        // Arm A's description (seed 002's figures draw arm A; each arm's is latched below).
+        ("urdf", a.urdfs[0].to_owned()),
         ("seed", seed.to_string()),
     ]
     .into_iter()
@@ -226,7 +231,8 @@ pub fn recording_info(
         streams: streams(a),
         latched: ARMS
             .iter()
-            .map(|p| (format!("/{p}/robot_description"), a.robot.urdf().to_owned()))
+            .zip(a.urdfs)
+            .map(|(p, u)| (format!("/{p}/robot_description"), u.to_owned()))
             .collect(),
     }
 }
@@ -261,18 +267,20 @@ pub fn live_scene(s: &DualScenario) -> crate::live::Scene {
             rgba: [0.2, 0.7, 0.9, 0.7],
         });
     }
+    // The prism: the gripper's (its grasp point on /tf), or the hand's (its centre).
     boxes.push(ViewBox {
         id: "prism".into(),
         frame: "prism".into(),
         locked: true,
         center: [0.0; 3],
-        size: [0.03, 0.03, 0.06],
+        size: s.hands.as_ref().map_or([0.03, 0.03, 0.06], |h| h.prism_size_m),
         rgba: [0.85, 0.2, 0.2, 1.0],
     });
     Scene {
         robots: ARMS
             .iter()
-            .map(|p| (s.robot.urdf().to_owned(), format!("{p}/")))
+            .enumerate()
+            .map(|(k, p)| (s.urdf(k).to_owned(), format!("{p}/")))
             .collect(),
         boxes,
         camera: CameraRule::ServoView {
