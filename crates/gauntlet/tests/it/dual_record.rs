@@ -223,25 +223,49 @@ fn dual_arm_runs_in_real_time_with_its_deadlines_counted() {
 }
 
 #[test]
-fn dual_hand_pairs_each_glove_with_its_tracker_drives_both_hands_and_replays() {
-    // Five seconds of seed 002 with its hands: arm A reaches the prism and closes on it.
-    let short = dual_arm::DUAL_HAND_SCENARIO.replace("time_limit_s = 120.0", "time_limit_s = 5.0");
-    assert_ne!(short, dual_arm::DUAL_HAND_SCENARIO);
+fn dual_hand_pairs_each_glove_with_its_tracker_takes_the_prism_with_the_sah_and_replays() {
+    // The whole of seed 002 with its hands (19 s simulated): arm A's SAH takes the prism and
+    // sets it in the box; every glove sample paired with its wrist tracker.
     let dir = temp("hands");
     let path = dir.join("run.mcap");
     let opts = RunOptions {
         record: Some(path.clone()),
         ..RunOptions::default()
     };
-    let s = dual_arm::run(&short, "short dual-hand", opts, &mut ()).expect("runs");
+    let text = dual_arm::DUAL_HAND_SCENARIO;
+    let s = dual_arm::run(text, "dual-hand", opts, &mut ()).expect("runs");
     assert_eq!(s.scenario, "dual-hand");
+    assert!(s.task_success, "{:?}", s.failure);
     assert_eq!(s.invalid_configurations_sent, 0);
+    // Fig. 5: the push into the table (the hand empty, beside the prism) and the reach past
+    // the workspace edge hold the arm.
+    assert!(
+        s.arm_a
+            .holds
+            .get("environment_collision")
+            .is_some_and(|n| *n >= 1),
+        "{:?}",
+        s.arm_a.holds
+    );
+    assert_eq!(
+        s.arm_a.holds.get("workspace"),
+        Some(&1),
+        "{:?}",
+        s.arm_a.holds
+    );
     let h = s.hands.as_ref().expect("hands");
     assert_eq!(h.hands, ["Schunk SAH".to_owned(), "Schunk SDH".to_owned()]);
     assert_eq!(h.diverged_at_s, [None, None]);
+    // Carried from the table to the box (more than 4 s in the hand), never dropped, standing.
+    let p = &h.prism;
+    assert_eq!(p.drops, 0, "{p:?}");
+    assert!(!p.held && p.longest_hold_s > 4.0, "{p:?}");
+    assert!(p.tilt_deg < 5.0, "{p:?}");
+    assert!(s.placement_error_mm < 30.0, "{}", s.placement_error_mm);
+    let gloves = (s.task_time_s * 100.0) as u64;
     for c in &h.sync {
-        // 100 Hz gloves for 5 s, every sample paired within the bound.
-        assert!(c.paired >= 495, "{c:?}");
+        // 100 Hz gloves, every sample paired within the bound.
+        assert!(c.paired + 5 >= gloves, "{c:?} of {gloves}");
         assert!(c.max_skew_s <= 0.02, "{c:?}");
     }
     let ms = messages(&path);
@@ -249,28 +273,41 @@ fn dual_hand_pairs_each_glove_with_its_tracker_drives_both_hands_and_replays() {
     // The servo is fed one paired wrist pose per glove sample; the tracker's own readings are
     // recorded beside them.
     assert_eq!(count("/a/wrist/raw"), count("/a/glove/angles"));
-    assert!((590..=610).contains(&count("/a/tracker/raw")), "120 Hz");
-    assert!((710..=730).contains(&count("/b/tracker/raw")), "144 Hz");
-    // The SAH closed as the operator's hand did (Table 1: the index MCP sensor to its proximal
-    // joint), the SDH stayed open.
-    let last = |topic: &str| {
-        let (_, _, d) = ms.iter().rev().find(|(t, _, _)| t == topic).expect(topic);
-        JointStateMsg::decode(d).expect("decodes")
+    let rate = |topic: &str| count(topic) as f64 / s.task_time_s;
+    assert!(
+        (rate("/a/tracker/raw") - 120.0).abs() < 3.0,
+        "Fastrak 120 Hz"
+    );
+    assert!(
+        (rate("/b/tracker/raw") - 144.0).abs() < 3.0,
+        "Flock of Birds 144 Hz"
+    );
+    // The SAH closed on the prism as the operator's hand did (Table 1: the index MCP sensor to
+    // its proximal joint) and opened again; the SDH closed and opened with the same glove
+    // posture through Table 2.
+    let states = |topic: &str| -> Vec<JointStateMsg> {
+        ms.iter()
+            .filter(|(t, _, _)| t == topic)
+            .map(|(_, _, d)| JointStateMsg::decode(d).expect("decodes"))
+            .collect()
     };
-    let sah = last("/a/hand/joint_states");
-    let i = sah
+    let sah = states("/a/hand/joint_states");
+    let i = sah[0]
         .name
         .iter()
         .position(|n| n == "index_proximal")
         .expect("joint");
-    assert_eq!(sah.position.len(), 13);
-    assert!(sah.position[i] > 0.5, "{}", sah.position[i]);
-    let sdh = last("/b/hand/joint_states");
-    assert!(
-        sdh.position.iter().all(|q| q.abs() < 0.3),
-        "{:?}",
-        sdh.position
-    );
+    assert_eq!(sah[0].position.len(), 13);
+    let most = sah.iter().map(|m| m.position[i]).fold(f64::MIN, f64::max);
+    assert!(most > 0.8, "{most}");
+    assert!(sah.last().expect("states").position[i] < 0.3);
+    // `/a/gripper` is the operator's hand closure and whether the SAH holds the prism: not at
+    // first, then for a stretch, not at the end.
+    let grip = states("/a/gripper");
+    let held: Vec<bool> = grip.iter().map(|m| m.position[1] > 0.5).collect();
+    assert!(!held[0] && !held[held.len() - 1]);
+    let held_s = held.iter().filter(|h| **h).count() as f64 / s.steps as f64 * s.task_time_s;
+    assert!(held_s > 4.0, "{held_s}");
     let report = replay(&Recording::open(&path).expect("opens")).expect("replays");
     assert_eq!(report.scenario, "dual-hand");
     assert!(report.reproduced(), "{:?}", report.first_mismatch);

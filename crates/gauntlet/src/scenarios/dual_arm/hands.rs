@@ -257,11 +257,15 @@ impl Hands {
             let (map, _) = JointMap::embedded(table)?;
             let n = model.dofs();
             let mut posture = vec![0.0; n];
-            map.apply(&glove_posture(cfg, 0.0, &mut [0.0; SENSORS]), &mut posture)?;
+            map.apply(glove_posture(cfg, 0.0, &mut [0.0; SENSORS]), &mut posture)?;
             let tcp_from_palm = palm_in_tcp(urdfs[k])
                 .with_context(|| format!("where arm {}'s hand sits", super::ARMS[k]))?;
             let palm = tcps[k] * tcp_from_palm;
-            let objects = if k == 0 { vec![prism(cfg, scene_cfg)] } else { vec![] };
+            let objects = if k == 0 {
+                vec![prism(cfg, scene_cfg)]
+            } else {
+                vec![]
+            };
             let mut scene = Scene::new(&model, &palm, &posture, &objects, dt / substeps as f64)
                 .with_context(|| format!("the {hand} hand's scene"))?;
             if k == 0 {

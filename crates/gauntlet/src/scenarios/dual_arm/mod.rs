@@ -22,7 +22,7 @@ use gauntlet_safety::{ArmLimits, Supervisor};
 use gauntlet_servo::{PoseServo, PoseServoConfig, ServoCounts};
 use gauntlet_signal::Butterworth;
 use gauntlet_sim::{SimArm, SimTracker, Workcell};
-use nalgebra::{Isometry3, Point3, SVector};
+use nalgebra::{Isometry3, Point3, SVector, Vector3};
 use serde::Serialize;
 
 pub use config::{DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualRobot, DualScenario};
@@ -81,13 +81,7 @@ pub fn guard(s: &DualScenario) -> Result<ConfigurationGuard<6>> {
     let arms_cfg = [&s.arm_a, &s.arm_b];
     for (k, a) in arms_cfg.iter().enumerate() {
         checker
-            .add_robot(
-                ARMS[k],
-                s.urdf(k),
-                "base_link",
-                "tcp",
-                base_in_world(a),
-            )
+            .add_robot(ARMS[k], s.urdf(k), "base_link", "tcp", base_in_world(a))
             .context("robot model")?;
     }
     for b in scene_boxes(&s.scene) {
@@ -263,6 +257,11 @@ impl gauntlet_runtime::Scenario for DualArm {
     }
 
     fn world(&mut self, t: f64, tap: &mut impl Tap) {
+        if let Some(h) = &self.hands {
+            // Arm A's operator sees where the prism sits in the hand.
+            let tcp = tcp_in_world(&self.servos[0]).translation.vector;
+            self.operators[0].tcp_from_object = Some(tcp - Vector3::from(h.prism().at));
+        }
         for (op, servo) in self.operators.iter_mut().zip(self.servos.iter_mut()) {
             op.advance(t, servo);
             if let Some((yaw, scale)) = op.view.take() {
@@ -482,10 +481,8 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
     let inside = (object.x - box_floor.x).abs() <= sc.box_inner[0] / 2.0
         && (object.y - box_floor.y).abs() <= sc.box_inner[1] / 2.0
         && object.z <= top;
-    let placement_error_mm = ((object.x - box_floor.x).powi(2)
-        + (object.y - box_floor.y).powi(2))
-    .sqrt()
-        * 1e3;
+    let placement_error_mm =
+        ((object.x - box_floor.x).powi(2) + (object.y - box_floor.y).powi(2)).sqrt() * 1e3;
     let invalid: u64 = a
         .servos
         .iter()
@@ -530,13 +527,13 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
             p.drops,
             if p.drops == 1 { "" } else { "s" }
         ))
-    } else if let Some(p) = prism.filter(|p| p.tilt_deg > MAX_TILT_DEG) {
-        Some(format!(
-            "the prism lies {:.0} deg from upright in the box",
-            p.tilt_deg
-        ))
     } else {
-        None
+        prism.filter(|p| p.tilt_deg > MAX_TILT_DEG).map(|p| {
+            format!(
+                "the prism lies {:.0} deg from upright in the box",
+                p.tilt_deg
+            )
+        })
     };
     DualSummary {
         scenario: s.name.clone(),

@@ -13,6 +13,9 @@ use super::config::DualScenario;
 pub(super) enum Step {
     /// Bring the TCP to this world position (the operator aims there through the coupling).
     Move(Point3<f64>),
+    /// Bring the object in the hand (its centre) to this world position: the operator sees
+    /// where it sits in the hand and aims the TCP that much beside the goal.
+    MoveObject(Point3<f64>),
     /// Close or open the gripper.
     Grip(bool),
     /// Wait.
@@ -43,6 +46,8 @@ pub(super) struct HandOperator {
     pub(super) view: Option<(f64, f64)>,
     pub(super) speed: f64,
     pub(super) finished_at: Option<f64>,
+    /// Where the TCP is from the object in the hand (world), as the operator sees it.
+    pub(super) tcp_from_object: Option<Vector3<f64>>,
 }
 
 pub(super) fn min_jerk(s: f64) -> f64 {
@@ -67,6 +72,7 @@ impl HandOperator {
             view: None,
             speed,
             finished_at: None,
+            tcp_from_object: None,
         }
     }
 
@@ -93,9 +99,16 @@ impl HandOperator {
             );
             c.hand_for(&(base.inverse() * world))
         };
+        let goal = match step {
+            Step::Move(p) => Some(p),
+            Step::MoveObject(p) => Some(p + self.tcp_from_object.unwrap_or_else(Vector3::zeros)),
+            _ => None,
+        };
         match step {
-            Step::Move(p) => {
-                let Some(c) = coupling else { return };
+            Step::Move(_) | Step::MoveObject(_) => {
+                let (Some(c), Some(p)) = (coupling, goal) else {
+                    return;
+                };
                 if !self.started || arm.coupling_version() != self.version {
                     self.begin_move(t, aim(p, &c));
                     self.started = true;
@@ -231,8 +244,9 @@ pub(super) fn operators(s: &DualScenario, b_home: Point3<f64>) -> [HandOperator;
 /// reach past the workspace edge come first, with the hand empty (the guard knows the hand, not
 /// what it holds: a prism held in it would meet the table before the hand's boxes do), 0.18 m
 /// beside the prism (the open thumb reaches 0.11 m sideways, over it); then the pick and place
-/// as in `dual-arm`, the hand's grasp point (`tcp`) aimed at the prism's and set down 5 mm
-/// lower in the box (the prism's foot meets the floor).
+/// as in `dual-arm`, the hand's grasp point (`tcp`) aimed at the prism's, and the prism — where
+/// the operator sees it sit in the hand — carried over the box and set down on its floor (its
+/// foot aimed 5 mm into it).
 fn hand_plan(
     s: &DualScenario,
     prism: Point3<f64>,
@@ -241,11 +255,10 @@ fn hand_plan(
 ) -> Vec<(&'static str, Step)> {
     let o = &s.operator;
     let over = |p: Point3<f64>| Point3::new(p.x, p.y, 0.15);
-    // Carrying, the prism's foot clears the box's walls: the grasp point `CARRY_M` over its own
-    // height (the gripper's prism, held at its middle, clears them from 0.15 m).
-    let carry = |p: Point3<f64>| Point3::new(p.x, p.y, prism.z + CARRY_M);
+    let half = s.hands.as_ref().map_or(0.0, |h| h.prism_size_m[2] / 2.0);
+    // Carrying, the prism's foot clears the box's walls by `CLEAR_M`.
+    let carry = box_floor.z + s.scene.box_wall_height + half + CLEAR_M;
     let aside = Point3::new(prism.x, prism.y + 0.18, prism.z);
-    let place = Point3::new(box_floor.x, box_floor.y, box_floor.z + prism.z - 0.005);
     vec![
         ("pause", Step::Pause(o.pause_s)),
         ("move beside the prism", Step::Move(over(aside))),
@@ -264,27 +277,40 @@ fn hand_plan(
         ("let the palm settle on the prism", Step::Pause(SETTLE_S)),
         ("grasp", Step::Grip(true)),
         ("wait for the grip", Step::Pause(1.0)),
-        ("lift", Step::Move(carry(prism))),
+        (
+            "lift",
+            Step::MoveObject(Point3::new(prism.x, prism.y, carry)),
+        ),
         (
             "clutch: re-centre the hand",
             Step::Clutch(Vector3::new(-0.12, 0.0, -0.05)),
         ),
         ("switch to the side camera", Step::View(90.0, 1.0)),
-        ("move above the box", Step::Move(carry(box_floor))),
+        (
+            "move above the box",
+            Step::MoveObject(Point3::new(box_floor.x, box_floor.y, carry)),
+        ),
         ("fine scale for the placement", Step::View(90.0, 0.5)),
-        ("lower into the box", Step::Move(place)),
+        (
+            "lower into the box",
+            Step::MoveObject(Point3::new(
+                box_floor.x,
+                box_floor.y,
+                box_floor.z + half - 0.005,
+            )),
+        ),
+        ("let the prism settle on the floor", Step::Pause(SETTLE_S)),
         ("release", Step::Grip(false)),
         ("wait for the release", Step::Pause(1.0)),
-        ("lift clear", Step::Move(carry(box_floor))),
+        ("lift clear", Step::Move(over(box_floor))),
     ]
 }
 
 /// How long the operator waits for the arm to settle on the prism before closing the hand, s.
 const SETTLE_S: f64 = 0.5;
 
-/// How high arm A's hand carries the prism: its grasp point this far over where it was taken,
-/// m (its foot 0.12 m over the table, 0.05 m over the box's walls).
-const CARRY_M: f64 = 0.12;
+/// How far the carried prism's foot clears the box's walls, m.
+const CLEAR_M: f64 = 0.05;
 
 /// Where the operator's hands start, tracker frames.
 pub(super) fn hand_start() -> [Isometry3<f64>; 2] {

@@ -273,7 +273,10 @@ pub fn live_scene(s: &DualScenario) -> crate::live::Scene {
         frame: "prism".into(),
         locked: true,
         center: [0.0; 3],
-        size: s.hands.as_ref().map_or([0.03, 0.03, 0.06], |h| h.prism_size_m),
+        size: s
+            .hands
+            .as_ref()
+            .map_or([0.03, 0.03, 0.06], |h| h.prism_size_m),
         rgba: [0.85, 0.2, 0.2, 1.0],
     });
     Scene {

@@ -11,12 +11,16 @@ fn scenario() -> DualScenario {
     DualScenario::parse(DUAL_SCENARIO, "embedded").expect("parses")
 }
 
+fn hand_scenario() -> DualScenario {
+    DualScenario::parse(DUAL_HAND_SCENARIO, "embedded").expect("parses")
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(std::env::var("GAUNTLET_PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(8)))]
     /// DESIGN.md invariants 1, 2 and 4 for any operator: random hand jumps and sweeps
     /// (through the table, the other arm, the workspace edges), clutch presses and garbage
     /// readings; whatever the arms are commanded, no sent configuration collides or leaves
-    /// the workspace.
+    /// the workspace — with grippers or with `dual-hand`'s SAH.
     #[test]
     fn no_operator_input_makes_a_sent_configuration_invalid(
         moves in proptest::collection::vec(
@@ -24,8 +28,10 @@ proptest! {
             1..7,
         ),
         seed in any::<u64>(),
+        hands in any::<bool>(),
     ) {
-        let s = scenario();
+        // The grippers' guard, or dual-hand's (arm A's SAH as two boxes).
+        let s = if hands { hand_scenario() } else { scenario() };
         let (mut guard, mut arms, mut trackers) = build(&s, seed, &Default::default()).expect("builds");
         let dt = 1.0 / s.control.rate_hz;
         let start = hand_start();
@@ -125,4 +131,85 @@ fn bad_scenarios_are_refused_by_key() {
         DualScenario::parse(&old, "x.toml").expect("parses").robot,
         DualRobot::Ur3e
     );
+}
+
+#[test]
+fn the_sah_mount_matches_the_hand_and_the_glove_posture_it_carries() {
+    use gauntlet_hands::{HandModel, JointMap, kin};
+    let s = hand_scenario();
+    let h = s.hands.as_ref().expect("hands");
+    let model = HandModel::embedded("sah").expect("model");
+    let (map, _) = JointMap::embedded("seed002-sah").expect("table");
+    let mut sensors = [0.0; 22];
+    let mut closed = vec![0.0; model.dofs()];
+    map.apply(hands::glove_posture(h, 1.0, &mut sensors), &mut closed)
+        .expect("maps");
+    // The grasp point: 20 mm toward the wrist from the midpoint of the thumb's and the middle
+    // finger's tips, closed.
+    let tip = |f: &str| kin::fingertip(&model.fingers[model.finger(f).expect(f)], &closed);
+    let grasp = (tip("thumb") + tip("middle")) / 2.0 - Vector3::new(0.0, 0.0, 0.02);
+    let palm_in_tcp = hands::palm_in_tcp(s.urdf(0)).expect("mount");
+    let tcp_in_palm = palm_in_tcp.inverse().translation.vector;
+    assert!(
+        (tcp_in_palm - grasp).norm() < 1e-3,
+        "{tcp_in_palm} vs {grasp}"
+    );
+    // The fingers' box (the palm link's second collision box) holds every closed link and
+    // fingertip with its capsule radius, and nothing of the hand lies below it open or closed.
+    let robot = urdf_rs::read_from_string(s.urdf(0)).expect("parses");
+    let palm = robot
+        .links
+        .iter()
+        .find(|l| l.name == hands::PALM_LINK)
+        .expect("palm link");
+    let urdf_rs::Geometry::Box { size } = &palm.collision[1].geometry else {
+        panic!("the fingers' shape is not a box");
+    };
+    let c = Vector3::from(palm.collision[1].origin.xyz.0);
+    let (lo, hi) = (
+        c - Vector3::from(size.0) / 2.0,
+        c + Vector3::from(size.0) / 2.0,
+    );
+    let mut open = vec![0.0; model.dofs()];
+    map.apply(hands::glove_posture(h, 0.0, &mut sensors), &mut open)
+        .expect("maps");
+    for (posture, name) in [(&closed, "closed"), (&open, "open")] {
+        for f in &model.fingers {
+            let mut frames = [Isometry3::identity(); 6];
+            let n = kin::link_frames(f, posture, &mut frames);
+            let r = f.joints.iter().map(|j| j.radius).fold(0.0, f64::max);
+            let points = frames[..n]
+                .iter()
+                .map(|fr| fr.translation.vector)
+                .chain([kin::fingertip(f, posture)]);
+            for p in points {
+                // Below: the palm's -y (the grasp side, down at the grasp).
+                assert!(p.y - r >= lo.y - 1e-3, "{name} {}: {p} under {lo}", f.name);
+                if posture == &closed {
+                    for i in 0..3 {
+                        assert!(
+                            p[i] - r >= lo[i] - 1e-3 && p[i] + r <= hi[i] + 1e-3,
+                            "{} {p} outside {lo}..{hi}",
+                            f.name
+                        );
+                    }
+                }
+            }
+        }
+    }
+    // At home the palm faces down and the fingers point level, back toward the base.
+    let (_, servos, _) = build(&s, 1, &Default::default()).expect("builds");
+    let palm_world = tcp_in_world(&servos[0]) * palm_in_tcp;
+    let down = palm_world.rotation * -Vector3::y();
+    let fingers = palm_world.rotation * Vector3::z();
+    assert!(down.z < -0.99, "{down}");
+    assert!(fingers.x < -0.99, "{fingers}");
+}
+
+#[test]
+fn dual_hand_is_refused_on_the_ur3e() {
+    let text = DUAL_HAND_SCENARIO.replace("robot = \"staubli-tx90\"", "robot = \"ur3e\"");
+    assert_ne!(text, DUAL_HAND_SCENARIO);
+    let e = format!("{:#}", DualScenario::parse(&text, "x.toml").unwrap_err());
+    assert!(e.contains("[hands]") && e.contains("staubli-tx90"), "{e}");
 }
