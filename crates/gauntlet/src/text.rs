@@ -162,16 +162,19 @@ pub fn dual_summary(s: &DualSummary) -> String {
                 h.rejected_glove[k]
             );
         }
-        let p = &h.prism;
-        out!(
-            t,
-            "prism               in arm a's hand: {} drops, {} slips, held {:.1} s at most{}; ends {:.1} deg from upright",
-            p.drops,
-            p.slips,
-            p.longest_hold_s,
-            if p.held { ", still held" } else { "" },
-            p.tilt_deg
-        );
+        for (o, arm) in h.objects.iter().zip(["a", "b"]) {
+            out!(
+                t,
+                "{:<20}in arm {arm}'s hand: {} drops, {} slips, held {:.1} s at most{}; ends {:.1} mm from its goal, {:.1} deg from upright",
+                o.name,
+                o.drops,
+                o.slips,
+                o.longest_hold_s,
+                if o.held { ", still held" } else { "" },
+                o.from_goal_mm,
+                o.tilt_deg
+            );
+        }
     }
     let pairs = format!(" (two arms, {} collision pairs)", s.collision_pairs);
     control_step(t, &s.control_step_us, &pairs, s.deadline_misses);

@@ -41,7 +41,7 @@ pub const LIST: [(&str, &str); 6] = [
     ),
     (
         DUAL_HAND,
-        "seed 002 with its hands: dual-arm, plus two CyberGloves each paired with its wrist tracker by time stamp -> Table 1 -> SAH on arm A, Table 2 -> SDH on arm B, both hands in contact physics; the SAH takes the prism and sets it in the box",
+        "seed 002 with its hands: dual-arm, plus two CyberGloves each paired with its wrist tracker by time stamp -> Table 1 -> SAH on arm A, Table 2 -> SDH on arm B, both hands in contact physics; the SAH puts the prism in the box, the SDH carries a can",
     ),
     (
         ARM_HAND,

@@ -223,9 +223,10 @@ fn dual_arm_runs_in_real_time_with_its_deadlines_counted() {
 }
 
 #[test]
-fn dual_hand_pairs_each_glove_with_its_tracker_takes_the_prism_with_the_sah_and_replays() {
+fn dual_hand_pairs_each_glove_with_its_tracker_both_hands_place_their_objects_and_it_replays() {
     // The whole of seed 002 with its hands (19 s simulated): arm A's SAH takes the prism and
-    // sets it in the box; every glove sample paired with its wrist tracker.
+    // sets it in the box, arm B's SDH carries the can to its mark; every glove sample paired
+    // with its wrist tracker.
     let dir = temp("hands");
     let path = dir.join("run.mcap");
     let opts = RunOptions {
@@ -256,12 +257,17 @@ fn dual_hand_pairs_each_glove_with_its_tracker_takes_the_prism_with_the_sah_and_
     let h = s.hands.as_ref().expect("hands");
     assert_eq!(h.hands, ["Schunk SAH".to_owned(), "Schunk SDH".to_owned()]);
     assert_eq!(h.diverged_at_s, [None, None]);
-    // Carried from the table to the box (more than 4 s in the hand), never dropped, standing.
-    let p = &h.prism;
-    assert_eq!(p.drops, 0, "{p:?}");
-    assert!(!p.held && p.longest_hold_s > 4.0, "{p:?}");
-    assert!(p.tilt_deg < 5.0, "{p:?}");
-    assert!(s.placement_error_mm < 30.0, "{}", s.placement_error_mm);
+    // Carried from the table to the box (more than 4 s in the hand), and the can to its mark
+    // (more than 1.5 s), never dropped, standing.
+    let [p, c] = &h.objects;
+    assert_eq!((p.name.as_str(), c.name.as_str()), ("prism", "can"));
+    for (o, held_s, goal_mm) in [(p, 4.0, 30.0), (c, 1.5, 15.0)] {
+        assert_eq!(o.drops, 0, "{o:?}");
+        assert!(!o.held && o.longest_hold_s > held_s, "{o:?}");
+        assert!(o.tilt_deg < 5.0, "{o:?}");
+        assert!(o.from_goal_mm < goal_mm, "{o:?}");
+    }
+    assert!((s.placement_error_mm - p.from_goal_mm).abs() < 1e-9);
     let gloves = (s.task_time_s * 100.0) as u64;
     for c in &h.sync {
         // 100 Hz gloves, every sample paired within the bound.
@@ -283,8 +289,8 @@ fn dual_hand_pairs_each_glove_with_its_tracker_takes_the_prism_with_the_sah_and_
         "Flock of Birds 144 Hz"
     );
     // The SAH closed on the prism as the operator's hand did (Table 1: the index MCP sensor to
-    // its proximal joint) and opened again; the SDH closed and opened with the same glove
-    // posture through Table 2.
+    // its proximal joint) and opened again; the SDH's fingers (Table 2: the index MCP to all
+    // three proximal joints) went from spread to closed on the can and back.
     let states = |topic: &str| -> Vec<JointStateMsg> {
         ms.iter()
             .filter(|(t, _, _)| t == topic)
@@ -301,6 +307,18 @@ fn dual_hand_pairs_each_glove_with_its_tracker_takes_the_prism_with_the_sah_and_
     let most = sah.iter().map(|m| m.position[i]).fold(f64::MIN, f64::max);
     assert!(most > 0.8, "{most}");
     assert!(sah.last().expect("states").position[i] < 0.3);
+    let sdh = states("/b/hand/joint_states");
+    let j = sdh[0]
+        .name
+        .iter()
+        .position(|n| n == "finger_12")
+        .expect("joint");
+    let closed = sdh.iter().map(|m| m.position[j]).fold(f64::MIN, f64::max);
+    assert!(
+        sdh[0].position[j] < -0.2 && closed > 0.0,
+        "{} {closed}",
+        sdh[0].position[j]
+    );
     // `/a/gripper` is the operator's hand closure and whether the SAH holds the prism: not at
     // first, then for a stretch, not at the end.
     let grip = states("/a/gripper");
@@ -325,7 +343,8 @@ fn dual_hand_pairs_each_glove_with_its_tracker_takes_the_prism_with_the_sah_and_
     assert_eq!(report.commands as usize, commands);
     // Hands that start from another posture give other torques while the arms' commands stay
     // the same: the hands' check can fail on its own.
-    let other = common::with_scenario_edited(&path, "open_deg = 5.0", "open_deg = 6.0");
+    let other =
+        common::with_scenario_edited(&path, "mcp_deg = [5.0, 80.0]", "mcp_deg = [6.0, 80.0]");
     let report = replay(&other).expect("replays");
     let m = report.first_mismatch.expect("a mismatch");
     assert_eq!(m.topic, "/a/hand/command", "{m:?}");

@@ -15,6 +15,9 @@ pub const DUAL_HAND_SCENARIO: &str = include_str!("../../../../../assets/scenari
 /// Arm A's description in `dual-hand`: the TX90 carrying the SAH, its `tcp` the hand's grasp
 /// point.
 pub const TX90_SAH_URDF: &str = include_str!("../../../../../assets/robots/staubli_tx90_sah.urdf");
+/// Arm B's description in `dual-hand`: the TX90 carrying the SDH, its `tcp` the hand's grasp
+/// point.
+pub const TX90_SDH_URDF: &str = include_str!("../../../../../assets/robots/staubli_tx90_sdh.urdf");
 
 /// The dual-arm scenario file.
 #[derive(Debug, Clone, Deserialize)]
@@ -170,13 +173,13 @@ pub struct DualOperatorConfig {
 }
 
 impl DualScenario {
-    /// Arm `k`'s description, `base_link` → `tcp`: in `dual-hand` arm A carries the SAH, else
-    /// each arm its gripper (arm B's SDH sits on the gripper's grasp point).
+    /// Arm `k`'s description, `base_link` → `tcp`: in `dual-hand` arm A carries the SAH and
+    /// arm B the SDH, else each arm its gripper.
     pub fn urdf(&self, k: usize) -> &'static str {
-        if k == 0 && self.hands.is_some() {
-            TX90_SAH_URDF
-        } else {
-            self.robot.urdf()
+        match (&self.hands, k) {
+            (Some(_), 0) => TX90_SAH_URDF,
+            (Some(_), _) => TX90_SDH_URDF,
+            (None, _) => self.robot.urdf(),
         }
     }
 
@@ -234,7 +237,7 @@ impl DualScenario {
         if let Some(h) = &self.hands {
             if self.robot != DualRobot::Tx90 {
                 bail!(
-                    "`[hands]` needs `robot = \"staubli-tx90\"`: the SAH's mount is described for the TX90 only (assets/robots/staubli_tx90_sah.urdf)"
+                    "`[hands]` needs `robot = \"staubli-tx90\"`: the hands' mounts are described for the TX90 only (assets/robots/staubli_tx90_sah.urdf, staubli_tx90_sdh.urdf)"
                 );
             }
             h.check()?;

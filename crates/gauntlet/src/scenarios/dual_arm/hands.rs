@@ -1,12 +1,14 @@
 //! Seed 002's hands on its two arms (`dual-hand`): a Schunk SAH on arm A driven by a CyberGlove
 //! through the seed's Table 1, a Schunk SDH on arm B through Table 2, each hand in contact
-//! physics with its palm on its arm's TCP. As seed 002's SinCybTrac nodes do, each glove sample
-//! is paired with its wrist tracker by time stamp — the tracker's pose interpolated at the
-//! glove's time, the skew bounded, stale never paired with fresh — and the pair is the operator's
-//! input: the arm's servo is fed the paired wrist pose, the hand the glove's posture. Arm A's
-//! SAH stands over the table with the prism and the box: the operator takes the prism with it
-//! (the arm's guard knows the hand as two boxes, `assets/robots/staubli_tx90_sah.urdf`); arm
-//! B's SDH, on the gripper's grasp point, touches nothing.
+//! physics on its arm's flange (`assets/robots/staubli_tx90_{sah,sdh}.urdf`: an angled adapter,
+//! the hand as two boxes for the arms' guard, the `tcp` its grasp point). As seed 002's
+//! SinCybTrac nodes do, each glove sample is paired with its wrist tracker by time stamp — the
+//! tracker's pose interpolated at the glove's time, the skew bounded, stale never paired with
+//! fresh — and the pair is the operator's input: the arm's servo is fed the paired wrist pose,
+//! the hand the glove's posture. Each hand's scene holds the table and its object — arm A's the
+//! prism and the box's walls, arm B's the can — and the operators take them: the SAH puts the
+//! prism in the box, the SDH sets the can on its mark. (Two scenes: the prism and the can never
+//! meet.)
 
 use anyhow::{Context, Result};
 use gauntlet_core::{Stage, Tap, TrackerSample};
@@ -38,28 +40,91 @@ pub struct HandsConfig {
     pub max_skew_ms: f64,
     /// Largest gap between the two tracker readings a pose is interpolated between, ms.
     pub max_gap_ms: f64,
-    /// The operator's finger flexion with the hand open and closed, deg.
-    pub open_deg: f64,
-    /// With the hand closed (the grip), deg.
-    pub closed_deg: f64,
-    /// The operator's thumb roll (the glove's sensor c, Table 1's thumb base) with the hand
-    /// open and closed, deg.
-    pub thumb_roll_open_deg: f64,
-    /// Closed, deg.
-    pub thumb_roll_closed_deg: f64,
-    /// The operator's thumb flexion (sensors e and f) open and closed, deg.
-    pub thumb_open_deg: f64,
-    /// Closed, deg.
-    pub thumb_closed_deg: f64,
-    /// How long the operator's hand takes to close or open, s (first order).
+    /// How long the operator's hands take to close or open, s (first order).
     pub close_s: f64,
-    /// The prism arm A's hand takes: its size (x, y, height), m. It stands on the table under
-    /// `scene.prism` (the grasp point, which the operator aims the hand's `tcp` at).
-    pub prism_size_m: [f64; 3],
+    /// Arm A's operator's hand and what the SAH takes: the prism, standing on the table under
+    /// `scene.prism` (its grasp point, which the operator aims the hand's `tcp` at).
+    pub a: HandSide,
+    /// Arm B's operator's hand and what the SDH takes: the can, standing under `b.object` (its
+    /// grasp point), to be set down on `b.mark`.
+    pub b: HandSide,
+}
+
+/// One operator's hand, as the glove reads it open and closed, and the object its robot hand
+/// takes.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HandSide {
+    /// The fingers' MCP flexions (sensors g, k, o, r), open and closed, deg.
+    pub mcp_deg: [f64; 2],
+    /// The fingers' PIP and DIP flexions, open and closed, deg.
+    pub pip_deg: [f64; 2],
+    /// The thumb's roll (sensor c, Table 1's thumb base), open and closed, deg.
+    pub thumb_roll_deg: [f64; 2],
+    /// The thumb's flexions (sensors e and f), open and closed, deg.
+    pub thumb_deg: [f64; 2],
+    /// The object: `prism` (a box of `size_m`: x, y, height) or `can` (an upright cylinder of
+    /// `size_m`: diameter, diameter, height).
+    pub object: String,
+    /// Its size, m.
+    pub size_m: [f64; 3],
     /// Its mass, kg.
-    pub prism_mass_kg: f64,
+    pub mass_kg: f64,
     /// Its Coulomb friction coefficient.
-    pub prism_friction: f64,
+    pub friction: f64,
+    /// Where it stands: its grasp point (arm B's; arm A's is `scene.prism`), m.
+    #[serde(default)]
+    pub at: Option<[f64; 3]>,
+    /// Where it is set down: the mark on the table (arm B's; arm A's goes in the box), m.
+    #[serde(default)]
+    pub mark: Option<[f64; 2]>,
+}
+
+impl HandSide {
+    fn check(&self, name: &str) -> Result<()> {
+        for (key, v) in [
+            ("mcp_deg", self.mcp_deg),
+            ("pip_deg", self.pip_deg),
+            ("thumb_roll_deg", self.thumb_roll_deg),
+            ("thumb_deg", self.thumb_deg),
+        ] {
+            for (i, x) in v.iter().enumerate() {
+                if !(x.is_finite() && (-90.0..=120.0).contains(x)) {
+                    anyhow::bail!(
+                        "`hands.{name}.{key}[{i}]` = {x}: must be a joint angle in -90..120 deg"
+                    );
+                }
+            }
+        }
+        self.shape()
+            .with_context(|| format!("`hands.{name}.object`"))?;
+        for (i, v) in self.size_m.iter().enumerate() {
+            positive(&format!("hands.{name}.size_m[{i}]"), *v)?;
+        }
+        positive(&format!("hands.{name}.mass_kg"), self.mass_kg)?;
+        non_negative(&format!("hands.{name}.friction"), self.friction)?;
+        Ok(())
+    }
+
+    /// The object's shape.
+    pub fn shape(&self) -> Result<Shape> {
+        let [x, y, z] = self.size_m;
+        match self.object.as_str() {
+            "prism" => Ok(Shape::Cuboid {
+                half_extents: [x / 2.0, y / 2.0, z / 2.0],
+            }),
+            "can" => Ok(Shape::Cylinder {
+                radius: x / 2.0,
+                half_height: z / 2.0,
+            }),
+            other => anyhow::bail!("`{other}`: expected `prism` or `can`"),
+        }
+    }
+
+    /// The object's height, m.
+    pub fn height(&self) -> f64 {
+        self.size_m[2]
+    }
 }
 
 impl HandsConfig {
@@ -68,24 +133,27 @@ impl HandsConfig {
         non_negative("hands.glove_noise_deg", self.glove_noise_deg)?;
         positive("hands.max_skew_ms", self.max_skew_ms)?;
         positive("hands.max_gap_ms", self.max_gap_ms)?;
-        non_negative("hands.open_deg", self.open_deg)?;
-        positive("hands.closed_deg", self.closed_deg)?;
-        non_negative("hands.thumb_roll_open_deg", self.thumb_roll_open_deg)?;
-        non_negative("hands.thumb_roll_closed_deg", self.thumb_roll_closed_deg)?;
-        non_negative("hands.thumb_open_deg", self.thumb_open_deg)?;
-        non_negative("hands.thumb_closed_deg", self.thumb_closed_deg)?;
         positive("hands.close_s", self.close_s)?;
-        for (i, v) in self.prism_size_m.iter().enumerate() {
-            positive(&format!("hands.prism_size_m[{i}]"), *v)?;
+        self.a.check("a")?;
+        self.b.check("b")?;
+        if self.b.at.is_none() || self.b.mark.is_none() {
+            anyhow::bail!("`hands.b` needs `at` (where the can stands) and `mark` (where it goes)");
         }
-        positive("hands.prism_mass_kg", self.prism_mass_kg)?;
-        non_negative("hands.prism_friction", self.prism_friction)?;
         Ok(())
+    }
+
+    /// Arm `k`'s side.
+    pub fn side(&self, k: usize) -> &HandSide {
+        if k == 0 { &self.a } else { &self.b }
     }
 }
 
-/// The hand of each arm, A then B: (model, seed 002's table).
-pub const HANDS: [(&str, &str); 2] = [("sah", "seed002-sah"), ("sdh", "seed002-sdh")];
+/// The hand of each arm, A then B: (model, seed 002's table, the link of the arm's
+/// description that is the hand's palm frame).
+pub const HANDS: [(&str, &str, &str); 2] = [
+    ("sah", "seed002-sah", "sah_palm"),
+    ("sdh", "seed002-sdh", "sdh_palm"),
+];
 
 /// One arm's glove, synchroniser and hand.
 pub(super) struct ArmHand {
@@ -127,49 +195,55 @@ impl ArmHand {
     }
 }
 
-/// What the operator's glove reads with the hand `closure` of the way from open (0) to closed
-/// (1), noise aside, into `out` (the CyberGlove's 22 sensors): every finger's flexion sensors
-/// bent alike, the thumb's roll and flexions as configured, abductions and the wrist at 0.
-pub(super) fn glove_posture<'a>(cfg: &HandsConfig, closure: f64, out: &'a mut [f64]) -> &'a [f64] {
-    let at = |open: f64, closed: f64| (open + (closed - open) * closure).to_radians();
+/// What an operator's glove reads with the hand (`side`) `closure` of the way from open (0) to
+/// closed (1), noise aside, into `out` (the CyberGlove's 22 sensors): the fingers' MCP and
+/// PIP/DIP flexions and the thumb's roll and flexions as configured, abductions, the palm arch
+/// and the wrist at 0.
+pub(super) fn glove_posture<'a>(side: &HandSide, closure: f64, out: &'a mut [f64]) -> &'a [f64] {
+    let at = |[open, closed]: [f64; 2]| (open + (closed - open) * closure).to_radians();
     for (i, s) in out.iter_mut().enumerate() {
         *s = match i {
-            0 => at(cfg.thumb_roll_open_deg, cfg.thumb_roll_closed_deg),
-            1 | 2 => at(cfg.thumb_open_deg, cfg.thumb_closed_deg),
-            4..=9 | 11..=13 | 15..=17 => at(cfg.open_deg, cfg.closed_deg),
+            0 => at(side.thumb_roll_deg),
+            1 | 2 => at(side.thumb_deg),
+            4 | 7 | 11 | 15 => at(side.mcp_deg),
+            5 | 6 | 8 | 9 | 12 | 13 | 16 | 17 => at(side.pip_deg),
             _ => 0.0,
         };
     }
     out
 }
 
-/// Where a hand's palm frame is in its arm's `tcp` frame: from the arm's description when it
-/// carries the hand (`sah_palm`), else on the grasp point itself (arm B's SDH on the gripper).
-pub(super) fn palm_in_tcp(urdf: &str) -> Result<Isometry3<f64>> {
+/// Where a hand's palm frame (`palm`, a link of the arm's description) is in its arm's `tcp`
+/// frame.
+pub(super) fn palm_in_tcp(urdf: &str, palm: &str) -> Result<Isometry3<f64>> {
     let tcp = Chain::from_urdf(urdf, "base_link", "tcp")?;
+    let palm = Chain::from_urdf(urdf, "base_link", palm)?;
     let q = vec![0.0; tcp.dof()];
-    Ok(match Chain::from_urdf(urdf, "base_link", PALM_LINK) {
-        Ok(palm) => tcp.forward(&q).inverse() * palm.forward(&q),
-        Err(_) => Isometry3::identity(),
-    })
+    Ok(tcp.forward(&q).inverse() * palm.forward(&q))
 }
 
-/// The link of arm A's description that is the SAH's palm frame.
-pub const PALM_LINK: &str = "sah_palm";
-
-/// The prism of `cfg` standing on the table under the grasp point `scene.prism`.
-fn prism(cfg: &HandsConfig, scene: &SceneConfig) -> ObjectSpec {
-    ObjectSpec {
-        name: "prism".into(),
-        shape: Shape::Cuboid {
-            half_extents: cfg.prism_size_m.map(|v| v / 2.0),
-        },
-        mass: cfg.prism_mass_kg,
-        at: [scene.prism[0], scene.prism[1]],
-        base_z: 0.0,
-        friction: cfg.prism_friction,
-        fixed: false,
+/// Where arm `k`'s object stands: its grasp point (arm A's prism under `scene.prism`).
+pub(super) fn object_at(cfg: &HandsConfig, scene: &SceneConfig, k: usize) -> [f64; 3] {
+    if k == 0 {
+        scene.prism
+    } else {
+        cfg.b.at.unwrap_or(scene.prism)
     }
+}
+
+/// Arm `k`'s object standing on the table under its grasp point.
+fn object(cfg: &HandsConfig, scene: &SceneConfig, k: usize) -> Result<ObjectSpec> {
+    let side = cfg.side(k);
+    let [x, y, _] = object_at(cfg, scene, k);
+    Ok(ObjectSpec {
+        name: side.object.clone(),
+        shape: side.shape()?,
+        mass: side.mass_kg,
+        at: [x, y],
+        base_z: 0.0,
+        friction: side.friction,
+        fixed: false,
+    })
 }
 
 /// Physics steps per control period: the hands' contact physics is stepped at 1 kHz or faster
@@ -187,6 +261,8 @@ pub struct Hands {
     noise: Normal<f64>,
     rng: SmallRng,
     cfg: HandsConfig,
+    /// Where each arm's object should end (horizontally, world): the box's centre, the mark.
+    goals: [[f64; 2]; 2],
 }
 
 /// What a dual-hand run measured of the hands.
@@ -201,13 +277,16 @@ pub struct HandsSummary {
     /// When a hand's simulation diverged (left its joint limits by more than a radian), per
     /// arm: the run fails.
     pub diverged_at_s: [Option<f64>; 2],
-    /// What happened to the prism in arm A's hand: held now, drops, slips, the longest hold.
-    pub prism: PrismSummary,
+    /// What happened to each arm's object (A's prism, B's can): held now, drops, slips, the
+    /// longest hold, where it ends.
+    pub objects: [HeldObject; 2],
 }
 
-/// The prism in arm A's hand, from its physics.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct PrismSummary {
+/// An arm's object, from its hand's physics.
+#[derive(Debug, Clone, Serialize)]
+pub struct HeldObject {
+    /// What it is (`prism`, `can`).
+    pub name: String,
     /// Whether the hand holds it at the end.
     pub held: bool,
     /// Times it fell from the hand (touching no finger, standing on nothing).
@@ -220,28 +299,36 @@ pub struct PrismSummary {
     pub at: [f64; 3],
     /// How far its axis ends from upright, deg.
     pub tilt_deg: f64,
+    /// How far it is from where it should end (arm A's: the box's centre, arm B's: its mark),
+    /// horizontally, mm.
+    pub from_goal_mm: f64,
 }
 
-impl PrismSummary {
-    fn of(scene: &Scene) -> Self {
+impl HeldObject {
+    fn of(scene: &Scene, goal: [f64; 2]) -> Self {
         let e = scene.object_events(0).unwrap_or_default();
         let pose = scene.object_pose(0).unwrap_or_else(Isometry3::identity);
         let up = pose.rotation * Vector3::z();
         Self {
+            name: scene
+                .objects()
+                .next()
+                .map_or_else(String::new, |o| o.name.clone()),
             held: e.held,
             drops: e.drops,
             slips: e.slips,
             longest_hold_s: e.longest_hold_s,
             at: pose.translation.vector.into(),
             tilt_deg: up.z.clamp(-1.0, 1.0).acos().to_degrees(),
+            from_goal_mm: (pose.translation.x - goal[0]).hypot(pose.translation.y - goal[1]) * 1e3,
         }
     }
 }
 
 impl Hands {
     /// The two hands open on their arms (`urdfs`, A then B) with the arms' `tcp`s at `tcps`
-    /// (world), stepped every `dt` s; arm A's over the table with the prism and the box of
-    /// `scene`.
+    /// (world), stepped every `dt` s, over the table with their objects; arm A's beside the box
+    /// of `scene` too.
     pub fn new(
         cfg: &HandsConfig,
         scene_cfg: &SceneConfig,
@@ -252,43 +339,37 @@ impl Hands {
     ) -> Result<Self> {
         let substeps = (dt / PHYSICS_DT_MAX).ceil().max(1.0) as usize;
         let mut arms = Vec::new();
-        for (k, (hand, table)) in HANDS.iter().enumerate() {
+        for (k, (hand, table, palm_link)) in HANDS.iter().enumerate() {
             let model = HandModel::embedded(hand)?;
             let (map, _) = JointMap::embedded(table)?;
             let n = model.dofs();
             let mut posture = vec![0.0; n];
-            map.apply(glove_posture(cfg, 0.0, &mut [0.0; SENSORS]), &mut posture)?;
-            let tcp_from_palm = palm_in_tcp(urdfs[k])
+            map.apply(
+                glove_posture(cfg.side(k), 0.0, &mut [0.0; SENSORS]),
+                &mut posture,
+            )?;
+            let tcp_from_palm = palm_in_tcp(urdfs[k], palm_link)
                 .with_context(|| format!("where arm {}'s hand sits", super::ARMS[k]))?;
             let palm = tcps[k] * tcp_from_palm;
-            let objects = if k == 0 {
-                vec![prism(cfg, scene_cfg)]
-            } else {
-                vec![]
-            };
+            let objects = [object(cfg, scene_cfg, k)?];
             let mut scene = Scene::new(&model, &palm, &posture, &objects, dt / substeps as f64)
                 .with_context(|| format!("the {hand} hand's scene"))?;
-            if k == 0 {
-                // The box's walls (the table is the scene's own, its top at z = 0 as the
-                // guard's).
-                for b in super::scene_boxes(scene_cfg).iter().skip(1) {
-                    scene.add_fixture(&ObjectSpec {
-                        name: b.name.to_owned(),
-                        shape: Shape::Cuboid {
-                            half_extents: b.size.map(|v| v / 2.0),
-                        },
-                        mass: 1.0,
-                        at: [b.center[0], b.center[1]],
-                        base_z: b.center[2] - b.size[2] / 2.0,
-                        friction: 0.6,
-                        fixed: true,
-                    })?;
-                }
-            } else {
-                // Arm B's SDH sits on the gripper's grasp point, which the guard keeps off the
-                // table, not the hand: it touches nothing (Fig. 5's push into the table crushed
-                // a hand's fingers on it).
-                scene.remove_table();
+            // The guard's table (the scene's own is 1.6 m square about the origin: arm B's side
+            // lies beyond it), and for arm A the box's walls.
+            scene.remove_table();
+            let boxes = super::scene_boxes(scene_cfg);
+            for b in boxes.iter().take(if k == 0 { boxes.len() } else { 1 }) {
+                scene.add_fixture(&ObjectSpec {
+                    name: b.name.to_owned(),
+                    shape: Shape::Cuboid {
+                        half_extents: b.size.map(|v| v / 2.0),
+                    },
+                    mass: 1.0,
+                    at: [b.center[0], b.center[1]],
+                    base_z: b.center[2] - b.size[2] / 2.0,
+                    friction: 0.6,
+                    fixed: true,
+                })?;
             }
             let mut control = HandControl::new(&model, GraspParams::embedded(), dt, &posture)?;
             control.set_follow(&posture)?;
@@ -321,6 +402,10 @@ impl Hands {
             noise: Normal::new(0.0, cfg.glove_noise_deg.to_radians())?,
             rng: SmallRng::seed_from_u64(seed ^ 0x61_0e5),
             cfg: cfg.clone(),
+            goals: [
+                [scene_cfg.box_center[0], scene_cfg.box_center[1]],
+                cfg.b.mark.unwrap_or([0.0; 2]),
+            ],
         })
     }
 
@@ -350,7 +435,7 @@ impl Hands {
         }
         a.next_glove = due as u64 + 1;
         // The glove reads the operator's hand, each sensor with its noise.
-        glove_posture(cfg, a.closure, &mut a.sensors);
+        glove_posture(cfg.side(k), a.closure, &mut a.sensors);
         for s in &mut a.sensors {
             *s += self.noise.sample(&mut self.rng);
         }
@@ -422,14 +507,14 @@ impl Hands {
         }
     }
 
-    /// The prism in arm A's hand now.
-    pub fn prism(&self) -> PrismSummary {
-        PrismSummary::of(&self.arms[0].scene)
+    /// Arm `k`'s object now.
+    pub fn object(&self, k: usize) -> HeldObject {
+        HeldObject::of(&self.arms[k].scene, self.goals[k])
     }
 
     /// Tap the operator's hand closure and whether arm A's hand holds the prism (the gripper's
-    /// stream in `dual-arm`), and where the prism is (its centre, world).
-    pub(super) fn record_prism(&self, t: f64, tap: &mut impl Tap) {
+    /// stream in `dual-arm`), where the prism is (its centre, world), and arm B's can's pose.
+    pub(super) fn record_objects(&self, t: f64, tap: &mut impl Tap) {
         let a = &self.arms[0];
         let e = a.scene.object_events(0).unwrap_or_default();
         tap.record(Stage::Gripper, t, &[a.closure, f64::from(u8::from(e.held))]);
@@ -438,6 +523,14 @@ impl Hands {
             .object_pose(0)
             .map_or(Vector3::zeros(), |p| p.translation.vector);
         tap.record(Stage::ObjectPosition, t, &[p.x, p.y, p.z]);
+        if let Some(p) = self.arms[1].scene.object_pose(0) {
+            let (v, q) = (p.translation.vector, p.rotation);
+            tap.record(
+                Stage::ObjectPose(1),
+                t,
+                &[v.x, v.y, v.z, q.i, q.j, q.k, q.w],
+            );
+        }
     }
 
     /// What the hands measured.
@@ -447,7 +540,7 @@ impl Hands {
             sync: [0, 1].map(|k| self.arms[k].sync.counts()),
             rejected_glove: [0, 1].map(|k| self.arms[k].rejected_glove),
             diverged_at_s: self.diverged_at,
-            prism: self.prism(),
+            objects: [0, 1].map(|k| self.object(k)),
         }
     }
 }

@@ -258,9 +258,15 @@ impl gauntlet_runtime::Scenario for DualArm {
 
     fn world(&mut self, t: f64, tap: &mut impl Tap) {
         if let Some(h) = &self.hands {
-            // Arm A's operator sees where the prism sits in the hand.
-            let tcp = tcp_in_world(&self.servos[0]).translation.vector;
-            self.operators[0].tcp_from_object = Some(tcp - Vector3::from(h.prism().at));
+            // Each operator sees where the object sits in the hand while it holds it (and
+            // remembers it after: set down, it is no longer held).
+            for k in 0..2 {
+                let o = h.object(k);
+                if o.held {
+                    let tcp = tcp_in_world(&self.servos[k]).translation.vector;
+                    self.operators[k].tcp_from_object = Some(tcp - Vector3::from(o.at));
+                }
+            }
         }
         for (op, servo) in self.operators.iter_mut().zip(self.servos.iter_mut()) {
             op.advance(t, servo);
@@ -319,7 +325,7 @@ impl gauntlet_runtime::Scenario for DualArm {
             // The prism is arm A's hand's to take: no gripper model.
             let tcps = [0, 1].map(|k| tcp_in_world(&self.servos[k]));
             h.physics(t, tcps, tap);
-            h.record_prism(t, tap);
+            h.record_objects(t, tap);
         } else {
             let qa = self.servos[0].arm().state().position;
             self.workcell
@@ -405,6 +411,38 @@ pub struct DualSummary {
     pub hands: Option<HandsSummary>,
 }
 
+/// What is wrong with arm B's can at the end, if anything: still held, dropped, off its mark,
+/// fallen over.
+fn can_failure(h: &hands::Hands) -> Option<String> {
+    let c = h.object(1);
+    let off = c.from_goal_mm * 1e-3;
+    let what = &c.name;
+    if c.held {
+        Some(format!("the {what} is still in arm b's hand"))
+    } else if c.drops > 0 {
+        Some(format!(
+            "the {what} fell from arm b's hand {} times",
+            c.drops
+        ))
+    } else if off > CAN_MARK_M {
+        Some(format!(
+            "the {what} rests {:.0} mm from its mark (at most {:.0})",
+            off * 1e3,
+            CAN_MARK_M * 1e3
+        ))
+    } else if c.tilt_deg > MAX_TILT_DEG {
+        Some(format!(
+            "the {what} lies {:.0} deg from upright",
+            c.tilt_deg
+        ))
+    } else {
+        None
+    }
+}
+
+/// How far from its mark arm B's can may be set down, m.
+const CAN_MARK_M: f64 = 0.02;
+
 /// A placed prism standing further from upright than this has fallen over, deg.
 const MAX_TILT_DEG: f64 = 10.0;
 
@@ -469,7 +507,8 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
     let box_floor = Point3::from(sc.box_center);
     // Where the prism is and whether it is still held: the gripper model's, or in `dual-hand`
     // the physics' of arm A's hand (its centre; drops and tilt counted there).
-    let prism = a.hands.as_ref().map(hands::Hands::prism);
+    let prism = a.hands.as_ref().map(|h| h.object(0));
+    let prism = prism.as_ref();
     let (object, holding) = match &prism {
         Some(p) => (Point3::from(p.at), p.held),
         None => {
@@ -527,13 +566,13 @@ fn summarise(s: &DualScenario, a: &DualArm, seed: u64, run: &RunStats) -> DualSu
             p.drops,
             if p.drops == 1 { "" } else { "s" }
         ))
+    } else if let Some(p) = prism.filter(|p| p.tilt_deg > MAX_TILT_DEG) {
+        Some(format!(
+            "the prism lies {:.0} deg from upright in the box",
+            p.tilt_deg
+        ))
     } else {
-        prism.filter(|p| p.tilt_deg > MAX_TILT_DEG).map(|p| {
-            format!(
-                "the prism lies {:.0} deg from upright in the box",
-                p.tilt_deg
-            )
-        })
+        a.hands.as_ref().and_then(can_failure)
     };
     DualSummary {
         scenario: s.name.clone(),

@@ -222,15 +222,18 @@ pub(super) fn operators(s: &DualScenario, b_home: Point3<f64>) -> [HandOperator;
         ]
     };
     let b0 = b_home;
-    let plan_b = vec![
-        ("pause", Step::Pause(2.0)),
-        (
-            "move toward the box",
-            Step::Move(Point3::new(b0.x + 0.05, b0.y - 0.15, 0.2)),
-        ),
-        ("hold still", Step::Pause(5.0)),
-        ("move back", Step::Move(Point3::new(b0.x, b0.y, b0.z))),
-    ];
+    let plan_b = match &s.hands {
+        Some(h) => can_plan(h, b0),
+        None => vec![
+            ("pause", Step::Pause(2.0)),
+            (
+                "move toward the box",
+                Step::Move(Point3::new(b0.x + 0.05, b0.y - 0.15, 0.2)),
+            ),
+            ("hold still", Step::Pause(5.0)),
+            ("move back", Step::Move(Point3::new(b0.x, b0.y, b0.z))),
+        ],
+    };
     // The operator's hands start at the origin of their tracker workspaces, in the pose the
     // trackers read as identity.
     let [a, b] = hand_start();
@@ -255,7 +258,7 @@ fn hand_plan(
 ) -> Vec<(&'static str, Step)> {
     let o = &s.operator;
     let over = |p: Point3<f64>| Point3::new(p.x, p.y, 0.15);
-    let half = s.hands.as_ref().map_or(0.0, |h| h.prism_size_m[2] / 2.0);
+    let half = s.hands.as_ref().map_or(0.0, |h| h.a.height() / 2.0);
     // Carrying, the prism's foot clears the box's walls by `CLEAR_M`.
     let carry = box_floor.z + s.scene.box_wall_height + half + CLEAR_M;
     let aside = Point3::new(prism.x, prism.y + 0.18, prism.z);
@@ -303,6 +306,43 @@ fn hand_plan(
         ("release", Step::Grip(false)),
         ("wait for the release", Step::Pause(1.0)),
         ("lift clear", Step::Move(over(box_floor))),
+    ]
+}
+
+/// Arm B's plan in `dual-hand`, where the SDH takes the can from where it stands
+/// (`hands.b.at`, its grasp point) to its mark (`hands.b.mark`) while arm A works: descend
+/// onto it, wait for the arm to settle, close, lift its foot `CLEAR_M` off the table, carry it
+/// over the mark (the operator aims the can, not the hand), set it down, open, lift clear, go
+/// back (`b0`: the TCP at home).
+fn can_plan(h: &super::HandsConfig, b0: Point3<f64>) -> Vec<(&'static str, Step)> {
+    let side = &h.b;
+    let [x, y, z] = side.at.unwrap_or([b0.x, b0.y, 0.0]);
+    let [mx, my] = side.mark.unwrap_or([x, y]);
+    let can = Point3::new(x, y, z);
+    let over = |p: Point3<f64>| Point3::new(p.x, p.y, z + 0.08);
+    let half = side.height() / 2.0;
+    let carry = half + CLEAR_M;
+    vec![
+        ("pause", Step::Pause(2.0)),
+        ("move above the can", Step::Move(over(can))),
+        ("descend to the can", Step::Move(can)),
+        ("let the hand settle round the can", Step::Pause(SETTLE_S)),
+        ("grasp", Step::Grip(true)),
+        ("wait for the grip", Step::Pause(1.0)),
+        ("lift", Step::MoveObject(Point3::new(x, y, carry))),
+        (
+            "carry it over its mark",
+            Step::MoveObject(Point3::new(mx, my, carry)),
+        ),
+        (
+            "set it down",
+            Step::MoveObject(Point3::new(mx, my, half - 0.005)),
+        ),
+        ("let it settle on the table", Step::Pause(SETTLE_S)),
+        ("release", Step::Grip(false)),
+        ("wait for the release", Step::Pause(1.0)),
+        ("lift clear", Step::Move(over(Point3::new(mx, my, z)))),
+        ("move back", Step::Move(b0)),
     ]
 }
 

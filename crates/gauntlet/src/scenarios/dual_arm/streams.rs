@@ -169,6 +169,17 @@ pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
             ]);
         }
     }
+    if a.hands.is_some() {
+        // Arm B's can (arm A's prism is the gripper's object stream below).
+        out.push(StreamSpec::new(
+            Stage::ObjectPose(1),
+            "/b/object/pose",
+            StreamKind::Pose {
+                frame_id: "world".into(),
+                child_frame: Some("b/object".into()),
+            },
+        ));
+    }
     out.extend([
         StreamSpec::new(
             Stage::Gripper,
@@ -273,10 +284,7 @@ pub fn live_scene(s: &DualScenario) -> crate::live::Scene {
         frame: "prism".into(),
         locked: true,
         center: [0.0; 3],
-        size: s
-            .hands
-            .as_ref()
-            .map_or([0.03, 0.03, 0.06], |h| h.prism_size_m),
+        size: s.hands.as_ref().map_or([0.03, 0.03, 0.06], |h| h.a.size_m),
         rgba: [0.85, 0.2, 0.2, 1.0],
     });
     Scene {

@@ -134,76 +134,128 @@ fn bad_scenarios_are_refused_by_key() {
 }
 
 #[test]
-fn the_sah_mount_matches_the_hand_and_the_glove_posture_it_carries() {
+fn each_hand_mount_matches_the_hand_and_the_glove_postures_it_carries() {
     use gauntlet_hands::{HandModel, JointMap, kin};
     let s = hand_scenario();
     let h = s.hands.as_ref().expect("hands");
-    let model = HandModel::embedded("sah").expect("model");
-    let (map, _) = JointMap::embedded("seed002-sah").expect("table");
-    let mut sensors = [0.0; 22];
-    let mut closed = vec![0.0; model.dofs()];
-    map.apply(hands::glove_posture(h, 1.0, &mut sensors), &mut closed)
-        .expect("maps");
-    // The grasp point: 20 mm toward the wrist from the midpoint of the thumb's and the middle
-    // finger's tips, closed.
-    let tip = |f: &str| kin::fingertip(&model.fingers[model.finger(f).expect(f)], &closed);
-    let grasp = (tip("thumb") + tip("middle")) / 2.0 - Vector3::new(0.0, 0.0, 0.02);
-    let palm_in_tcp = hands::palm_in_tcp(s.urdf(0)).expect("mount");
-    let tcp_in_palm = palm_in_tcp.inverse().translation.vector;
-    assert!(
-        (tcp_in_palm - grasp).norm() < 1e-3,
-        "{tcp_in_palm} vs {grasp}"
-    );
-    // The fingers' box (the palm link's second collision box) holds every closed link and
-    // fingertip with its capsule radius, and nothing of the hand lies below it open or closed.
-    let robot = urdf_rs::read_from_string(s.urdf(0)).expect("parses");
-    let palm = robot
-        .links
-        .iter()
-        .find(|l| l.name == hands::PALM_LINK)
-        .expect("palm link");
-    let urdf_rs::Geometry::Box { size } = &palm.collision[1].geometry else {
-        panic!("the fingers' shape is not a box");
-    };
-    let c = Vector3::from(palm.collision[1].origin.xyz.0);
-    let (lo, hi) = (
-        c - Vector3::from(size.0) / 2.0,
-        c + Vector3::from(size.0) / 2.0,
-    );
-    let mut open = vec![0.0; model.dofs()];
-    map.apply(hands::glove_posture(h, 0.0, &mut sensors), &mut open)
-        .expect("maps");
-    for (posture, name) in [(&closed, "closed"), (&open, "open")] {
-        for f in &model.fingers {
-            let mut frames = [Isometry3::identity(); 6];
-            let n = kin::link_frames(f, posture, &mut frames);
-            let r = f.joints.iter().map(|j| j.radius).fold(0.0, f64::max);
-            let points = frames[..n]
+    let (_, servos, _) = build(&s, 1, &Default::default()).expect("builds");
+    for (k, (hand, table, palm_link)) in hands::HANDS.iter().enumerate() {
+        let model = HandModel::embedded(hand).expect("model");
+        let (map, _) = JointMap::embedded(table).expect("table");
+        let mut sensors = [0.0; 22];
+        let mut posture = |closure: f64| {
+            let mut q = vec![0.0; model.dofs()];
+            map.apply(
+                hands::glove_posture(h.side(k), closure, &mut sensors),
+                &mut q,
+            )
+            .expect("maps");
+            q
+        };
+        let (open, closed) = (posture(0.0), posture(1.0));
+        let tip = |f: &str, q: &[f64]| kin::fingertip(&model.fingers[model.finger(f).expect(f)], q);
+        // The grasp point. The SAH's: 20 mm toward the wrist from the midpoint of the thumb's
+        // and the middle finger's tips, closed. The SDH's: halfway between the thumb's base and
+        // the two fingers' (the three close alike) at the open fingertips' height.
+        let grasp = if k == 0 {
+            (tip("thumb", &closed) + tip("middle", &closed)) / 2.0 - Vector3::new(0.0, 0.0, 0.02)
+        } else {
+            let bases: Vec<f64> = model
+                .fingers
                 .iter()
-                .map(|fr| fr.translation.vector)
-                .chain([kin::fingertip(f, posture)]);
-            for p in points {
-                // Below: the palm's -y (the grasp side, down at the grasp).
-                assert!(p.y - r >= lo.y - 1e-3, "{name} {}: {p} under {lo}", f.name);
-                if posture == &closed {
-                    for i in 0..3 {
+                .map(|f| f.palm_from_base.translation.x)
+                .collect();
+            let z = model
+                .fingers
+                .iter()
+                .map(|f| kin::fingertip(f, &open).z)
+                .sum::<f64>()
+                / 3.0;
+            Vector3::new((bases[0] + bases[2]) / 2.0, 0.0, z)
+        };
+        let palm_in_tcp = hands::palm_in_tcp(s.urdf(k), palm_link).expect("mount");
+        let tcp_in_palm = palm_in_tcp.inverse().translation.vector;
+        assert!(
+            (tcp_in_palm - grasp).norm() < 1e-3,
+            "{hand}: {tcp_in_palm} vs {grasp}"
+        );
+        // The fingers' box (the palm link's second collision box) holds every link and
+        // fingertip with its capsule radius closed (and, the SDH's, open too); the SAH's open
+        // fingers lie above its floor, on the palm's grasp side.
+        let robot = urdf_rs::read_from_string(s.urdf(k)).expect("parses");
+        let palm = robot
+            .links
+            .iter()
+            .find(|l| l.name == *palm_link)
+            .expect("palm link");
+        let urdf_rs::Geometry::Box { size } = &palm.collision[1].geometry else {
+            panic!("the fingers' shape is not a box");
+        };
+        let c = Vector3::from(palm.collision[1].origin.xyz.0);
+        let (lo, hi) = (
+            c - Vector3::from(size.0) / 2.0,
+            c + Vector3::from(size.0) / 2.0,
+        );
+        for (q, name) in [(&closed, "closed"), (&open, "open")] {
+            for f in &model.fingers {
+                let mut frames = [Isometry3::identity(); 6];
+                let n = kin::link_frames(f, q, &mut frames);
+                let r = f.joints.iter().map(|j| j.radius).fold(0.0, f64::max);
+                let points = frames[..n]
+                    .iter()
+                    .map(|fr| fr.translation.vector)
+                    .chain([kin::fingertip(f, q)]);
+                for p in points {
+                    if k == 0 && name == "open" {
                         assert!(
-                            p[i] - r >= lo[i] - 1e-3 && p[i] + r <= hi[i] + 1e-3,
-                            "{} {p} outside {lo}..{hi}",
+                            p.y - r >= lo.y - 1e-3,
+                            "{hand} open {}: {p} under {lo}",
                             f.name
                         );
+                    } else {
+                        for i in 0..3 {
+                            assert!(
+                                p[i] - r >= lo[i] - 1e-3 && p[i] + r <= hi[i] + 1e-3,
+                                "{hand} {name} {}: {p} outside {lo}..{hi}",
+                                f.name
+                            );
+                        }
                     }
                 }
             }
         }
+        // At home the SAH's palm faces down, its fingers level toward the base; the SDH's
+        // fingers point down.
+        let palm_world = tcp_in_world(&servos[k]) * palm_in_tcp;
+        let fingers = palm_world.rotation * Vector3::z();
+        if k == 0 {
+            let down = palm_world.rotation * -Vector3::y();
+            assert!(down.z < -0.99, "{down}");
+            assert!(fingers.x < -0.99, "{fingers}");
+        } else {
+            assert!(fingers.z < -0.99, "{fingers}");
+        }
     }
-    // At home the palm faces down and the fingers point level, back toward the base.
-    let (_, servos, _) = build(&s, 1, &Default::default()).expect("builds");
-    let palm_world = tcp_in_world(&servos[0]) * palm_in_tcp;
-    let down = palm_world.rotation * -Vector3::y();
-    let fingers = palm_world.rotation * Vector3::z();
-    assert!(down.z < -0.99, "{down}");
-    assert!(fingers.x < -0.99, "{fingers}");
+}
+
+#[test]
+fn bad_hand_settings_are_refused_by_key() {
+    let refused = |from: &str, to: &str| {
+        let text = DUAL_HAND_SCENARIO.replace(from, to);
+        assert_ne!(text, DUAL_HAND_SCENARIO, "{from}");
+        format!("{:#}", DualScenario::parse(&text, "x.toml").unwrap_err())
+    };
+    let e = refused("object = \"can\"", "object = \"cup\"");
+    assert!(e.contains("cup") && e.contains("hands.b.object"), "{e}");
+    let e = refused("mcp_deg = [-15.0, 10.0]", "mcp_deg = [-15.0, 400.0]");
+    assert!(e.contains("hands.b.mcp_deg[1]"), "{e}");
+    let e = refused(
+        "mass_kg = 0.15\nfriction = 0.8\nat",
+        "mass_kg = -1.0\nfriction = 0.8\nat",
+    );
+    assert!(e.contains("hands.b.mass_kg"), "{e}");
+    let e = refused("mark = [0.45, 1.05]\n", "");
+    assert!(e.contains("mark"), "{e}");
 }
 
 #[test]
