@@ -175,6 +175,17 @@ pub fn dual_summary(s: &DualSummary) -> String {
                 o.tilt_deg
             );
         }
+        let [a, b] = &h.physics_step_us;
+        out!(
+            t,
+            "hand physics        a p50 {:.0} us   p99 {:.0} us   max {:.0} us; b p50 {:.0} us   p99 {:.0} us   max {:.0} us (per 2 ms period: hand + object, rapier, 1 kHz)",
+            a.p50,
+            a.p99,
+            a.max,
+            b.p50,
+            b.p99,
+            b.max
+        );
     }
     let pairs = format!(" (two arms, {} collision pairs)", s.collision_pairs);
     control_step(t, &s.control_step_us, &pairs, s.deadline_misses);

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use gauntlet::config::{ControllerKind, DEFAULT_URDF, Loaded};
 use gauntlet::live::Scene;
-use gauntlet::scenarios::{dual_arm, glove_fuzzy_ur3e};
+use gauntlet::scenarios::{arm_hand, dual_arm, glove_fuzzy_ur3e};
 use gauntlet_core::{Stage, Tap};
 use gauntlet_record::{JointStateMsg, Overflow, Recorder, RecordingInfo};
 use nalgebra::Point3;
@@ -200,4 +200,31 @@ fn the_dual_arm_view_shows_both_arms_and_follows_the_operators_camera() {
         },
     );
     assert_eq!(got.position, Q);
+}
+
+#[test]
+fn the_arm_hand_view_takes_the_camera_seed_001s_rule_recorded() {
+    // The run decides the camera (the world view while the SpaceMouse moves the arm, hand-eye
+    // while the glove moves the hand) and records it on `/camera`; the live view follows it.
+    let text = arm_hand::ARM_HAND_SCENARIO;
+    let s = arm_hand::ArmHandScenario::parse(text, "embedded").expect("parses");
+    let a = arm_hand::assemble_run(&s, 1).expect("assembles");
+    for (decided, shown) in [
+        (1.0, "\"camera\":\"hand-eye\",\"active_input\":\"hand\""),
+        (0.0, "\"camera\":\"world\",\"active_input\":\"arm\""),
+    ] {
+        let info = arm_hand::recording_info(&a, text, "embedded", &s.name, 1);
+        let got = serve(
+            arm_hand::live_scene(&s),
+            info,
+            &["/arm/joint_states", "/camera", "/tf", "/scene", "/view"],
+            "/arm/joint_states",
+            |v| v.contains(shown),
+            |rec, t| {
+                rec.record(Stage::JointStates(0), t, &state());
+                rec.record(Stage::Camera(0), t, &[decided]);
+            },
+        );
+        assert_eq!(got.position, Q);
+    }
 }

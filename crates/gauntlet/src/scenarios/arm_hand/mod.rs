@@ -168,6 +168,12 @@ enum Support {
     Tray,
 }
 
+/// The scenario for `seed` as a run starts it (the simulated operator, no faults): what a live
+/// view or a recording of it is built from.
+pub fn assemble_run(s: &ArmHandScenario, seed: u64) -> Result<ArmHand> {
+    assemble(s, seed, &Faults::default(), None)
+}
+
 /// Assemble the scenario for `seed`, its arm failing as `faults` say; `recorded` replaces the
 /// simulated operator with a recording's device readings.
 fn assemble(

@@ -15,6 +15,7 @@ use gauntlet_core::{Stage, Tap, TrackerSample};
 use gauntlet_hands::{GraspParams, HandControl, HandModel, JointMap, kin};
 use gauntlet_kinematics::Chain;
 use gauntlet_physics::{ObjectSpec, Scene, Shape};
+use gauntlet_runtime::Percentiles;
 use gauntlet_signal::{SyncCounts, SyncParams, Synchroniser};
 use nalgebra::{Isometry3, Vector3};
 use rand::SeedableRng;
@@ -263,6 +264,8 @@ pub struct Hands {
     cfg: HandsConfig,
     /// Where each arm's object should end (horizontally, world): the box's centre, the mark.
     goals: [[f64; 2]; 2],
+    /// Wall-clock time of each hand's physics per control period (its substeps), µs.
+    physics_us: [gauntlet_runtime::Distribution; 2],
 }
 
 /// What a dual-hand run measured of the hands.
@@ -280,6 +283,9 @@ pub struct HandsSummary {
     /// What happened to each arm's object (A's prism, B's can): held now, drops, slips, the
     /// longest hold, where it ends.
     pub objects: [HeldObject; 2],
+    /// Wall-clock time of each hand's physics (hand and object, rapier) per control period —
+    /// its 1 kHz substeps — µs, per arm.
+    pub physics_step_us: [Percentiles; 2],
 }
 
 /// An arm's object, from its hand's physics.
@@ -406,6 +412,10 @@ impl Hands {
                 [scene_cfg.box_center[0], scene_cfg.box_center[1]],
                 cfg.b.mark.unwrap_or([0.0; 2]),
             ],
+            physics_us: [
+                gauntlet_runtime::Distribution::new(),
+                gauntlet_runtime::Distribution::new(),
+            ],
         })
     }
 
@@ -484,11 +494,13 @@ impl Hands {
             // substep takes the palm its share of the way (a palm that jumped once a period and
             // rested between shook the prism out of the SAH's grasp).
             let palm = a.palm(&tcps[k]);
+            let began = std::time::Instant::now();
             for i in 1..=self.substeps {
                 let f = i as f64 / self.substeps as f64;
                 a.scene.step(&a.palm_was.lerp_slerp(&palm, f), &a.torque);
             }
             a.palm_was = palm;
+            self.physics_us[k].add(began.elapsed().as_secs_f64() * 1e6, t);
             let sc = &a.scene;
             let limits = &a.control.model().dof_limits;
             let wild = sc
@@ -541,6 +553,7 @@ impl Hands {
             rejected_glove: [0, 1].map(|k| self.arms[k].rejected_glove),
             diverged_at_s: self.diverged_at,
             objects: [0, 1].map(|k| self.object(k)),
+            physics_step_us: [0, 1].map(|k| self.physics_us[k].percentiles()),
         }
     }
 }
