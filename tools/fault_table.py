@@ -41,6 +41,9 @@ FAULTS = [
     ("arm-hand", "glove:vanish@2.2", "glove unplugged (arm-hand)"),
     ("arm-hand", "glove:silence@16.2-17", "glove silent during the teleoperated hold"),
     ("arm-hand", "glove:nan@16.2-17", "glove NaN burst during the teleoperated hold"),
+    ("dual-hand", "a-glove:silence@12.5-13.5", "glove silent while the SAH carries the prism"),
+    ("dual-hand", "a-glove:vanish@12.5", "glove unplugged while the SAH carries the prism"),
+    ("dual-hand", "b-glove:nan@7-8", "glove NaN burst while the SDH holds the can"),
 ]
 
 def held(s):
@@ -74,6 +77,15 @@ with tempfile.TemporaryDirectory() as tmp:
             h = s["hand"]
             refused = (f"{h['rejected_puck']} SpaceMouse and {h['rejected_glove']} glove readings refused, "
                        f"{h['stale_puck_steps']} steps the arm's target held, {h['stale_glove_steps']} the hand's")
+            invalid = s.get("invalid_configurations_sent")
+        elif scenario == "dual-hand":
+            h = s["hands"]
+            rej = s["arm_a"]["rejected_samples"] + s["arm_b"]["rejected_samples"]
+            gl = sum(h["rejected_glove"])
+            stale = sum(s["stale_commands"])
+            objs = ", ".join(f"the {o['name']} {o['drops']} drops" + (" (still held)" if o["held"] else "")
+                             for o in h["objects"])
+            refused = f"{rej} tracker and {gl} glove readings refused, {stale} stale commands stopped; {objs}"
             invalid = s.get("invalid_configurations_sent")
         elif scenario == "dual-arm":
             rej = s["arm_a"]["rejected_samples"] + s["arm_b"]["rejected_samples"]

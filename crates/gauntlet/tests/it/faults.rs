@@ -258,3 +258,63 @@ fn a_fault_on_a_device_the_scenario_lacks_is_refused_naming_the_devices() {
         "{e:#}"
     );
 }
+
+/// Dual-hand, the whole task, with `faults`.
+fn dual_hand_run(name: &str, faults: &[&str]) -> (DualSummary, PathBuf) {
+    let path = temp(name);
+    let s = dual_arm::run(
+        dual_arm::DUAL_HAND_SCENARIO,
+        "embedded",
+        opts(&path, faults),
+        &mut (),
+    )
+    .expect("runs");
+    (s, path)
+}
+
+#[test]
+fn a_glove_silent_mid_carry_holds_its_arm_and_hand_and_a_vanished_one_ends_the_run_braked() {
+    // Arm A's glove silent for a second while the SAH carries the prism (12.5-13.5 s): no
+    // paired wrist pose reaches the servo, its watchdog stops the arm; the hand keeps its
+    // posture and the prism; the glove back, the task completes.
+    let (s, path) = dual_hand_run("a-glove-silence", &["a-glove:silence@12.5-13.5"]);
+    assert!(s.task_success, "{:?}", s.failure);
+    assert!(s.stale_commands[0] > 100, "{:?}", s.stale_commands);
+    assert_eq!(s.stale_commands[1], 0);
+    let h = s.hands.as_ref().expect("hands");
+    assert_eq!(h.objects[0].drops, 0, "{:?}", h.objects[0]);
+    let (r, _) = replayed(&path);
+    assert!(r.reproduced(), "{:?}", r.first_mismatch);
+    // Gone at 12.5 s: the run ends naming it, both arms braked to rest, the prism still in the
+    // hand, the recording complete and replaying.
+    let (s, path) = dual_hand_run("a-glove-vanish", &["a-glove:vanish@12.5"]);
+    let f = s.failure.expect("fails");
+    assert!(f.contains("a-glove: disconnected"), "{f}");
+    assert!(s.halted_in_s.is_some(), "both arms braked to rest");
+    assert!(s.hands.as_ref().expect("hands").objects[0].held);
+    let cmds = commands(&path, "/a/command");
+    assert!(cmds.last().expect("commands").iter().all(|v| *v == 0.0));
+    let (r, rec) = replayed(&path);
+    assert!(
+        r.reproduced() && rec.contents.complete,
+        "{:?}",
+        r.first_mismatch
+    );
+    // A glove fault in `dual-arm` (no gloves) is refused; a time jump on a glove too.
+    let e = dual_arm::run(
+        DUAL_SCENARIO,
+        "x",
+        opts(&temp("x"), &["a-glove:nan@1"]),
+        &mut (),
+    )
+    .expect_err("refused");
+    assert!(format!("{e:#}").contains("a-glove"), "{e:#}");
+    let e = dual_arm::run(
+        dual_arm::DUAL_HAND_SCENARIO,
+        "x",
+        opts(&temp("y"), &["b-glove:jump=1@3"]),
+        &mut (),
+    )
+    .expect_err("refused");
+    assert!(format!("{e:#}").contains("time stamp"), "{e:#}");
+}

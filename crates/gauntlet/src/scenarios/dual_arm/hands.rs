@@ -15,7 +15,7 @@ use gauntlet_core::{Stage, Tap, TrackerSample};
 use gauntlet_hands::{GraspParams, HandControl, HandModel, JointMap, kin};
 use gauntlet_kinematics::Chain;
 use gauntlet_physics::{ObjectSpec, Scene, Shape};
-use gauntlet_runtime::Percentiles;
+use gauntlet_runtime::{FaultKind, FaultPlan, Faults, Percentiles, Sample};
 use gauntlet_signal::{SyncCounts, SyncParams, Synchroniser};
 use nalgebra::{Isometry3, Vector3};
 use rand::SeedableRng;
@@ -247,6 +247,21 @@ fn object(cfg: &HandsConfig, scene: &SceneConfig, k: usize) -> Result<ObjectSpec
     })
 }
 
+/// The gloves as `--fault` names them, arm A's then arm B's.
+pub const GLOVES: [&str; 2] = ["a-glove", "b-glove"];
+
+/// One CyberGlove report: its 22 calibrated angles, rad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct GloveReading([f64; SENSORS]);
+
+impl Sample for GloveReading {
+    // Stamped by the tick it arrives at (`Hands::new` refuses a time jump).
+    fn shift(&mut self, _by: f64) {}
+    fn poison(&mut self) {
+        self.0 = [f64::NAN; SENSORS];
+    }
+}
+
 /// Physics steps per control period: the hands' contact physics is stepped at 1 kHz or faster
 /// (at 500 Hz the SAH's light fingers diverged within two seconds).
 const PHYSICS_DT_MAX: f64 = 1e-3;
@@ -266,6 +281,8 @@ pub struct Hands {
     goals: [[f64; 2]; 2],
     /// Wall-clock time of each hand's physics per control period (its substeps), µs.
     physics_us: [gauntlet_runtime::Distribution; 2],
+    /// Each glove's fault plan (none unless `--fault` names it).
+    glove_faults: [FaultPlan<GloveReading>; 2],
 }
 
 /// What a dual-hand run measured of the hands.
@@ -334,15 +351,25 @@ impl HeldObject {
 impl Hands {
     /// The two hands open on their arms (`urdfs`, A then B) with the arms' `tcp`s at `tcps`
     /// (world), stepped every `dt` s, over the table with their objects; arm A's beside the box
-    /// of `scene` too.
+    /// of `scene` too; the gloves failing as `faults` say (a replay's: none, it reads what came
+    /// through).
     pub fn new(
         cfg: &HandsConfig,
         scene_cfg: &SceneConfig,
         urdfs: [&str; 2],
         tcps: [Isometry3<f64>; 2],
-        dt: f64,
-        seed: u64,
+        (dt, seed): (f64, u64),
+        faults: &Faults,
     ) -> Result<Self> {
+        if let Some(f) = faults
+            .0
+            .iter()
+            .find(|f| matches!(f.kind, FaultKind::TimeJump(_)) && GLOVES.contains(&&*f.device))
+        {
+            anyhow::bail!(
+                "--fault `{f}`: the gloves' readings in this scenario carry no time stamp of their own (they are stamped on arrival, then paired with the trackers): a time jump cannot happen to them"
+            );
+        }
         let substeps = (dt / PHYSICS_DT_MAX).ceil().max(1.0) as usize;
         let mut arms = Vec::new();
         for (k, (hand, table, palm_link)) in HANDS.iter().enumerate() {
@@ -416,6 +443,7 @@ impl Hands {
                 gauntlet_runtime::Distribution::new(),
                 gauntlet_runtime::Distribution::new(),
             ],
+            glove_faults: GLOVES.map(|g| faults.plan(g)),
         })
     }
 
@@ -424,9 +452,11 @@ impl Hands {
         let _ = self.arms[k].sync.push(s);
     }
 
-    /// Arm `k`'s operator at `t` with the hand closing (`grip`) or not: when the glove reports,
-    /// its reading goes to the hand and is paired with the wrist; the paired sample (stamped
-    /// with the glove's time) is returned for the arm's servo.
+    /// Arm `k`'s operator at `t` with the hand closing (`grip`) or not: when the glove reports
+    /// (through its fault plan), its reading goes to the hand and is paired with the wrist; the
+    /// paired sample (stamped with the glove's time) is returned for the arm's servo. A glove
+    /// that is gone is an error naming it; a silent one feeds the servo nothing (its watchdog
+    /// stops the arm) and the hand holds its posture.
     pub(super) fn glove(
         &mut self,
         k: usize,
@@ -434,30 +464,40 @@ impl Hands {
         dt: f64,
         grip: bool,
         tap: &mut impl Tap,
-    ) -> Option<TrackerSample> {
+    ) -> Result<Option<TrackerSample>, String> {
         let cfg = &self.cfg;
         let a = &mut self.arms[k];
         let goal = if grip { 1.0 } else { 0.0 };
         a.closure += (goal - a.closure) * (dt / cfg.close_s).min(1.0);
         let due = ((t + 1e-9) / self.period).floor();
-        if due < a.next_glove as f64 {
-            return None;
-        }
-        a.next_glove = due as u64 + 1;
-        // The glove reads the operator's hand, each sensor with its noise.
-        glove_posture(cfg.side(k), a.closure, &mut a.sensors);
-        for s in &mut a.sensors {
-            *s += self.noise.sample(&mut self.rng);
-        }
+        let polled = (due >= a.next_glove as f64).then(|| {
+            a.next_glove = due as u64 + 1;
+            // The glove reads the operator's hand, each sensor with its noise.
+            glove_posture(cfg.side(k), a.closure, &mut a.sensors);
+            let mut r = [0.0; SENSORS];
+            for (r, s) in r.iter_mut().zip(&a.sensors) {
+                *r = s + self.noise.sample(&mut self.rng);
+            }
+            GloveReading(r)
+        });
+        let came = self.glove_faults[k]
+            .apply(t, Ok(polled))
+            .map_err(|e| e.to_string())?;
+        let Some(GloveReading(r)) = came else {
+            return Ok(None);
+        };
+        a.sensors.copy_from_slice(&r);
         tap.record(Stage::GloveAngles(k as u8), t, &a.sensors);
         a.read_glove();
-        let paired = a.sync.pair(t).ok()?;
+        let Ok(paired) = a.sync.pair(t) else {
+            return Ok(None);
+        };
         tap.record(Stage::GlovePairing(k as u8), t, &[paired.skew_s]);
-        Some(TrackerSample {
+        Ok(Some(TrackerSample {
             t,
             pose: paired.pose,
             clutch: paired.clutch,
-        })
+        }))
     }
 
     /// Arm `k`'s glove reading `sensors` (a recording's), to its hand.

@@ -137,7 +137,7 @@ fn tcp_in_world(servo: &Servo) -> Isometry3<f64> {
 }
 
 /// The devices that deliver samples, and the arms, that faults can be injected into
-/// (`--fault DEVICE:…`).
+/// (`--fault DEVICE:…`); in `dual-hand` the gloves too ([`hands::GLOVES`]).
 pub const DEVICES: ([&str; 2], [&str; 2]) = (["a-tracker", "b-tracker"], ["a-arm", "b-arm"]);
 
 /// The guard over both arms, the arms' servos at home (their drivers failing as `faults` say)
@@ -147,8 +147,12 @@ pub fn build(
     seed: u64,
     faults: &Faults,
 ) -> Result<(ConfigurationGuard<6>, Vec<Servo>, Vec<SimTracker>)> {
+    let mut streams = DEVICES.0.to_vec();
+    if s.hands.is_some() {
+        streams.extend(hands::GLOVES);
+    }
     faults
-        .check(&DEVICES.0, &DEVICES.1)
+        .check(&streams, &DEVICES.1)
         .map_err(anyhow::Error::msg)?;
     let dt = 1.0 / s.control.rate_hz;
     let arms_cfg = [&s.arm_a, &s.arm_b];
@@ -222,8 +226,8 @@ pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Res
             &s.scene,
             [s.urdf(0), s.urdf(1)],
             [0, 1].map(|k| tcp_in_world(&servos[k])),
-            1.0 / s.control.rate_hz,
-            seed,
+            (1.0 / s.control.rate_hz, seed),
+            faults,
         )?),
         None => None,
     };
@@ -277,6 +281,9 @@ impl gauntlet_runtime::Scenario for DualArm {
     }
 
     fn control(&mut self, t: f64, tap: &mut impl Tap) -> Result<(), String> {
+        // A glove that is gone ends the run, but only after this tick's commands have all left
+        // (the servo fed nothing, the hands holding): a replay sees the tick whole.
+        let mut glove_gone = None;
         for (k, servo) in self.servos.iter_mut().enumerate() {
             let op = &self.operators[k];
             let polled = Ok(self.trackers[k].poll(t, &op.hand, op.clutch));
@@ -289,7 +296,10 @@ impl gauntlet_runtime::Scenario for DualArm {
                     tap.record(Stage::TrackerReading(k as u8), s.t, &s.pose_values());
                     h.tracker(k, s);
                 }
-                sample = h.glove(k, t, self.dt, op.grip, tap);
+                sample = h.glove(k, t, self.dt, op.grip, tap).unwrap_or_else(|e| {
+                    glove_gone.get_or_insert(e);
+                    None
+                });
             }
             servo
                 .step(t, sample, &mut self.guard, tap)
@@ -298,7 +308,7 @@ impl gauntlet_runtime::Scenario for DualArm {
         if let Some(h) = &mut self.hands {
             h.control(t, tap);
         }
-        Ok(())
+        glove_gone.map_or(Ok(()), Err)
     }
 
     fn halt(&mut self, t: f64, tap: &mut impl Tap) -> Result<bool, String> {

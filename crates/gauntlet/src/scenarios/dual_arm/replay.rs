@@ -84,8 +84,8 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
             &s.scene,
             [s.urdf(0), s.urdf(1)],
             tcps(&servos),
-            dt,
-            seed,
+            (dt, seed),
+            &Default::default(),
         )?),
         None => None,
     };
