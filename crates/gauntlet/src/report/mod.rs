@@ -14,7 +14,7 @@ use plotters::prelude::*;
 
 use crate::plot::{LEGEND_W, Line, chart_on, color, equal_scale, legend, plotting_size, show, svg};
 use crate::replay::Recording;
-use crate::scenarios::{ARM_HAND, DUAL_ARM, GLOVE_FUZZY_UR3E};
+use crate::scenarios::{ARM_HAND, DUAL_ARM, DUAL_HAND, GLOVE_FUZZY_UR3E};
 
 /// A figure: its id, its SVG, its caption.
 type Figure = (String, String, String);
@@ -149,7 +149,8 @@ fn tcp_views(paths: &[(&str, Vec<[f64; 3]>, RGBColor)], marks: &[Mark]) -> Resul
 pub fn report(rec: &Recording) -> Result<String> {
     let (figures, rows) = match rec.kind()? {
         GLOVE_FUZZY_UR3E => glove::figures(rec)?,
-        DUAL_ARM => dual::figures(rec)?,
+        // `dual-hand` records every stream of `dual-arm` (seed 002's figures are the arms').
+        DUAL_ARM | DUAL_HAND => dual::figures(rec)?,
         ARM_HAND => hand::figures(rec)?,
         other => bail!("{}: no report for scenario `{other}`", rec.origin),
     };

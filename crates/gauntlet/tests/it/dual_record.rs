@@ -326,6 +326,9 @@ fn dual_hand_pairs_each_glove_with_its_tracker_both_hands_place_their_objects_an
     assert!(!held[0] && !held[held.len() - 1]);
     let held_s = held.iter().filter(|h| **h).count() as f64 / s.steps as f64 * s.task_time_s;
     assert!(held_s > 4.0, "{held_s}");
+    // Seed 002's figures of the arms, as for `dual-arm`.
+    let page = gauntlet::report::report(&Recording::open(&path).expect("opens")).expect("report");
+    assert!(page.contains("Fig. 5"), "no Fig. 5");
     let report = replay(&Recording::open(&path).expect("opens")).expect("replays");
     assert_eq!(report.scenario, "dual-hand");
     assert!(report.reproduced(), "{:?}", report.first_mismatch);

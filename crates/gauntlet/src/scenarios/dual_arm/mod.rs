@@ -137,7 +137,7 @@ fn tcp_in_world(servo: &Servo) -> Isometry3<f64> {
 }
 
 /// The devices that deliver samples, and the arms, that faults can be injected into
-/// (`--fault DEVICE:…`); in `dual-hand` the gloves too ([`hands::GLOVES`]).
+/// (`--fault DEVICE:…`); in `dual-hand` the gloves too (`a-glove`, `b-glove`).
 pub const DEVICES: ([&str; 2], [&str; 2]) = (["a-tracker", "b-tracker"], ["a-arm", "b-arm"]);
 
 /// The guard over both arms, the arms' servos at home (their drivers failing as `faults` say)
