@@ -311,9 +311,10 @@ fn hand_plan(
 
 /// Arm B's plan in `dual-hand`, where the SDH takes the can from where it stands
 /// (`hands.b.at`, its grasp point) to its mark (`hands.b.mark`) while arm A works: descend
-/// onto it, wait for the arm to settle, close, lift its foot `CLEAR_M` off the table, carry it
-/// over the mark (the operator aims the can, not the hand), set it down, open, lift clear, go
-/// back (`b0`: the TCP at home).
+/// onto it, wait for the arm to settle, close, lift, carry it over the mark with its foot
+/// `CLEAR_M` off the table (the operator aims the can, not the hand, once it sees it held: the
+/// lift starts before, aimed as if the can's centre were the grasp point), set it down, open,
+/// lift clear, go back (`b0`: the TCP at home).
 fn can_plan(h: &super::HandsConfig, b0: Point3<f64>) -> Vec<(&'static str, Step)> {
     let side = &h.b;
     let [x, y, z] = side.at.unwrap_or([b0.x, b0.y, 0.0]);
