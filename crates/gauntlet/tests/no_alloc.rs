@@ -76,26 +76,35 @@ fn control_step_allocates_nothing() {
 
 #[test]
 fn the_dual_arm_control_step_allocates_nothing_through_holds_and_resyncs() {
-    let s = DualScenario::parse(DUAL_SCENARIO, "embedded").expect("parses");
-    let mut a = dual_arm::assemble(&s, 7).expect("assembles");
-    let dt = a.period_s();
-    let mut in_control = 0;
-    let mut k = 0u64;
-    while !a.finished() && k < 20_000 {
-        let t = gauntlet_core::clock::on_clock(k as f64 * dt);
-        a.world(t, &mut NullTap);
-        let before = allocations();
-        a.control(t, &mut NullTap).expect("arms accept");
-        in_control += allocations() - before;
-        a.physics(t, &mut NullTap);
-        k += 1;
+    // With grippers, and in `dual-hand` with the gloves paired to the trackers and both hands'
+    // control (the hands' physics runs after the commands, outside the measured step).
+    for text in [DUAL_SCENARIO, dual_arm::DUAL_HAND_SCENARIO] {
+        let s = DualScenario::parse(text, "embedded").expect("parses");
+        let mut a = dual_arm::assemble(&s, 7).expect("assembles");
+        let dt = a.period_s();
+        let mut in_control = 0;
+        let mut k = 0u64;
+        while !a.finished() && k < 20_000 {
+            let t = gauntlet_core::clock::on_clock(k as f64 * dt);
+            a.world(t, &mut NullTap);
+            let before = allocations();
+            a.control(t, &mut NullTap).expect("arms accept");
+            in_control += allocations() - before;
+            a.physics(t, &mut NullTap);
+            k += 1;
+        }
+        assert!(
+            a.finished(),
+            "{}: the run did not finish in {k} steps",
+            s.name
+        );
+        let c = a.servos[0].counts();
+        // The run went through what could allocate: holds, re-syncs, the clutch, view changes.
+        assert!(c.total_holds() >= 2 && c.automatic_resyncs >= 2 && c.manual_resyncs == 1);
+        assert_eq!(
+            in_control, 0,
+            "{}: the control step allocated {in_control} times in {k} steps",
+            s.name
+        );
     }
-    assert!(a.finished(), "the run did not finish in {k} steps");
-    let c = a.servos[0].counts();
-    // The run went through what could allocate: holds, re-syncs, the clutch, view changes.
-    assert!(c.total_holds() >= 2 && c.automatic_resyncs >= 2 && c.manual_resyncs == 1);
-    assert_eq!(
-        in_control, 0,
-        "the dual-arm control step allocated {in_control} times in {k} steps"
-    );
 }

@@ -140,6 +140,11 @@ impl HandsConfig {
         if self.b.at.is_none() || self.b.mark.is_none() {
             anyhow::bail!("`hands.b` needs `at` (where the can stands) and `mark` (where it goes)");
         }
+        if self.a.at.is_some() || self.a.mark.is_some() {
+            anyhow::bail!(
+                "`hands.a.at` and `hands.a.mark` are not arm A's: its prism stands under `scene.prism` and goes in the box"
+            );
+        }
         Ok(())
     }
 
@@ -562,6 +567,17 @@ impl Hands {
     /// Arm `k`'s object now.
     pub fn object(&self, k: usize) -> HeldObject {
         HeldObject::of(&self.arms[k].scene, self.goals[k])
+    }
+
+    /// Where arm `k`'s object is (its centre, world) while its hand holds it; allocates
+    /// nothing (the operators look every tick).
+    pub(super) fn held_at(&self, k: usize) -> Option<Vector3<f64>> {
+        let scene = &self.arms[k].scene;
+        scene
+            .object_events(0)
+            .filter(|e| e.held)
+            .and(scene.object_pose(0))
+            .map(|p| p.translation.vector)
     }
 
     /// Tap the operator's hand closure and whether arm A's hand holds the prism (the gripper's

@@ -22,7 +22,7 @@ use gauntlet_safety::{ArmLimits, Supervisor};
 use gauntlet_servo::{PoseServo, PoseServoConfig, ServoCounts};
 use gauntlet_signal::Butterworth;
 use gauntlet_sim::{SimArm, SimTracker, Workcell};
-use nalgebra::{Isometry3, Point3, SVector, Vector3};
+use nalgebra::{Isometry3, Point3, SVector};
 use serde::Serialize;
 
 pub use config::{DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualRobot, DualScenario};
@@ -265,10 +265,9 @@ impl gauntlet_runtime::Scenario for DualArm {
             // Each operator sees where the object sits in the hand while it holds it (and
             // remembers it after: set down, it is no longer held).
             for k in 0..2 {
-                let o = h.object(k);
-                if o.held {
+                if let Some(at) = h.held_at(k) {
                     let tcp = tcp_in_world(&self.servos[k]).translation.vector;
-                    self.operators[k].tcp_from_object = Some(tcp - Vector3::from(o.at));
+                    self.operators[k].tcp_from_object = Some(tcp - at);
                 }
             }
         }

@@ -256,6 +256,12 @@ fn bad_hand_settings_are_refused_by_key() {
     assert!(e.contains("hands.b.mass_kg"), "{e}");
     let e = refused("mark = [0.45, 1.05]\n", "");
     assert!(e.contains("mark"), "{e}");
+    // Arm A's prism is placed by `[scene]`: a place for it in `[hands.a]` would be ignored.
+    let e = refused("[hands.a]\n", "[hands.a]\nmark = [0.5, 0.3]\n");
+    assert!(
+        e.contains("hands.a.mark") && e.contains("scene.prism"),
+        "{e}"
+    );
 }
 
 #[test]
