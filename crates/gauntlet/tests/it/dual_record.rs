@@ -297,22 +297,18 @@ fn dual_hand_pairs_each_glove_with_its_tracker_both_hands_place_their_objects_an
             .map(|(_, _, d)| JointStateMsg::decode(d).expect("decodes"))
             .collect()
     };
+    // A joint's column in a hand's states.
+    let column = |msgs: &[JointStateMsg], joint: &str| {
+        msgs[0].name.iter().position(|n| n == joint).expect(joint)
+    };
     let sah = states("/a/hand/joint_states");
-    let i = sah[0]
-        .name
-        .iter()
-        .position(|n| n == "index_proximal")
-        .expect("joint");
+    let i = column(&sah, "index_proximal");
     assert_eq!(sah[0].position.len(), 13);
     let most = sah.iter().map(|m| m.position[i]).fold(f64::MIN, f64::max);
     assert!(most > 0.8, "{most}");
     assert!(sah.last().expect("states").position[i] < 0.3);
     let sdh = states("/b/hand/joint_states");
-    let j = sdh[0]
-        .name
-        .iter()
-        .position(|n| n == "finger_12")
-        .expect("joint");
+    let j = column(&sdh, "finger_12");
     let closed = sdh.iter().map(|m| m.position[j]).fold(f64::MIN, f64::max);
     assert!(
         sdh[0].position[j] < -0.2 && closed > 0.0,

@@ -46,7 +46,7 @@ pub struct HandsConfig {
     /// Arm A's operator's hand and what the SAH takes: the prism, standing on the table under
     /// `scene.prism` (its grasp point, which the operator aims the hand's `tcp` at).
     pub a: HandSide,
-    /// Arm B's operator's hand and what the SDH takes: the can, standing under `b.object` (its
+    /// Arm B's operator's hand and what the SDH takes: the can, standing under `b.at` (its
     /// grasp point), to be set down on `b.mark`.
     pub b: HandSide,
 }
@@ -229,7 +229,7 @@ pub(super) fn palm_in_tcp(urdf: &str, palm: &str) -> Result<Isometry3<f64>> {
 }
 
 /// Where arm `k`'s object stands: its grasp point (arm A's prism under `scene.prism`).
-pub(super) fn object_at(cfg: &HandsConfig, scene: &SceneConfig, k: usize) -> [f64; 3] {
+fn object_at(cfg: &HandsConfig, scene: &SceneConfig, k: usize) -> [f64; 3] {
     if k == 0 {
         scene.prism
     } else {
@@ -395,8 +395,10 @@ impl Hands {
             // The guard's table (the scene's own is 1.6 m square about the origin: arm B's side
             // lies beyond it), and for arm A the box's walls.
             scene.remove_table();
-            let boxes = super::scene_boxes(scene_cfg);
-            for b in boxes.iter().take(if k == 0 { boxes.len() } else { 1 }) {
+            for b in super::scene_boxes(scene_cfg)
+                .iter()
+                .filter(|b| k == 0 || b.name == "table")
+            {
                 scene.add_fixture(&ObjectSpec {
                     name: b.name.to_owned(),
                     shape: Shape::Cuboid {
@@ -478,10 +480,10 @@ impl Hands {
         let polled = (due >= a.next_glove as f64).then(|| {
             a.next_glove = due as u64 + 1;
             // The glove reads the operator's hand, each sensor with its noise.
-            glove_posture(cfg.side(k), a.closure, &mut a.sensors);
             let mut r = [0.0; SENSORS];
-            for (r, s) in r.iter_mut().zip(&a.sensors) {
-                *r = s + self.noise.sample(&mut self.rng);
+            glove_posture(cfg.side(k), a.closure, &mut r);
+            for v in &mut r {
+                *v += self.noise.sample(&mut self.rng);
             }
             GloveReading(r)
         });

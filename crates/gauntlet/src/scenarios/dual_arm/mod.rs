@@ -424,7 +424,6 @@ pub struct DualSummary {
 /// fallen over.
 fn can_failure(h: &hands::Hands) -> Option<String> {
     let c = h.object(1);
-    let off = c.from_goal_mm * 1e-3;
     let what = &c.name;
     if c.held {
         Some(format!("the {what} is still in arm b's hand"))
@@ -433,11 +432,10 @@ fn can_failure(h: &hands::Hands) -> Option<String> {
             "the {what} fell from arm b's hand {} times",
             c.drops
         ))
-    } else if off > CAN_MARK_M {
+    } else if c.from_goal_mm > CAN_MARK_MM {
         Some(format!(
-            "the {what} rests {:.0} mm from its mark (at most {:.0})",
-            off * 1e3,
-            CAN_MARK_M * 1e3
+            "the {what} rests {:.0} mm from its mark (at most {CAN_MARK_MM:.0})",
+            c.from_goal_mm
         ))
     } else if c.tilt_deg > MAX_TILT_DEG {
         Some(format!(
@@ -449,8 +447,8 @@ fn can_failure(h: &hands::Hands) -> Option<String> {
     }
 }
 
-/// How far from its mark arm B's can may be set down, m.
-const CAN_MARK_M: f64 = 0.02;
+/// How far from its mark arm B's can may be set down, mm.
+const CAN_MARK_MM: f64 = 20.0;
 
 /// A placed prism standing further from upright than this has fallen over, deg.
 const MAX_TILT_DEG: f64 = 10.0;

@@ -105,14 +105,16 @@ fn the_embedded_run_on_tx90s_and_the_ur3e_variant_hold_resync_and_place_the_pris
     }
 }
 
+/// The error `base` edited from `from` to `to` is refused with.
+fn refused_edit(base: &str, from: &str, to: &str) -> String {
+    let text = base.replace(from, to);
+    assert_ne!(text, base, "{from}");
+    format!("{:#}", DualScenario::parse(&text, "x.toml").unwrap_err())
+}
+
 #[test]
 fn bad_scenarios_are_refused_by_key() {
-    // The error the embedded scenario edited from `from` to `to` is refused with.
-    let refused = |from: &str, to: &str| {
-        let text = DUAL_SCENARIO.replace(from, to);
-        assert_ne!(text, DUAL_SCENARIO, "{from}");
-        format!("{:#}", DualScenario::parse(&text, "x.toml").unwrap_err())
-    };
+    let refused = |from: &str, to: &str| refused_edit(DUAL_SCENARIO, from, to);
     let e = refused("scale = 1.0", "scale = -1.0");
     assert!(e.contains("coupling.scale"), "{e}");
     let e = refused("[guard]", "[guard]\ntypo = 1");
@@ -240,11 +242,7 @@ fn each_hand_mount_matches_the_hand_and_the_glove_postures_it_carries() {
 
 #[test]
 fn bad_hand_settings_are_refused_by_key() {
-    let refused = |from: &str, to: &str| {
-        let text = DUAL_HAND_SCENARIO.replace(from, to);
-        assert_ne!(text, DUAL_HAND_SCENARIO, "{from}");
-        format!("{:#}", DualScenario::parse(&text, "x.toml").unwrap_err())
-    };
+    let refused = |from: &str, to: &str| refused_edit(DUAL_HAND_SCENARIO, from, to);
     let e = refused("object = \"can\"", "object = \"cup\"");
     assert!(e.contains("cup") && e.contains("hands.b.object"), "{e}");
     let e = refused("mcp_deg = [-15.0, 10.0]", "mcp_deg = [-15.0, 400.0]");
