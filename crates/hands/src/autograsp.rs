@@ -307,6 +307,7 @@ mod tests {
             close,
             fingers: vec![model.finger("index").unwrap()],
             centre: nalgebra::Vector3::zeros(),
+            release: None,
         };
         (model, p, GraspParams::embedded())
     }

@@ -38,6 +38,10 @@ pub struct Preshape {
     /// The grasp centre: the centroid of the closing fingertips in the open posture, palm
     /// frame, m.
     pub centre: nalgebra::Vector3<f64>,
+    /// The posture that lets go of what the open posture would still cage: the open posture
+    /// with the closing joints of the preshape's `release` fingers straightened (None: the
+    /// open posture lets go), rad per degree of freedom.
+    pub release: Option<Vec<f64>>,
 }
 
 /// How far past the grasp centre a closing fingertip is aimed, as a fraction of its distance
@@ -92,6 +96,9 @@ struct FilePreshape {
     /// Where the object sits in the palm frame (m), for grasps against the palm; the
     /// fingertips' centroid when absent.
     centre: Option<[f64; 3]>,
+    /// The closing fingers straightened to let go (none: opening to the preshape lets go).
+    #[serde(default)]
+    release: Vec<String>,
 }
 
 impl Preshapes {
@@ -189,6 +196,29 @@ impl Preshapes {
                 })?;
                 closing[d] = true;
             }
+            let mut release: Option<Vec<f64>> = None;
+            for name in &p.release {
+                let f = hand
+                    .finger(name)
+                    .filter(|f| fingers.contains(f))
+                    .ok_or_else(|| {
+                        config(
+                            origin,
+                            format!(
+                                "preshape {:?} release: {name:?} is not one of its closing fingers ({})",
+                                p.name,
+                                p.fingers.join(", ")
+                            ),
+                        )
+                    })?;
+                let q = release.get_or_insert_with(|| open.clone());
+                for d in hand.fingers[f].dofs() {
+                    if closing[d] {
+                        let (lo, hi) = hand.dof_limits[d];
+                        q[d] = 0.0f64.clamp(lo, hi);
+                    }
+                }
+            }
             let mut close = open.clone();
             for (&f, tip) in fingers.iter().zip(&tips) {
                 let target = centre + (centre - tip) * OVERSHOOT;
@@ -207,6 +237,7 @@ impl Preshapes {
                 close,
                 fingers,
                 centre,
+                release,
             });
         }
         Ok(Self {

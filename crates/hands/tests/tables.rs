@@ -195,6 +195,50 @@ fn preshapes_outside_the_limits_or_with_unknown_names_are_refused() {
 }
 
 #[test]
+fn the_sphere_precise_grasp_lets_go_by_straightening_its_index_and_ring() {
+    let hand = HandModel::embedded("hit-dlr").unwrap();
+    let shapes = Preshapes::embedded(&hand, "hit-dlr").unwrap();
+    for s in &shapes.shapes {
+        let Some(release) = &s.release else { continue };
+        assert_eq!(s.name, "sphere-precision", "only the sphere has a release");
+        for d in 0..hand.dofs() {
+            let name = &hand.dof_names[d];
+            let straightened = (name.starts_with("index_") || name.starts_with("ring_"))
+                && s.closing_sign(d) != 0.0;
+            let want = if straightened { 0.0 } else { s.open[d] };
+            assert_eq!(release[d], want, "{name}");
+        }
+    }
+    assert!(shapes.get("sphere-precision").unwrap().release.is_some());
+    // Only a finger the preshape closes can be straightened to let go.
+    let text = include_str!("../../../assets/hands/hit_dlr_preshapes.toml");
+    for (finger, why) in [("palm", "not one of its closing"), ("thumb", "")] {
+        let bad = text.replacen(
+            "release = [\"index\", \"ring\"]",
+            &format!("release = [\"index\", \"{finger}\"]"),
+            1,
+        );
+        assert_ne!(bad, text);
+        let got = Preshapes::from_toml(&bad, "p.toml", &hand);
+        if why.is_empty() {
+            assert!(got.is_ok(), "{finger}: {:?}", got.err());
+        } else {
+            let e = got.unwrap_err().to_string();
+            assert!(e.contains(finger) && e.contains(why), "{e}");
+        }
+    }
+    let bad = text.replacen(
+        "fingers = [\"thumb\", \"index\"]",
+        "fingers = [\"thumb\", \"index\"]\nrelease = [\"ring\"]",
+        1,
+    );
+    let e = Preshapes::from_toml(&bad, "p.toml", &hand)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("\"ring\"") && e.contains("thumb, index"), "{e}");
+}
+
+#[test]
 fn seed001_joint_map_drives_every_hit_dlr_dof_and_its_inverse_reproduces_postures() {
     let (map, hand) = JointMap::embedded("seed001-hit-dlr").unwrap();
     // 12 rows and the middle abduction fixed: all 13 degrees of freedom are set.

@@ -17,7 +17,7 @@
 //!
 //! let hand = HandModel::embedded("hit-dlr").unwrap();
 //! let palm = Isometry3::translation(0.0, 0.0, 0.3);
-//! let ball = ObjectSpec { name: "ball".into(), shape: Shape::Ball { radius: 0.03 }, mass: 0.1, at: [0.3, 0.0], base_z: 0.0, friction: 0.8, fixed: false };
+//! let ball = ObjectSpec { name: "ball".into(), shape: Shape::Ball { radius: 0.03 }, mass: 0.1, at: [0.3, 0.0], base_z: 0.0, friction: 0.8, fixed: false, rolling_damping: 0.0 };
 //! let mut scene = Scene::new(&hand, &palm, &vec![0.0; hand.dofs()], &[ball], 1e-3).unwrap();
 //! for _ in 0..100 {
 //!     scene.step(&palm, &vec![0.0; hand.dofs()]);

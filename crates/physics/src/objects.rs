@@ -91,6 +91,11 @@ pub struct ObjectSpec {
     /// Fixed in place (a wall, a cabinet) instead of free.
     #[serde(default)]
     pub fixed: bool,
+    /// Angular damping, 1/s: stands in for rolling resistance, which the engine does not
+    /// model (a ball let go on the table rolls on for ever). A ball rolling on the table slows
+    /// as e^(−2kt/7): from `v` it rolls `3.5 v / k` further (0: none).
+    #[serde(default)]
+    pub rolling_damping: f64,
 }
 
 fn default_friction() -> f64 {

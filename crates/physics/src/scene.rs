@@ -161,6 +161,13 @@ impl Scene {
         };
         positive("mass", spec.mass)?;
         positive("friction", spec.friction)?;
+        if !(spec.rolling_damping.is_finite() && spec.rolling_damping >= 0.0) {
+            return Err(PhysicsError::Parameter {
+                what: format!("object {:?} rolling_damping", spec.name),
+                value: spec.rolling_damping,
+                why: "must be zero or a positive number",
+            });
+        }
         let (collider, z) = match spec.shape {
             Shape::Ball { radius } => {
                 positive("radius", radius)?;
@@ -222,6 +229,7 @@ impl Scene {
             RigidBodyBuilder::dynamic()
                 .can_sleep(false)
                 .ccd_enabled(true)
+                .angular_damping(spec.rolling_damping)
         }
         .translation(Vector::new(x, y, z + spec.base_z));
         let (body, collider) = world.insert(body, collider.mass(spec.mass).friction(spec.friction));
@@ -433,5 +441,86 @@ impl Scene {
             ]);
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 40 mm ball set rolling at 0.1 m/s along the table, the hand far above: its speed after
+    /// `t` s and how far it has gone.
+    fn roll(k: f64, t: f64) -> (f64, f64) {
+        let model = HandModel::embedded("hit-dlr").unwrap();
+        let ball = ObjectSpec {
+            name: "ball".into(),
+            shape: Shape::Ball { radius: 0.02 },
+            mass: 0.04,
+            at: [0.0, 0.0],
+            base_z: 0.0,
+            friction: 0.8,
+            fixed: false,
+            rolling_damping: k,
+        };
+        let palm = Isometry3::translation(0.0, 0.0, 0.5);
+        let dt = 1e-3;
+        let mut scene = Scene::new(&model, &palm, &vec![0.0; model.dofs()], &[ball], dt).unwrap();
+        let (v0, r) = (0.1, 0.02);
+        let b = &mut scene.world.bodies[scene.objects[0].body];
+        // Rolling without slipping: ω × (−r ẑ) = v x̂.
+        b.set_linvel(Vector::new(v0, 0.0, 0.0), true);
+        b.set_angvel(Vector::new(0.0, v0 / r, 0.0), true);
+        let torque = vec![0.0; model.dofs()];
+        for _ in 0..(t / dt).round() as usize {
+            scene.step(&palm, &torque);
+        }
+        let b = &scene.world.bodies[scene.objects[0].body];
+        (b.linvel().x, b.translation().x)
+    }
+
+    #[test]
+    fn rolling_damping_slows_a_rolling_ball_as_its_documented_decay() {
+        // Undamped, the engine keeps it rolling: no rolling resistance of its own.
+        let (v, _) = roll(0.0, 0.5);
+        assert!((v - 0.1).abs() < 0.005, "undamped: {v} m/s after 0.5 s");
+        // k = 20: v = v0 e^(−2kt/7), and it rolls 3.5 v0 / k in all.
+        let k = 20.0;
+        let (v, _) = roll(k, 0.5);
+        let want = 0.1 * (-2.0 * k * 0.5 / 7.0f64).exp();
+        assert!(
+            (v - want).abs() < 0.1 * want,
+            "k = 20: {v} m/s, expected {want}"
+        );
+        let (v, x) = roll(k, 2.0);
+        assert!(v.abs() < 1e-3, "still rolling at {v} m/s");
+        let want = 3.5 * 0.1 / k;
+        assert!(
+            (x - want).abs() < 0.1 * want,
+            "rolled {x} m, expected {want}"
+        );
+    }
+
+    #[test]
+    fn a_negative_rolling_damping_is_refused_by_name() {
+        let model = HandModel::embedded("hit-dlr").unwrap();
+        let ball = ObjectSpec {
+            name: "ball".into(),
+            shape: Shape::Ball { radius: 0.02 },
+            mass: 0.04,
+            at: [0.0, 0.0],
+            base_z: 0.0,
+            friction: 0.8,
+            fixed: false,
+            rolling_damping: -1.0,
+        };
+        let palm = Isometry3::translation(0.0, 0.0, 0.5);
+        let Err(err) = Scene::new(&model, &palm, &vec![0.0; model.dofs()], &[ball], 1e-3) else {
+            panic!("a negative rolling damping was accepted");
+        };
+        let err = err.to_string();
+        assert!(
+            err.contains("rolling_damping") && err.contains("-1"),
+            "{err}"
+        );
     }
 }

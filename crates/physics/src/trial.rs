@@ -93,6 +93,7 @@ impl TrialSpec {
             base_z: 0.0,
             friction: 0.8,
             fixed: false,
+            rolling_damping: 0.0,
         };
         let small = get("small-precision")?;
         let pinch = pinch_from_above(model, &small)?;

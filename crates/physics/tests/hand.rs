@@ -144,6 +144,7 @@ fn contact_torques_balance_the_actuator_and_give_the_contact_force_through_j_inv
         base_z: tip.z - 0.01,
         friction: 0.8,
         fixed: true,
+        rolling_damping: 0.0,
     };
     let mut scene = Scene::new(&model, &palm, &q, &[wall], DT).unwrap();
     // Push the index into the wall: the target is past it, the PD saturates nothing.
@@ -208,6 +209,7 @@ fn same_inputs_same_run() {
         base_z: 0.0,
         friction: 0.8,
         fixed: false,
+        rolling_damping: 0.0,
     };
     let run = || {
         let mut scene = Scene::new(

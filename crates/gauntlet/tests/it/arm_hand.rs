@@ -471,14 +471,16 @@ fn a_tower_is_refused_what_it_cannot_stack_by_name() {
     );
     assert!(err.contains("`task.blocks` is for"), "{err}");
     // A tower's blocks are taken from the side.
-    let err = refused(
-        "kind = \"tower\"",
-        "kind = \"tower\"\ngrasp_from = \"above\"",
-    );
-    assert!(
-        err.contains("grasp_from = \"above\"") && err.contains("pick-place"),
-        "{err}"
-    );
+    for from in ["above", "palm-down"] {
+        let err = refused(
+            "kind = \"tower\"",
+            &format!("kind = \"tower\"\ngrasp_from = \"{from}\""),
+        );
+        assert!(
+            err.contains(&format!("grasp_from = \"{from}\"")) && err.contains("pick-place"),
+            "{err}"
+        );
+    }
     let (code, out, _) = gauntlet(&["run", "arm-hand-tower", "--show-default-config"], "");
     assert_eq!(code, 0);
     assert_eq!(out, ARM_HAND_TOWER_SCENARIO);
@@ -555,6 +557,52 @@ fn the_small_bar_is_pinched_from_above_under_the_autograsp_and_lifted() {
     assert!(s.tilt_deg < 10.0, "{}", s.tilt_deg);
     assert_eq!((s.drops, s.invalid_configurations_sent), (0, 0));
     assert!(s.arm.holds.values().all(|&n| n == 0), "{:?}", s.arm.holds);
+}
+
+/// Seed 001's sphere precise grasp in the scenario (`gauntlet run arm-hand --config
+/// assets/scenarios/arm-hand-sphere.toml`).
+const SPHERE_SCENARIO: &str = include_str!("../../../../assets/scenarios/arm-hand-sphere.toml");
+
+#[test]
+fn the_ball_is_taken_in_four_fingertips_carried_set_down_and_let_go_on_its_mark() {
+    // Whole: the let-go is what failed before (the open preshape caged the ball).
+    let s = arm_hand::run(SPHERE_SCENARIO, "test", RunOptions::default(), &mut ()).expect("runs");
+    assert!(s.task_success, "{:?}", s.failure);
+    assert_eq!(s.hand.presses, [2, 1, 1, 0]);
+    // Thumb, index, middle and ring closed on it under the autograsp.
+    for finger in ["thumb", "index", "middle", "ring"] {
+        assert!(
+            s.switched_to_torque
+                .iter()
+                .any(|(d, _)| d.starts_with(finger)),
+            "{finger}: {:?}",
+            s.switched_to_torque
+        );
+    }
+    // Carried in the hand (held through the carry, 0.1 m up), on the table at the end, near
+    // the mark, never dropped.
+    assert!(s.longest_hold_s > 3.0, "{}", s.longest_hold_s);
+    let [x, y, z] = s.objects_at_m[0];
+    assert!(
+        (z - 0.02).abs() < 1e-3,
+        "the ball is at {:?}",
+        s.objects_at_m
+    );
+    let off = (x - 0.12).hypot(y + 0.06);
+    assert!(
+        off < 0.02 && (off * 1e3 - s.placement_error_mm).abs() < 1e-6,
+        "{off}"
+    );
+    assert_eq!((s.drops, s.invalid_configurations_sent), (0, 0));
+    // Without the rolling resistance's stand-in the ball, let go the same way, rolls off.
+    let bare = SPHERE_SCENARIO.replace("rolling_damping = 20.0", "rolling_damping = 0.0");
+    assert_ne!(bare, SPHERE_SCENARIO);
+    let s = arm_hand::run(&bare, "test", RunOptions::default(), &mut ()).expect("runs");
+    assert!(
+        !s.task_success && s.placement_error_mm > 40.0,
+        "{:?}",
+        s.failure
+    );
 }
 
 #[test]

@@ -170,6 +170,9 @@ pub struct ObjectSettings {
     pub at: [f64; 2],
     /// Coulomb friction.
     pub friction: f64,
+    /// Angular damping standing in for rolling resistance (a ball's), 1/s (0: none).
+    #[serde(default)]
+    pub rolling_damping: f64,
 }
 
 impl ObjectSettings {
@@ -208,6 +211,7 @@ impl ObjectSettings {
         };
         positive("task.object.mass", self.mass)?;
         non_negative("task.object.friction", self.friction)?;
+        non_negative("task.object.rolling_damping", self.rolling_damping)?;
         Ok(ObjectSpec {
             name: self.name.clone(),
             shape,
@@ -216,6 +220,7 @@ impl ObjectSettings {
             base_z: 0.0,
             friction: self.friction,
             fixed: false,
+            rolling_damping: self.rolling_damping,
         })
     }
 }
@@ -258,6 +263,10 @@ pub enum GraspFrom {
     /// closing fingertips are level (`gauntlet_physics::pinch_from_above`): the palm comes down
     /// (seed 001's small precise grasp of a bar between thumb and index).
     Above,
+    /// From above, the palm facing down and the fingers pointing along +x
+    /// (`gauntlet_physics::from_above`): the palm comes down (seed 001's sphere precise grasp of
+    /// a ball in four fingertips).
+    PalmDown,
 }
 
 /// Most blocks a tower takes.
@@ -333,6 +342,11 @@ impl TaskSettings {
         only(
             "grasp_from = \"above\"",
             self.grasp_from == GraspFrom::Above,
+            "pick-place",
+        )?;
+        only(
+            "grasp_from = \"palm-down\"",
+            self.grasp_from == GraspFrom::PalmDown,
             "pick-place",
         )?;
         if self.place_at.is_some() == (self.kind == TaskKind::Drawer) {

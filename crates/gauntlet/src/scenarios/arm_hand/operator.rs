@@ -23,6 +23,10 @@ pub const SELECT: usize = 3;
 pub const GLOVE_SENSORS: usize = 22;
 /// How long the operator takes to open or close the glove hand, s.
 const GLOVE_MOVE_S: f64 = 0.5;
+/// How long the operator takes to straighten the fingers that cage an object, letting go, s
+/// (the ball of the sphere precise grasp: straightened in 0.5 s, the index and ring rolled it
+/// up to 4 mm further from where it was set down than in 1.5 s).
+pub const RELEASE_MOVE_S: f64 = 1.5;
 /// How long a button is held down, s.
 const PRESS_S: f64 = 0.1;
 /// Tremor on each SpaceMouse axis, counts (inside the dead band: it moves nothing at rest).
@@ -63,6 +67,9 @@ pub enum Action {
 pub enum Posture {
     /// Open, the robot hand following it open (ready to let go).
     Open,
+    /// The preshape's release posture (its `release` fingers straightened), reached slowly
+    /// ([`RELEASE_MOVE_S`]): to let go of an object the open posture still cages.
+    Release,
     /// Closed on what the robot hand holds: the hand's posture as the operator sees it when
     /// closing, each closing joint `squeeze_deg` further in (the reference lies inside the
     /// object, so under full teleoperation the fingers squeeze it).
@@ -140,11 +147,15 @@ pub struct Operator {
     next_glove: u64,
     axes: [f64; 6],
     relaxed: Vec<f64>,
+    /// The glove that holds the robot hand in the preshape's release posture (rad).
+    release: Vec<f64>,
     closed: Vec<f64>,
     /// The glove hand's move: from, to (sensor angles, rad), since when (s).
     glove_from: Vec<f64>,
     glove_to: Vec<f64>,
     glove_t0: f64,
+    /// How long the glove hand's current move takes, s.
+    glove_move_s: f64,
     map: GloveToHand,
     /// Per degree of freedom, how much further than the hand's posture a closed glove goes,
     /// rad (signed: the preshape's closing sense; 0 for joints it does not close).
@@ -176,6 +187,11 @@ impl Operator {
         let mut relaxed = vec![0.0; GLOVE_SENSORS];
         map.sensors_for(&preshape.open, &mut relaxed)?;
         let n = preshape.open.len();
+        let mut release = vec![0.0; GLOVE_SENSORS];
+        map.sensors_for(
+            preshape.release.as_ref().unwrap_or(&preshape.open),
+            &mut release,
+        )?;
         let squeeze = o.squeeze_deg.to_radians();
         Ok(Self {
             plan,
@@ -200,7 +216,9 @@ impl Operator {
             glove_from: relaxed.clone(),
             glove_to: relaxed.clone(),
             glove_t0: 0.0,
+            glove_move_s: GLOVE_MOVE_S,
             relaxed,
+            release,
             map,
             squeeze: (0..n).map(|d| squeeze * preshape.closing_sign(d)).collect(),
             hand: preshape.open.clone(),
@@ -215,7 +233,7 @@ impl Operator {
     /// The operator's glove posture at `t` (sensor angles, rad, without noise): on its way
     /// from one posture to the next, a minimum-jerk move of `GLOVE_MOVE_S`.
     fn glove_at(&self, t: f64) -> impl Iterator<Item = f64> + '_ {
-        let s = min_jerk(((t - self.glove_t0) / GLOVE_MOVE_S).clamp(0.0, 1.0));
+        let s = min_jerk(((t - self.glove_t0) / self.glove_move_s).clamp(0.0, 1.0));
         self.glove_from
             .iter()
             .zip(&self.glove_to)
@@ -313,11 +331,16 @@ impl Operator {
                         self.glove_from = now;
                         self.glove_to.copy_from_slice(match posture {
                             Posture::Open => &self.relaxed,
+                            Posture::Release => &self.release,
                             Posture::Closed => &self.closed,
                         });
                         self.glove_t0 = t;
+                        self.glove_move_s = match posture {
+                            Posture::Release => RELEASE_MOVE_S,
+                            _ => GLOVE_MOVE_S,
+                        };
                     }
-                    if t - self.since >= wait_s.max(self.pause).max(GLOVE_MOVE_S) {
+                    if t - self.since >= wait_s.max(self.pause).max(self.glove_move_s) {
                         self.next_step(t);
                     }
                 }

@@ -4,7 +4,9 @@
 //! its drawer: draw it by the handle, put the ball in, push it closed.
 
 use gauntlet_hands::{HandModel, Preshape};
-use gauntlet_physics::{ObjectSpec, PhysicsError, from_the_side, grasp_pose, pinch_from_above};
+use gauntlet_physics::{
+    ObjectSpec, PhysicsError, from_above, from_the_side, grasp_pose, pinch_from_above,
+};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use super::config::{ArmHandScenario, GraspFrom, MAX_BLOCKS, TaskKind};
@@ -85,6 +87,7 @@ pub(super) fn grasp_frame(
     Ok(match s.task.grasp_from {
         GraspFrom::Side => (from_the_side(), -Vector3::x()),
         GraspFrom::Above => (pinch_from_above(model, preshape)?, Vector3::z()),
+        GraspFrom::PalmDown => (from_above(), Vector3::z()),
     })
 }
 
@@ -163,6 +166,14 @@ pub(super) fn waypoints(
                     Action::Press(0, Wait::Open),
                 ),
             ]);
+        }
+        if preshape.release.is_some() {
+            // The open posture still cages it (four fingertips round a ball, which sits higher
+            // in the hand than where it was taken): straighten the caging fingers.
+            plan.push((
+                "let go: straighten the caging fingers",
+                Action::Glove(Posture::Release, 0.0),
+            ));
         }
         plan.extend([
             ("withdraw", Action::Withdraw(back)),

@@ -249,6 +249,7 @@ fn object(cfg: &HandsConfig, scene: &SceneConfig, k: usize) -> Result<ObjectSpec
         base_z: 0.0,
         friction: side.friction,
         fixed: false,
+        rolling_damping: 0.0,
     })
 }
 
@@ -409,6 +410,7 @@ impl Hands {
                     base_z: b.center[2] - b.size[2] / 2.0,
                     friction: 0.6,
                     fixed: true,
+                    rolling_damping: 0.0,
                 })?;
             }
             let mut control = HandControl::new(&model, GraspParams::embedded(), dt, &posture)?;
