@@ -38,8 +38,8 @@ pub enum Command {
     /// in simulation), record it, and print a summary.
     Run {
         /// Scenario: `glove-fuzzy-ur3e` (seed 000), `dual-arm` or `dual-hand` (seed 002),
-        /// `arm-hand`, `arm-hand-tower` or `arm-hand-drawer` (seed 001); `--list` says what each
-        /// is.
+        /// `arm-hand`, `arm-hand-tower`, `arm-hand-drawer`, `arm-hand-pinch` or `arm-hand-sphere`
+        /// (seed 001); `--list` says what each is.
         #[arg(default_value = GLOVE_FUZZY_UR3E)]
         scenario: String,
         /// List the scenarios, one line each, and exit.

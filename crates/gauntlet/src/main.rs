@@ -13,8 +13,8 @@ use clap::Parser;
 use gauntlet::config::{DEFAULT_SCENARIO, Loaded};
 use gauntlet::exit::{Exit, Internal, status_of, write_file};
 use gauntlet::scenarios::{
-    self, ARM_HAND, ARM_HAND_DRAWER, ARM_HAND_TOWER, DUAL_ARM, DUAL_HAND, RunOptions, arm_hand,
-    dual_arm, glove_fuzzy_ur3e,
+    self, ARM_HAND, ARM_HAND_ALL, ARM_HAND_DRAWER, ARM_HAND_PINCH, ARM_HAND_SPHERE, ARM_HAND_TOWER,
+    DUAL_ARM, DUAL_HAND, RunOptions, arm_hand, dual_arm, glove_fuzzy_ur3e,
 };
 use gauntlet::text;
 use gauntlet_runtime::{Progress, RecordingSummary};
@@ -155,6 +155,8 @@ fn embedded_scenario(scenario: &str) -> &'static str {
         ARM_HAND => arm_hand::ARM_HAND_SCENARIO,
         ARM_HAND_TOWER => arm_hand::ARM_HAND_TOWER_SCENARIO,
         ARM_HAND_DRAWER => arm_hand::ARM_HAND_DRAWER_SCENARIO,
+        ARM_HAND_PINCH => arm_hand::ARM_HAND_PINCH_SCENARIO,
+        ARM_HAND_SPHERE => arm_hand::ARM_HAND_SPHERE_SCENARIO,
         _ => DEFAULT_SCENARIO,
     }
 }
@@ -233,12 +235,8 @@ fn run(cli: Cli) -> Result<Exit> {
                 credentials: credentials.clone(),
             };
             let mut bar = Bar(None);
-            let (printed, recording, recording_error, status) = if [
-                ARM_HAND,
-                ARM_HAND_TOWER,
-                ARM_HAND_DRAWER,
-            ]
-            .contains(&scenario.as_str())
+            let (printed, recording, recording_error, status) = if ARM_HAND_ALL
+                .contains(&scenario.as_str())
             {
                 if robot.is_some() {
                     anyhow::bail!(

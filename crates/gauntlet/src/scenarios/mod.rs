@@ -26,11 +26,23 @@ pub const ARM_HAND: &str = "arm-hand";
 pub const ARM_HAND_TOWER: &str = "arm-hand-tower";
 /// Name of seed 001's drawer and ball.
 pub const ARM_HAND_DRAWER: &str = "arm-hand-drawer";
+/// Name of seed 001's small precise grasp (its Fig. 10 (1)) on the arm.
+pub const ARM_HAND_PINCH: &str = "arm-hand-pinch";
+/// Name of seed 001's sphere precise grasp (its Fig. 10 (3)) on the arm.
+pub const ARM_HAND_SPHERE: &str = "arm-hand-sphere";
+/// Every arm-hand scenario (seed 001's station).
+pub const ARM_HAND_ALL: [&str; 5] = [
+    ARM_HAND,
+    ARM_HAND_TOWER,
+    ARM_HAND_DRAWER,
+    ARM_HAND_PINCH,
+    ARM_HAND_SPHERE,
+];
 /// Name of seed 002's scenario with its hands.
 pub const DUAL_HAND: &str = "dual-hand";
 
 /// Every scenario: its name and one line on what it is.
-pub const LIST: [(&str, &str); 6] = [
+pub const LIST: [(&str, &str); 8] = [
     (
         GLOVE_FUZZY_UR3E,
         "seed 000: two data gloves -> Butterworth -> Eq. 1-2 -> Table 1 gestures -> fuzzy (Table 2) or piecewise (Eq. 4) joint velocities -> guarded UR3e; pick and place (default)",
@@ -54,6 +66,14 @@ pub const LIST: [(&str, &str); 6] = [
     (
         ARM_HAND_DRAWER,
         "seed 001's drawer (Sec. V-A): arm-hand's station and buttons; a drawer drawn by its handle, a ball picked from its stand and put in, the drawer pushed closed",
+    ),
+    (
+        ARM_HAND_PINCH,
+        "seed 001's small precise grasp (Fig. 10 (1)): arm-hand's station and buttons; a 24 mm bar pinched from above by thumb and index under the autograsp, carried and set down",
+    ),
+    (
+        ARM_HAND_SPHERE,
+        "seed 001's sphere precise grasp (Fig. 10 (3)): arm-hand's station and buttons; a 40 mm ball in four fingertips, the palm down, carried, set down and let go",
     ),
 ];
 

@@ -526,8 +526,7 @@ fn the_drawer_is_drawn_by_its_handle_and_stays_drawn_and_the_run_replays_bit_for
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// Seed 001's small precise grasp in the scenario (`gauntlet run arm-hand --config
-/// assets/scenarios/arm-hand-pinch.toml`).
+/// Seed 001's small precise grasp in the scenario (`gauntlet run arm-hand-pinch`).
 const PINCH_SCENARIO: &str = include_str!("../../../../assets/scenarios/arm-hand-pinch.toml");
 
 #[test]
@@ -535,6 +534,8 @@ fn the_small_bar_is_pinched_from_above_under_the_autograsp_and_lifted() {
     // Short: its first 9.9 s (the preshape, the descent with the fingers pointing down, the
     // autograsp, the lift). The whole pick and place is measured in the README over twelve
     // seeds, in release.
+    let (code, out, _) = gauntlet(&["run", "arm-hand-pinch", "--show-default-config"], "");
+    assert_eq!((code, out.as_str()), (0, PINCH_SCENARIO));
     let short = PINCH_SCENARIO.replace("time_limit_s = 40.0", "time_limit_s = 9.9");
     assert_ne!(short, PINCH_SCENARIO);
     let s = arm_hand::run(&short, "test", RunOptions::default(), &mut ()).expect("runs");
@@ -559,13 +560,14 @@ fn the_small_bar_is_pinched_from_above_under_the_autograsp_and_lifted() {
     assert!(s.arm.holds.values().all(|&n| n == 0), "{:?}", s.arm.holds);
 }
 
-/// Seed 001's sphere precise grasp in the scenario (`gauntlet run arm-hand --config
-/// assets/scenarios/arm-hand-sphere.toml`).
+/// Seed 001's sphere precise grasp in the scenario (`gauntlet run arm-hand-sphere`).
 const SPHERE_SCENARIO: &str = include_str!("../../../../assets/scenarios/arm-hand-sphere.toml");
 
 #[test]
 fn the_ball_is_taken_in_four_fingertips_carried_set_down_and_let_go_on_its_mark() {
     // Whole: the let-go is what failed before (the open preshape caged the ball).
+    let (code, out, _) = gauntlet(&["run", "arm-hand-sphere", "--show-default-config"], "");
+    assert_eq!((code, out.as_str()), (0, SPHERE_SCENARIO));
     let s = arm_hand::run(SPHERE_SCENARIO, "test", RunOptions::default(), &mut ()).expect("runs");
     assert!(s.task_success, "{:?}", s.failure);
     assert_eq!(s.hand.presses, [2, 1, 1, 0]);

@@ -384,7 +384,7 @@ fn run_lists_the_scenarios_and_refuses_what_a_scenario_cannot_use() {
     let (code, out, err) = gauntlet(&["run", "--list"], "");
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
-    assert_eq!(lines.len(), 6, "{out}");
+    assert_eq!(lines.len(), 8, "{out}");
     for (line, name) in lines.iter().zip([
         "glove-fuzzy-ur3e ",
         "dual-arm ",
@@ -392,6 +392,8 @@ fn run_lists_the_scenarios_and_refuses_what_a_scenario_cannot_use() {
         "arm-hand ",
         "arm-hand-tower ",
         "arm-hand-drawer ",
+        "arm-hand-pinch ",
+        "arm-hand-sphere ",
     ]) {
         assert!(line.starts_with(name), "{out}");
     }

@@ -17,6 +17,13 @@ pub const ARM_HAND_TOWER_SCENARIO: &str =
 pub const ARM_HAND_DRAWER_SCENARIO: &str =
     include_str!("../../../../../assets/scenarios/arm-hand-drawer.toml");
 
+/// The embedded small precise grasp (seed 001 Fig. 10 (1)) on the same station.
+pub const ARM_HAND_PINCH_SCENARIO: &str =
+    include_str!("../../../../../assets/scenarios/arm-hand-pinch.toml");
+/// The embedded sphere precise grasp (seed 001 Fig. 10 (3)) on the same station.
+pub const ARM_HAND_SPHERE_SCENARIO: &str =
+    include_str!("../../../../../assets/scenarios/arm-hand-sphere.toml");
+
 /// The arm-hand scenario file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -37,7 +37,8 @@ use nalgebra::{Isometry3, SVector, Vector3};
 use serde::Serialize;
 
 pub use config::{
-    ARM_HAND_DRAWER_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandScenario,
+    ARM_HAND_DRAWER_SCENARIO, ARM_HAND_PINCH_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_SPHERE_SCENARIO,
+    ARM_HAND_TOWER_SCENARIO, ArmHandScenario,
 };
 pub use replay::replay;
 pub use streams::{GLOVE_SENSOR_NAMES, live_scene, recording_info};
