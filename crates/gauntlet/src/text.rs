@@ -230,7 +230,7 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
             "tower               {stacked} of {of} blocks stacked (placement: the worst block)"
         );
     }
-    if let Some(d) = s.drawer {
+    if let Some(d) = &s.drawer {
         out!(
             t,
             "drawer              drawn {:.0} mm at most, {:.1} mm open at the end; the object {} the tray",
@@ -238,6 +238,12 @@ pub fn arm_hand_summary(s: &ArmHandSummary) -> String {
             d.open_at_end_mm,
             if d.object_in_tray { "in" } else { "not in" }
         );
+        if let (Some(mm), Some([link, part])) = (d.arm_clearance_mm, &d.arm_nearest) {
+            out!(
+                t,
+                "arm and tray        {mm:.1} mm apart at the nearest ({link} and the {part}; the guard keeps the arm from the tray where it is)"
+            );
+        }
     }
     out!(
         t,

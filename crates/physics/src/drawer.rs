@@ -128,6 +128,44 @@ impl DrawerSpec {
         )
     }
 
+    /// The tray's boxes in its frame (the inside's centre on the floor): its floor, its four
+    /// walls, the handle's plate, and the handle's post as the box round it (the physics'
+    /// post is a cylinder). Each: what it is, its centre, its half extents, m.
+    pub fn tray_boxes(&self) -> [(&'static str, [f64; 3], [f64; 3]); 7] {
+        let [ix, iy] = self.inner_half_m;
+        let (wall, h) = (self.wall_m, &self.handle);
+        let (ox, oy) = (ix + WALL_M, iy + WALL_M);
+        let reach = h.gap_m + 2.0 * h.radius;
+        let foot = h.foot_z - self.floor_z;
+        let side = |sx: f64| [sx * (ix + WALL_M / 2.0), 0.0, wall / 2.0];
+        let end = |sy: f64| [0.0, sy * (iy + WALL_M / 2.0), wall / 2.0];
+        [
+            (
+                "tray floor",
+                [0.0, 0.0, -FLOOR_M / 2.0],
+                [ox, oy, FLOOR_M / 2.0],
+            ),
+            (
+                "tray front wall",
+                side(-1.0),
+                [WALL_M / 2.0, oy, wall / 2.0],
+            ),
+            ("tray back wall", side(1.0), [WALL_M / 2.0, oy, wall / 2.0]),
+            ("tray -y wall", end(-1.0), [ix, WALL_M / 2.0, wall / 2.0]),
+            ("tray +y wall", end(1.0), [ix, WALL_M / 2.0, wall / 2.0]),
+            (
+                "handle plate",
+                [-ox - reach / 2.0, 0.0, foot - PLATE_M / 2.0],
+                [reach / 2.0, h.radius, PLATE_M / 2.0],
+            ),
+            (
+                "handle post",
+                [-ox - h.gap_m - h.radius, 0.0, foot + h.height / 2.0],
+                [h.radius, h.radius, h.height / 2.0],
+            ),
+        ]
+    }
+
     /// The handle post's axis (x, y) when the tray is drawn `opening` m, world.
     pub fn handle_at(&self, opening: f64) -> [f64; 2] {
         let h = &self.handle;
@@ -172,8 +210,7 @@ impl Drawer {
     ) -> Result<Self, PhysicsError> {
         spec.check()?;
         let [x, y] = spec.at;
-        let [ix, iy] = spec.inner_half_m;
-        let (z, wall, h) = (spec.floor_z, spec.wall_m, &spec.handle);
+        let z = spec.floor_z;
         // The cabinet: its top over the closed tray, from the tray's front wall back.
         let cabinet = world.insert_body(RigidBodyBuilder::fixed());
         let ([cx, cy, cz], [sx, sy, sz]) = spec.cabinet_top();
@@ -196,44 +233,24 @@ impl Drawer {
                 Some(tray),
             );
         };
-        let (ox, oy) = (ix + WALL_M, iy + WALL_M);
-        part(
-            ColliderBuilder::cuboid(ox, oy, FLOOR_M / 2.0),
-            [0.0, 0.0, -FLOOR_M / 2.0],
-            spec.mass,
-        );
-        for sx in [-1.0, 1.0] {
-            part(
-                ColliderBuilder::cuboid(WALL_M / 2.0, oy, wall / 2.0),
-                [sx * (ix + WALL_M / 2.0), 0.0, wall / 2.0],
-                0.0,
-            );
+        // The floor carries the tray's mass; the walls, the handle's plate and its post are
+        // massless parts of the same body. The post is a cylinder (parry's stands along y; the
+        // post along z), the box round it only for the arm's guard.
+        for (what, at, [hx, hy, hz]) in spec.tray_boxes() {
+            let (shape, mass) = match what {
+                "tray floor" => (ColliderBuilder::cuboid(hx, hy, hz), spec.mass),
+                "handle post" => (
+                    ColliderBuilder::cylinder(hz, hx).rotation(Vector::new(
+                        std::f64::consts::FRAC_PI_2,
+                        0.0,
+                        0.0,
+                    )),
+                    0.0,
+                ),
+                _ => (ColliderBuilder::cuboid(hx, hy, hz), 0.0),
+            };
+            part(shape, at, mass);
         }
-        for sy in [-1.0, 1.0] {
-            part(
-                ColliderBuilder::cuboid(ix, WALL_M / 2.0, wall / 2.0),
-                [0.0, sy * (iy + WALL_M / 2.0), wall / 2.0],
-                0.0,
-            );
-        }
-        // The handle: a plate out of the front wall's foot, the post standing on its end.
-        let reach = h.gap_m + 2.0 * h.radius;
-        let foot = h.foot_z - z;
-        part(
-            ColliderBuilder::cuboid(reach / 2.0, h.radius, PLATE_M / 2.0),
-            [-ox - reach / 2.0, 0.0, foot - PLATE_M / 2.0],
-            0.0,
-        );
-        // parry's cylinder stands along y; the post stands along z.
-        part(
-            ColliderBuilder::cylinder(h.height / 2.0, h.radius).rotation(Vector::new(
-                std::f64::consts::FRAC_PI_2,
-                0.0,
-                0.0,
-            )),
-            [-ox - h.gap_m - h.radius, 0.0, foot + h.height / 2.0],
-            0.0,
-        );
         // The slide: along x, drawn toward −x, its friction a zero-speed motor of capped force.
         let slide = PrismaticJointBuilder::new(Vector::X)
             .local_anchor1(Vector::new(x, y, z))

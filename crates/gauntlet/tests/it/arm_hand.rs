@@ -501,9 +501,17 @@ fn the_drawer_is_drawn_by_its_handle_and_stays_drawn_and_the_run_replays_bit_for
     let s = record(&short, &path);
     let failure = s.failure.clone().unwrap_or_default();
     assert!(failure.contains("reached at `withdraw`"), "{failure}");
-    let d = s.drawer.expect("a drawer");
+    let d = s.drawer.clone().expect("a drawer");
     // Drawn as far as the operator meant, and left there by the slide's friction.
     assert!((d.drawn_max_mm - 150.0).abs() < 5.0, "{d:?}");
+    // The guard knew the tray as it moved: the arm's nearest approach to it is measured, and
+    // clear of it.
+    let (mm, [link, part]) = (d.arm_clearance_mm, d.arm_nearest.clone().expect("named"));
+    assert!(mm.is_some_and(|mm| mm > 5.0), "{d:?}");
+    assert!(
+        link.starts_with("arm/") && (part.starts_with("tray") || part.starts_with("handle")),
+        "{link} {part}"
+    );
     assert!(d.open_at_end_mm > 140.0 && !d.object_in_tray, "{d:?}");
     assert_eq!(s.hand.presses, [2, 1, 1, 0]);
     assert!(
@@ -613,7 +621,7 @@ fn a_drawer_is_refused_what_does_not_fit_by_name() {
     let err = refused("draw_m = 0.15", "draw_m = 0.2");
     assert!(err.contains("task.draw_m") && err.contains("0.16"), "{err}");
     let err = refused(
-        "place_in_tray_m = [0.01, 0.01]",
+        "place_in_tray_m = [0.03, -0.03]",
         "place_in_tray_m = [0.05, 0.0]",
     );
     assert!(

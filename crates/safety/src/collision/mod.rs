@@ -128,6 +128,9 @@ struct Body {
     /// How many of the robot's joint variables move this body (0 for the base and the scene).
     dofs: usize,
     parts: Vec<Part>,
+    /// A scene body's pose in the world (its parts are placed in this frame): the identity
+    /// but for one moved by [`CollisionChecker::move_body`].
+    world: Isometry3<f64>,
 }
 
 /// A robot placed in the world.
@@ -273,6 +276,7 @@ impl CollisionChecker {
                 index,
                 dofs: dof_counts[index],
                 parts,
+                world: Isometry3::identity(),
             });
             self.poses.push(Isometry3::identity());
         }
@@ -290,21 +294,49 @@ impl CollisionChecker {
 
     /// Add a box to the scene.
     pub fn add_box(&mut self, b: SceneBox) -> Result<(), CollisionError> {
-        let g = urdf_rs::Geometry::Box {
-            size: urdf_rs::Vec3(b.size),
-        };
-        let local = Isometry3::translation(b.center[0], b.center[1], b.center[2]);
-        let p = part(local, &g, b.name)?.ok_or_else(|| CollisionError::Model("box".into()))?;
+        self.add_body(b.name, &[b]).map(drop)
+    }
+
+    /// Add a rigid scene body made of boxes (`boxes`' centres in the body's own frame, which
+    /// starts at the world's), that [`CollisionChecker::move_body`] can move: a drawer's tray.
+    /// Returns its index.
+    pub fn add_body(&mut self, name: &str, boxes: &[SceneBox]) -> Result<usize, CollisionError> {
+        let mut parts = Vec::new();
+        for b in boxes {
+            let g = urdf_rs::Geometry::Box {
+                size: urdf_rs::Vec3(b.size),
+            };
+            let local = Isometry3::translation(b.center[0], b.center[1], b.center[2]);
+            parts
+                .push(part(local, &g, b.name)?.ok_or_else(|| CollisionError::Model("box".into()))?);
+        }
+        if parts.is_empty() {
+            return Err(CollisionError::Model(format!("{name}: a body of no boxes")));
+        }
         self.bodies.push(Body {
-            name: b.name.to_owned(),
+            name: name.to_owned(),
             robot: None,
             index: 0,
             dofs: 0,
-            parts: vec![p],
+            parts,
+            world: Isometry3::identity(),
         });
         self.poses.push(Isometry3::identity());
         self.rebuild_pairs();
-        Ok(())
+        Ok(self.bodies.len() - 1)
+    }
+
+    /// Move scene body `body` (an index from [`CollisionChecker::add_body`]) to `pose` in the
+    /// world: every later check sees it there. A robot's link, or an index that is no body,
+    /// is left alone (false).
+    pub fn move_body(&mut self, body: usize, pose: Isometry3<f64>) -> bool {
+        match self.bodies.get_mut(body) {
+            Some(b) if b.robot.is_none() => {
+                b.world = pose;
+                true
+            }
+            _ => false,
+        }
     }
 
     /// The robots, in the order they were added.
@@ -392,7 +424,7 @@ impl CollisionChecker {
     fn place(&mut self, q: &[&[f64]]) {
         for (i, body) in self.bodies.iter().enumerate() {
             if body.robot.is_none() {
-                self.poses[i] = Isometry3::identity();
+                self.poses[i] = body.world;
             }
         }
         for (r, robot) in self.robots.iter().enumerate() {
@@ -603,11 +635,29 @@ impl CollisionChecker {
     /// Every pair is measured — no early exit — so this is for analysis (a report's clearance
     /// figure), not for the control loop.
     pub fn clearance(&mut self, q: &[&[f64]], robot: usize) -> Option<Contact> {
+        self.nearest(q, robot, |_| true)
+    }
+
+    /// Like [`CollisionChecker::clearance`], among the scene bodies `among` only (indices from
+    /// [`CollisionChecker::add_body`]): how near robot `robot` comes to a moving body.
+    pub fn clearance_to(&mut self, q: &[&[f64]], robot: usize, among: &[usize]) -> Option<Contact> {
+        self.nearest(q, robot, |b| among.contains(&b))
+    }
+
+    fn nearest(
+        &mut self,
+        q: &[&[f64]],
+        robot: usize,
+        other: impl Fn(usize) -> bool,
+    ) -> Option<Contact> {
         self.place(q);
         let mut best: Option<Contact> = None;
         for &(a, b) in &self.pairs {
             let (x, y) = (self.bodies[a].robot, self.bodies[b].robot);
             if (x != Some(robot) && y != Some(robot)) || x == y {
+                continue;
+            }
+            if !other(if x == Some(robot) { b } else { a }) {
                 continue;
             }
             let d = self.distance(a, b);

@@ -79,3 +79,36 @@ fn folding_the_arm_onto_itself_is_a_self_collision() {
     assert_eq!(hit.kind, ContactKind::SelfCollision, "{hit:?}");
     assert_eq!(c.check(&[&HOME]), None);
 }
+
+#[test]
+fn a_moved_body_is_checked_where_it_was_moved_to() {
+    let mut c = world();
+    // A box 10 cm on a side, first far from both arms.
+    let b = c
+        .add_body(
+            "tray",
+            &[SceneBox {
+                name: "tray",
+                center: [0.0, 0.0, 0.0],
+                size: [0.1, 0.1, 0.1],
+            }],
+        )
+        .expect("body");
+    assert!(c.move_body(b, Isometry3::translation(0.4, 1.0, 0.5)));
+    assert_eq!(c.check(&[&HOME, &HOME]), None);
+    // Moved onto arm a's TCP at home: a contact with it, named.
+    let tcp = c.robots()[0].tcp_in_world(&HOME).translation.vector;
+    assert!(c.move_body(b, Isometry3::translation(tcp.x, tcp.y, tcp.z)));
+    let hit = c.check(&[&HOME, &HOME]).expect("the tray is at the TCP");
+    assert_eq!(hit.kind, ContactKind::Environment);
+    assert!(
+        c.body_name(hit.a).starts_with("a/") && c.body_name(hit.b) == "tray",
+        "{hit:?}"
+    );
+    // Moved away again: free. A robot's link cannot be moved.
+    assert!(c.move_body(b, Isometry3::translation(0.4, 1.0, 0.5)));
+    assert_eq!(c.check(&[&HOME, &HOME]), None);
+    assert!(!c.move_body(0, Isometry3::identity()));
+    assert!(!c.move_body(10_000, Isometry3::identity()));
+    assert!(c.add_body("nothing", &[]).is_err());
+}

@@ -61,6 +61,9 @@ const TIP: &str = "tool0";
 
 /// The commanded palm pose the IK step cannot follow closer than this: the guard holds, m.
 const MAX_POSE_ERROR_M: f64 = 0.03;
+/// Every how many steps the arm's clearance from a drawer's tray is measured (every pair, for
+/// the summary: not in the guard's path).
+const CLEARANCE_EVERY: u64 = 10;
 /// How far the SpaceMouse's target may turn ahead of the palm, rad.
 const TARGET_LEAD_RAD: f64 = 0.1;
 
@@ -156,6 +159,11 @@ pub struct ArmHand {
     supports: Vec<Support>,
     /// The farthest the drawer was drawn, m.
     drawn_max_m: f64,
+    /// The drawer's tray's parts in the guard (moved there with the physics' tray every step).
+    tray_in_guard: Vec<usize>,
+    /// The nearest the arm's links came to the tray (checked every [`CLEARANCE_EVERY`] steps):
+    /// the distance, m, and the two bodies (link, tray part).
+    tray_clearance: Option<(f64, usize, usize)>,
 }
 
 /// What an object is to stand on when it is set down.
@@ -217,7 +225,7 @@ fn assemble(
         );
     }
     let home = ik.q;
-    let guard = guard(s, home)?;
+    let (guard, tray_in_guard) = guard(s, home)?;
     let lim = chain.limits().to_vec();
     let a = &s.arm;
     let limits = ArmLimits::new(
@@ -327,6 +335,8 @@ fn assemble(
             .collect(),
         objects,
         drawn_max_m: 0.0,
+        tray_in_guard,
+        tray_clearance: None,
     })
 }
 
@@ -610,6 +620,24 @@ impl gauntlet_runtime::Scenario for ArmHand {
             self.drawn_max_m = self.drawn_max_m.max(opening);
             tray
         });
+        if let Some(tray) = drawer {
+            // The arm's next command is checked against the tray where it is now.
+            for &i in &self.tray_in_guard {
+                self.guard.checker_mut().move_body(i, tray);
+            }
+            if sc.steps().is_multiple_of(CLEARANCE_EVERY) {
+                let q = arm.position;
+                let near =
+                    self.guard
+                        .checker_mut()
+                        .clearance_to(&[q.as_slice()], 0, &self.tray_in_guard);
+                if let Some(c) = near
+                    && self.tray_clearance.is_none_or(|(d, ..)| c.distance < d)
+                {
+                    self.tray_clearance = Some((c.distance, c.a, c.b));
+                }
+            }
+        }
         // The objects' poses, then the drawer's tray's.
         let poses = (0..self.goals.len()).filter_map(|k| sc.object_pose(k));
         for (k, p) in poses.chain(drawer).enumerate() {

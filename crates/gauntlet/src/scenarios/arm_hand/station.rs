@@ -12,8 +12,12 @@ use nalgebra::{Isometry3, SVector};
 
 use super::{ArmHandScenario, BASE, MAX_POSE_ERROR_M, TIP, URDF};
 
-/// The guard over the arm and the table.
-pub(super) fn guard(s: &ArmHandScenario, home: SVector<f64, 6>) -> Result<ConfigurationGuard<6>> {
+/// The guard over the arm, the table and a drawer (its cabinet's top, and its tray's parts as
+/// bodies the scenario moves with the physics' tray: their indices).
+pub(super) fn guard(
+    s: &ArmHandScenario,
+    home: SVector<f64, 6>,
+) -> Result<(ConfigurationGuard<6>, Vec<usize>)> {
     let a = &s.arm;
     let mut checker = CollisionChecker::new(a.collision_margin_m);
     checker
@@ -22,21 +26,37 @@ pub(super) fn guard(s: &ArmHandScenario, home: SVector<f64, 6>) -> Result<Config
     for b in scene_boxes(s) {
         checker.add_box(b)?;
     }
+    let mut tray = Vec::new();
+    if let Some(d) = &s.task.drawer {
+        for (name, center, [hx, hy, hz]) in d.tray_boxes() {
+            let b = SceneBox {
+                name,
+                center,
+                size: [2.0 * hx, 2.0 * hy, 2.0 * hz],
+            };
+            let i = checker.add_body(name, &[b])?;
+            checker.move_body(i, Isometry3::translation(d.at[0], d.at[1], d.floor_z));
+            tray.push(i);
+        }
+    }
     if let Some(c) = checker.check(&[home.as_slice()]) {
         bail!("the start configuration collides: {}", checker.describe(&c));
     }
-    Ok(ConfigurationGuard::new(
-        checker,
-        vec![Workspace {
-            min: a.workspace_min,
-            max: a.workspace_max,
-        }],
-        vec![home],
-        GuardConfig {
-            joint_margin_rad: 3f64.to_radians(),
-            max_pose_error_m: MAX_POSE_ERROR_M,
-            ..GuardConfig::default()
-        },
+    Ok((
+        ConfigurationGuard::new(
+            checker,
+            vec![Workspace {
+                min: a.workspace_min,
+                max: a.workspace_max,
+            }],
+            vec![home],
+            GuardConfig {
+                joint_margin_rad: 3f64.to_radians(),
+                max_pose_error_m: MAX_POSE_ERROR_M,
+                ..GuardConfig::default()
+            },
+        ),
+        tray,
     ))
 }
 

@@ -97,7 +97,7 @@ pub struct ArmHandSummary {
 }
 
 /// What became of the drawer.
-#[derive(Debug, Clone, Copy, Serialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct DrawerOutcome {
     /// The farthest it was drawn, mm.
     pub drawn_max_mm: f64,
@@ -105,6 +105,11 @@ pub struct DrawerOutcome {
     pub open_at_end_mm: f64,
     /// The object lies inside its tray, on the floor.
     pub object_in_tray: bool,
+    /// The nearest the arm's links came to the moving tray (the guard checks them against it
+    /// where the physics has it), mm, and which link and which part of the tray.
+    pub arm_clearance_mm: Option<f64>,
+    /// Those two, named ("arm/link_5", "tray front wall").
+    pub arm_nearest: Option<[String; 2]>,
 }
 
 /// A drawer left open less than this is closed, m.
@@ -256,10 +261,15 @@ pub(super) fn summarise(
             let rest = a.objects[k].shape.rest_height();
             at.is_some_and(|p| spec.holds(&tray, &p, rest))
         });
+        let checker = a.guard.checker();
         DrawerOutcome {
             drawn_max_mm: a.drawn_max_m * 1e3,
             open_at_end_mm: opening * 1e3,
             object_in_tray: inside,
+            arm_clearance_mm: a.tray_clearance.map(|c| c.0 * 1e3),
+            arm_nearest: a
+                .tray_clearance
+                .map(|(_, x, y)| [x, y].map(|b| checker.body_name(b).to_owned())),
         }
     });
     let counts = a.servo.counts().clone();
@@ -302,13 +312,16 @@ pub(super) fn summarise(
             p.rise_mm,
             p.tilt_deg
         ))
-    } else if let Some(d) = drawer.filter(|d| !d.object_in_tray) {
+    } else if let Some(d) = drawer.as_ref().filter(|d| !d.object_in_tray) {
         let p = worst.at;
         Some(format!(
             "the object is not in the drawer (it lies at {:.3}, {:.3}, {:.3}; the drawer drawn {:.0} mm at most)",
             p.x, p.y, p.z, d.drawn_max_mm
         ))
-    } else if let Some(d) = drawer.filter(|d| d.open_at_end_mm > CLOSED_M * 1e3) {
+    } else if let Some(d) = drawer
+        .as_ref()
+        .filter(|d| d.open_at_end_mm > CLOSED_M * 1e3)
+    {
         Some(format!(
             "the drawer was left {:.1} mm open",
             d.open_at_end_mm

@@ -58,3 +58,59 @@ fn button_4_selects_the_next_preshape_and_buttons_2_and_3_take_the_selected_one(
         Some("small-precision")
     );
 }
+
+#[test]
+fn the_guard_sees_the_drawer_tray_where_it_is_as_pinocchio_and_coal_do() {
+    // tools/gen_tray_fixtures.py: the TX60's collision cylinders placed by Pinocchio, the tray's
+    // boxes by the drawer's own numbers, the nearest pair and its distance by coal (hpp-fcl).
+    let fixture: serde_json::Value = serde_json::from_str(include_str!(
+        "../../../tests/fixtures/tray_clearance_coal.json"
+    ))
+    .expect("fixture");
+    let s = ArmHandScenario::parse(ARM_HAND_DRAWER_SCENARIO, "embedded").expect("parses");
+    let mut a = assemble(&s, 1, &Faults::default(), None).expect("assembles");
+    assert_eq!(a.tray_in_guard.len(), 7);
+    let samples = fixture["samples"].as_array().expect("samples");
+    assert!(samples.len() >= 50);
+    let f = |v: &serde_json::Value| v.as_f64().expect("a number");
+    let mut touching = 0;
+    for (k, sample) in samples.iter().enumerate() {
+        let q: Vec<f64> = sample["q"].as_array().expect("q").iter().map(f).collect();
+        let t: Vec<f64> = sample["tray"]
+            .as_array()
+            .expect("tray")
+            .iter()
+            .map(f)
+            .collect();
+        let tray = Isometry3::translation(t[0], t[1], t[2]);
+        let checker = a.guard.checker_mut();
+        for &i in &a.tray_in_guard {
+            assert!(checker.move_body(i, tray));
+        }
+        let c = checker
+            .clearance_to(&[&q], 0, &a.tray_in_guard)
+            .expect("a nearest pair");
+        let want = f(&sample["distance"]);
+        assert!(
+            (c.distance - want).abs() < 1e-4,
+            "sample {k}: {} mm against coal's {} mm",
+            c.distance * 1e3,
+            want * 1e3
+        );
+        if want > 1e-3 {
+            // The same pair (two pairs may tie when touching).
+            let (link, part) = (checker.body_name(c.a), checker.body_name(c.b));
+            let expected = format!("arm/{}", sample["link"].as_str().expect("link"));
+            assert_eq!(
+                (link, part),
+                (expected.as_str(), sample["part"].as_str().expect("part")),
+                "sample {k}"
+            );
+        } else {
+            touching += 1;
+            // Touching is what the guard refuses: the configuration collides with the tray.
+            assert!(checker.check(&[&q]).is_some(), "sample {k}");
+        }
+    }
+    assert!(touching > 0, "no sample touches the tray");
+}
