@@ -47,36 +47,50 @@ def tray_boxes(d):
     ]
 
 
+class Station:
+    """The TX60 at the drawer scenario's base and the tray's boxes, for distances by coal."""
+
+    def __init__(self):
+        scenario = tomllib.loads(SCENARIO.read_text())
+        self.drawer = scenario["task"]["drawer"]
+        self.base = pin.SE3(np.eye(3), np.array(scenario["arm"]["base"], dtype=float))
+        self.model = pin.buildModelFromUrdf(str(URDF))
+        self.geom = pin.buildGeomFromUrdf(self.model, str(URDF), pin.GeometryType.COLLISION)
+        self.data, self.gdata = self.model.createData(), self.geom.createData()
+        self.boxes = [(n, np.array(c, float), coal.Box(*(2 * np.array(h, float))))
+                      for n, c, h in tray_boxes(self.drawer)]
+
+    def nearest(self, q, tray):
+        """The nearest (distance, link, tray part) for joints `q` and the tray's frame at
+        `tray` (world); the distance is negative when they overlap."""
+        pin.forwardKinematics(self.model, self.data, q)
+        pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata)
+        best = None
+        for gi, go in enumerate(self.geom.geometryObjects):
+            m = self.base * self.gdata.oMg[gi]
+            for name, c, box in self.boxes:
+                d = coal.distance(go.geometry, coal.Transform3s(m.rotation, m.translation), box,
+                                  coal.Transform3s(np.eye(3), tray + c), coal.DistanceRequest(),
+                                  coal.DistanceResult())
+                if best is None or d < best[0]:
+                    best = (d, self.model.frames[go.parentFrame].name, name)
+        return best
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, default=60)
     ap.add_argument("--seed", type=int, default=5)
     a = ap.parse_args()
     rng = np.random.default_rng(a.seed)
-    scenario = tomllib.loads(SCENARIO.read_text())
-    d = scenario["task"]["drawer"]
-    base = pin.SE3(np.eye(3), np.array(scenario["arm"]["base"], dtype=float))
-    model = pin.buildModelFromUrdf(str(URDF))
-    geom = pin.buildGeomFromUrdf(model, str(URDF), pin.GeometryType.COLLISION)
-    data, gdata = model.createData(), geom.createData()
-    boxes = [(n, np.array(c, float), coal.Box(*(2 * np.array(h, float)))) for n, c, h in tray_boxes(d)]
+    st = Station()
+    d, model = st.drawer, st.model
     samples = []
     while len(samples) < a.n:
         q = rng.uniform(model.lowerPositionLimit, model.upperPositionLimit)
         opening = rng.uniform(0.0, d["travel_m"])
         tray = np.array([d["at"][0] - opening, d["at"][1], d["floor_z"]])
-        pin.forwardKinematics(model, data, q)
-        pin.updateGeometryPlacements(model, data, geom, gdata)
-        best = None
-        for gi, go in enumerate(geom.geometryObjects):
-            m = base * gdata.oMg[gi]
-            for name, c, box in boxes:
-                res = coal.DistanceResult()
-                dist = coal.distance(go.geometry, coal.Transform3s(m.rotation, m.translation), box,
-                                     coal.Transform3s(np.eye(3), tray + c), coal.DistanceRequest(), res)
-                link = model.frames[go.parentFrame].name
-                if best is None or dist < best[0]:
-                    best = (dist, link, name)
+        best = st.nearest(q, tray)
         # Near the tray only (within 0.2 m): what the guard has to tell apart.
         if best[0] < 0.2:
             samples.append({"q": q.tolist(), "tray": tray.tolist(), "distance": max(best[0], 0.0),

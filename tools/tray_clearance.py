@@ -37,35 +37,16 @@ def export(path, out):
 
 
 def measure(csv):
-    import tomllib
-    import coal
     import numpy as np
-    import pinocchio as pin
     sys.path.insert(0, str(HERE))
-    from gen_tray_fixtures import SCENARIO, URDF, tray_boxes
-    scenario = tomllib.loads(SCENARIO.read_text())
-    base = pin.SE3(np.eye(3), np.array(scenario["arm"]["base"], dtype=float))
-    model = pin.buildModelFromUrdf(str(URDF))
-    geom = pin.buildGeomFromUrdf(model, str(URDF), pin.GeometryType.COLLISION)
-    data, gdata = model.createData(), geom.createData()
-    boxes = [(n, np.array(c, float), coal.Box(*(2 * np.array(h, float))))
-             for n, c, h in tray_boxes(scenario["task"]["drawer"])]
+    from gen_tray_fixtures import Station
+    st = Station()
     best, overlapping = (np.inf, None, None, None), 0
     for row in np.loadtxt(csv, delimiter=",", ndmin=2):
-        t, tray, q = row[0], row[1:4], row[4:10]
-        pin.forwardKinematics(model, data, q)
-        pin.updateGeometryPlacements(model, data, geom, gdata)
-        touching = False
-        for gi, go in enumerate(geom.geometryObjects):
-            m = base * gdata.oMg[gi]
-            for name, c, box in boxes:
-                d = coal.distance(go.geometry, coal.Transform3s(m.rotation, m.translation), box,
-                                  coal.Transform3s(np.eye(3), tray + c), coal.DistanceRequest(),
-                                  coal.DistanceResult())
-                touching |= d < 0
-                if d < best[0]:
-                    best = (d, t, model.frames[go.parentFrame].name, name)
-        overlapping += touching
+        d, link, part = st.nearest(row[4:10], row[1:4])
+        overlapping += d < 0
+        if d < best[0]:
+            best = (d, row[0], link, part)
     d, t, link, part = best
     print(f"nearest: {d * 1e3:.1f} mm ({'overlapping' if d < 0 else 'apart'}) at {t:.2f} s, "
           f"{link} and the {part}; {overlapping} of the 10 ms samples overlapped")

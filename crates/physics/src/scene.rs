@@ -448,11 +448,9 @@ impl Scene {
 mod tests {
     use super::*;
 
-    /// A 40 mm ball set rolling at 0.1 m/s along the table, the hand far above: its speed after
-    /// `t` s and how far it has gone.
-    fn roll(k: f64, t: f64) -> (f64, f64) {
-        let model = HandModel::embedded("hit-dlr").unwrap();
-        let ball = ObjectSpec {
+    /// A 40 mm, 40 g ball at the origin with rolling damping `k`.
+    fn ball(k: f64) -> ObjectSpec {
+        ObjectSpec {
             name: "ball".into(),
             shape: Shape::Ball { radius: 0.02 },
             mass: 0.04,
@@ -461,7 +459,14 @@ mod tests {
             friction: 0.8,
             fixed: false,
             rolling_damping: k,
-        };
+        }
+    }
+
+    /// [`ball`] set rolling at 0.1 m/s along the table, the hand far above: its speed after
+    /// `t` s and how far it has gone.
+    fn roll(k: f64, t: f64) -> (f64, f64) {
+        let model = HandModel::embedded("hit-dlr").unwrap();
+        let ball = ball(k);
         let palm = Isometry3::translation(0.0, 0.0, 0.5);
         let dt = 1e-3;
         let mut scene = Scene::new(&model, &palm, &vec![0.0; model.dofs()], &[ball], dt).unwrap();
@@ -503,16 +508,7 @@ mod tests {
     #[test]
     fn a_negative_rolling_damping_is_refused_by_name() {
         let model = HandModel::embedded("hit-dlr").unwrap();
-        let ball = ObjectSpec {
-            name: "ball".into(),
-            shape: Shape::Ball { radius: 0.02 },
-            mass: 0.04,
-            at: [0.0, 0.0],
-            base_z: 0.0,
-            friction: 0.8,
-            fixed: false,
-            rolling_damping: -1.0,
-        };
+        let ball = ball(-1.0);
         let palm = Isometry3::translation(0.0, 0.0, 0.5);
         let Err(err) = Scene::new(&model, &palm, &vec![0.0; model.dofs()], &[ball], 1e-3) else {
             panic!("a negative rolling damping was accepted");

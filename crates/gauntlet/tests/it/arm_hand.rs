@@ -534,6 +534,19 @@ fn the_drawer_is_drawn_by_its_handle_and_stays_drawn_and_the_run_replays_bit_for
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Each of `fingers` had a joint switch to torque control (closed on the object).
+fn assert_switched(s: &ArmHandSummary, fingers: &[&str]) {
+    for finger in fingers {
+        assert!(
+            s.switched_to_torque
+                .iter()
+                .any(|(d, _)| d.starts_with(finger)),
+            "{finger}: {:?}",
+            s.switched_to_torque
+        );
+    }
+}
+
 /// Seed 001's small precise grasp in the scenario (`gauntlet run arm-hand-pinch`).
 const PINCH_SCENARIO: &str = include_str!("../../../../assets/scenarios/arm-hand-pinch.toml");
 
@@ -552,15 +565,7 @@ fn the_small_bar_is_pinched_from_above_under_the_autograsp_and_lifted() {
     assert_eq!(s.hand.presses, [1, 1, 1, 0]);
     // Pinched by the thumb and the index (the preshape's closing fingers), and lifted with the
     // arm: the bar's centre 40 mm up at rest.
-    for finger in ["thumb", "index"] {
-        assert!(
-            s.switched_to_torque
-                .iter()
-                .any(|(d, _)| d.starts_with(finger)),
-            "{finger}: {:?}",
-            s.switched_to_torque
-        );
-    }
+    assert_switched(&s, &["thumb", "index"]);
     let [_, _, z] = s.objects_at_m[0];
     assert!(z > 0.04 + 0.06, "the bar is at {:?}", s.objects_at_m);
     assert!(s.tilt_deg < 10.0, "{}", s.tilt_deg);
@@ -580,15 +585,7 @@ fn the_ball_is_taken_in_four_fingertips_carried_set_down_and_let_go_on_its_mark(
     assert!(s.task_success, "{:?}", s.failure);
     assert_eq!(s.hand.presses, [2, 1, 1, 0]);
     // Thumb, index, middle and ring closed on it under the autograsp.
-    for finger in ["thumb", "index", "middle", "ring"] {
-        assert!(
-            s.switched_to_torque
-                .iter()
-                .any(|(d, _)| d.starts_with(finger)),
-            "{finger}: {:?}",
-            s.switched_to_torque
-        );
-    }
+    assert_switched(&s, &["thumb", "index", "middle", "ring"]);
     // Carried in the hand (held through the carry, 0.1 m up), on the table at the end, near
     // the mark, never dropped.
     assert!(s.longest_hold_s > 3.0, "{}", s.longest_hold_s);

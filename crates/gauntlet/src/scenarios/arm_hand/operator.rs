@@ -25,7 +25,7 @@ pub const GLOVE_SENSORS: usize = 22;
 const GLOVE_MOVE_S: f64 = 0.5;
 /// How long the operator takes to straighten the fingers that cage an object, letting go, s
 /// (the ball of the sphere precise grasp: straightened in 0.5 s, the index and ring rolled it
-/// up to 4 mm further from where it was set down than in 1.5 s).
+/// up to 3 mm further from where it was set down than in 1.5 s, seeds 1-4).
 pub const RELEASE_MOVE_S: f64 = 1.5;
 /// How long a button is held down, s.
 const PRESS_S: f64 = 0.1;
@@ -231,7 +231,8 @@ impl Operator {
     }
 
     /// The operator's glove posture at `t` (sensor angles, rad, without noise): on its way
-    /// from one posture to the next, a minimum-jerk move of `GLOVE_MOVE_S`.
+    /// from one posture to the next, a minimum-jerk move of `GLOVE_MOVE_S` (`RELEASE_MOVE_S`
+    /// to let go).
     fn glove_at(&self, t: f64) -> impl Iterator<Item = f64> + '_ {
         let s = min_jerk(((t - self.glove_t0) / self.glove_move_s).clamp(0.0, 1.0));
         self.glove_from
