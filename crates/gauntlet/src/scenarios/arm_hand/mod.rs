@@ -61,9 +61,6 @@ const TIP: &str = "tool0";
 
 /// The commanded palm pose the IK step cannot follow closer than this: the guard holds, m.
 const MAX_POSE_ERROR_M: f64 = 0.03;
-/// Every how many steps the arm's clearance from a drawer's tray is measured (every pair, for
-/// the summary: not in the guard's path).
-const CLEARANCE_EVERY: u64 = 10;
 /// How far the SpaceMouse's target may turn ahead of the palm, rad.
 const TARGET_LEAD_RAD: f64 = 0.1;
 
@@ -159,11 +156,8 @@ pub struct ArmHand {
     supports: Vec<Support>,
     /// The farthest the drawer was drawn, m.
     drawn_max_m: f64,
-    /// The drawer's tray's parts in the guard (moved there with the physics' tray every step).
-    tray_in_guard: Vec<usize>,
-    /// The nearest the arm's links came to the tray (checked every [`CLEARANCE_EVERY`] steps):
-    /// the distance, m, and the two bodies (link, tray part).
-    tray_clearance: Option<(f64, usize, usize)>,
+    /// The drawer's tray in the guard.
+    tray: station::TrayInGuard,
 }
 
 /// What an object is to stand on when it is set down.
@@ -225,7 +219,7 @@ fn assemble(
         );
     }
     let home = ik.q;
-    let (guard, tray_in_guard) = guard(s, home)?;
+    let (guard, tray) = guard(s, home)?;
     let lim = chain.limits().to_vec();
     let a = &s.arm;
     let limits = ArmLimits::new(
@@ -335,8 +329,7 @@ fn assemble(
             .collect(),
         objects,
         drawn_max_m: 0.0,
-        tray_in_guard,
-        tray_clearance: None,
+        tray,
     })
 }
 
@@ -621,22 +614,8 @@ impl gauntlet_runtime::Scenario for ArmHand {
             tray
         });
         if let Some(tray) = drawer {
-            // The arm's next command is checked against the tray where it is now.
-            for &i in &self.tray_in_guard {
-                self.guard.checker_mut().move_body(i, tray);
-            }
-            if sc.steps().is_multiple_of(CLEARANCE_EVERY) {
-                let q = arm.position;
-                let near =
-                    self.guard
-                        .checker_mut()
-                        .clearance_to(&[q.as_slice()], 0, &self.tray_in_guard);
-                if let Some(c) = near
-                    && self.tray_clearance.is_none_or(|(d, ..)| c.distance < d)
-                {
-                    self.tray_clearance = Some((c.distance, c.a, c.b));
-                }
-            }
+            self.tray
+                .follow(&mut self.guard, &tray, sc.steps(), arm.position.as_slice());
         }
         // The objects' poses, then the drawer's tray's.
         let poses = (0..self.goals.len()).filter_map(|k| sc.object_pose(k));

@@ -12,12 +12,51 @@ use nalgebra::{Isometry3, SVector};
 
 use super::{ArmHandScenario, BASE, MAX_POSE_ERROR_M, TIP, URDF};
 
+/// Every how many steps the arm's clearance from a drawer's tray is measured (every pair, for
+/// the summary: not in the guard's path).
+const CLEARANCE_EVERY: u64 = 10;
+
+/// A drawer's tray in the arm's guard: its parts, bodies of the guard's checker that follow the
+/// physics' tray, and the nearest the arm came to them.
+#[derive(Debug, Clone)]
+pub(super) struct TrayInGuard {
+    /// The parts' body indices in the checker (none: no drawer).
+    pub(super) parts: Vec<usize>,
+    /// The nearest the arm's links came to the tray (checked every [`CLEARANCE_EVERY`] steps):
+    /// the distance, m, and the two bodies (link, tray part).
+    pub(super) nearest: Option<(f64, usize, usize)>,
+}
+
+impl TrayInGuard {
+    /// After physics step `step`: the parts to the physics' `tray` pose (the arm's next command
+    /// is checked against the tray where it is now), and, every [`CLEARANCE_EVERY`] steps, the
+    /// arm at `q`'s distance from them.
+    pub(super) fn follow(
+        &mut self,
+        guard: &mut ConfigurationGuard<6>,
+        tray: &Isometry3<f64>,
+        step: u64,
+        q: &[f64],
+    ) {
+        let checker = guard.checker_mut();
+        for &i in &self.parts {
+            checker.move_body(i, *tray);
+        }
+        if step.is_multiple_of(CLEARANCE_EVERY)
+            && let Some(c) = checker.clearance_to(&[q], 0, &self.parts)
+            && self.nearest.is_none_or(|(d, ..)| c.distance < d)
+        {
+            self.nearest = Some((c.distance, c.a, c.b));
+        }
+    }
+}
+
 /// The guard over the arm, the table and a drawer (its cabinet's top, and its tray's parts as
-/// bodies the scenario moves with the physics' tray: their indices).
+/// bodies the scenario moves with the physics' tray).
 pub(super) fn guard(
     s: &ArmHandScenario,
     home: SVector<f64, 6>,
-) -> Result<(ConfigurationGuard<6>, Vec<usize>)> {
+) -> Result<(ConfigurationGuard<6>, TrayInGuard)> {
     let a = &s.arm;
     let mut checker = CollisionChecker::new(a.collision_margin_m);
     checker
@@ -56,7 +95,10 @@ pub(super) fn guard(
                 ..GuardConfig::default()
             },
         ),
-        tray,
+        TrayInGuard {
+            parts: tray,
+            nearest: None,
+        },
     ))
 }
 

@@ -266,9 +266,10 @@ pub(super) fn summarise(
             drawn_max_mm: a.drawn_max_m * 1e3,
             open_at_end_mm: opening * 1e3,
             object_in_tray: inside,
-            arm_clearance_mm: a.tray_clearance.map(|c| c.0 * 1e3),
+            arm_clearance_mm: a.tray.nearest.map(|c| c.0 * 1e3),
             arm_nearest: a
-                .tray_clearance
+                .tray
+                .nearest
                 .map(|(_, x, y)| [x, y].map(|b| checker.body_name(b).to_owned())),
         }
     });

@@ -69,7 +69,7 @@ fn the_guard_sees_the_drawer_tray_where_it_is_as_pinocchio_and_coal_do() {
     .expect("fixture");
     let s = ArmHandScenario::parse(ARM_HAND_DRAWER_SCENARIO, "embedded").expect("parses");
     let mut a = assemble(&s, 1, &Faults::default(), None).expect("assembles");
-    assert_eq!(a.tray_in_guard.len(), 7);
+    assert_eq!(a.tray.parts.len(), 7);
     let samples = fixture["samples"].as_array().expect("samples");
     assert!(samples.len() >= 50);
     let f = |v: &serde_json::Value| v.as_f64().expect("a number");
@@ -84,11 +84,11 @@ fn the_guard_sees_the_drawer_tray_where_it_is_as_pinocchio_and_coal_do() {
             .collect();
         let tray = Isometry3::translation(t[0], t[1], t[2]);
         let checker = a.guard.checker_mut();
-        for &i in &a.tray_in_guard {
+        for &i in &a.tray.parts {
             assert!(checker.move_body(i, tray));
         }
         let c = checker
-            .clearance_to(&[&q], 0, &a.tray_in_guard)
+            .clearance_to(&[&q], 0, &a.tray.parts)
             .expect("a nearest pair");
         let want = f(&sample["distance"]);
         assert!(
