@@ -178,7 +178,7 @@ pub fn dual_summary(s: &DualSummary) -> String {
         let [a, b] = &h.physics_step_us;
         out!(
             t,
-            "hand physics        a p50 {:.0} us   p99 {:.0} us   max {:.0} us; b p50 {:.0} us   p99 {:.0} us   max {:.0} us (per 2 ms period: hand + object, rapier, 1 kHz)",
+            "hand physics        a p50 {:.0} us   p99 {:.0} us   max {:.0} us; b p50 {:.0} us   p99 {:.0} us   max {:.0} us (per control period: hand + object, rapier, substeps of at most 1 ms)",
             a.p50,
             a.p99,
             a.max,

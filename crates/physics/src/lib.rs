@@ -37,7 +37,7 @@ mod trial;
 pub use drawer::{DrawerSpec, HandleSpec};
 pub use gauntlet_hands::TaskState;
 pub use hand::SimHand;
-pub use objects::{GraspMonitor, ObjectEvents, ObjectSpec, SLIP_M, Shape};
+pub use objects::{GraspMonitor, ObjectEvents, ObjectSpec, SLIP_M, Shape, tilt_deg};
 pub use scene::{GRAVITY, LENGTH_UNIT_M, PhysicsError, SOLVER_SUBSTEPS, Scene};
 pub use station::HandStation;
 pub use trial::{

@@ -119,6 +119,16 @@ pub struct ObjectEvents {
     pub hold_s: f64,
 }
 
+/// How far an object's axis (its frame's z) at `pose` stands from upright, deg: 0 standing
+/// as it was set on the table, 90 on its side.
+pub fn tilt_deg(pose: &nalgebra::Isometry3<f64>) -> f64 {
+    (pose.rotation * Vector3::z())
+        .z
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees()
+}
+
 /// A held object moving this far relative to the palm counts as a slip, m.
 pub const SLIP_M: f64 = 0.005;
 
@@ -176,6 +186,21 @@ impl GraspMonitor {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tilt_is_the_angle_of_the_objects_axis_from_upright() {
+        use nalgebra::Isometry3;
+        let turned = |axis: Vector3<f64>, deg: f64| {
+            Isometry3::new(Vector3::new(0.3, -0.2, 0.1), axis * deg.to_radians())
+        };
+        assert!(
+            tilt_deg(&turned(Vector3::z(), 70.0)).abs() < 1e-9,
+            "a turn about z"
+        );
+        assert!((tilt_deg(&turned(Vector3::x(), 30.0)) - 30.0).abs() < 1e-9);
+        assert!((tilt_deg(&turned(Vector3::y(), 90.0)) - 90.0).abs() < 1e-9);
+        assert!((tilt_deg(&turned(Vector3::x(), 180.0)) - 180.0).abs() < 1e-9);
+    }
 
     #[test]
     fn a_hold_that_ends_in_the_air_is_a_drop_and_on_the_table_is_not() {

@@ -161,11 +161,7 @@ fn placements(s: &ArmHandScenario, a: &ArmHand) -> Vec<Placement> {
                 // A ball has no upright.
                 tilt_deg: match a.objects[k].shape {
                     Shape::Ball { .. } => 0.0,
-                    _ => (pose.rotation * Vector3::z())
-                        .dot(&Vector3::z())
-                        .clamp(-1.0, 1.0)
-                        .acos()
-                        .to_degrees(),
+                    _ => gauntlet_physics::tilt_deg(&pose),
                 },
             }
         })

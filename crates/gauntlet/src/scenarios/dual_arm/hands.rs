@@ -23,7 +23,7 @@ use rand::rngs::SmallRng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
-use super::config::SceneConfig;
+use super::config::{DualScenario, SceneConfig};
 use crate::config::{non_negative, positive};
 
 /// The CyberGlove's sensors.
@@ -337,7 +337,6 @@ impl HeldObject {
     fn of(scene: &Scene, goal: [f64; 2]) -> Self {
         let e = scene.object_events(0).unwrap_or_default();
         let pose = scene.object_pose(0).unwrap_or_else(Isometry3::identity);
-        let up = pose.rotation * Vector3::z();
         Self {
             name: scene
                 .objects()
@@ -348,25 +347,25 @@ impl HeldObject {
             slips: e.slips,
             longest_hold_s: e.longest_hold_s,
             at: pose.translation.vector.into(),
-            tilt_deg: up.z.clamp(-1.0, 1.0).acos().to_degrees(),
+            tilt_deg: gauntlet_physics::tilt_deg(&pose),
             from_goal_mm: (pose.translation.x - goal[0]).hypot(pose.translation.y - goal[1]) * 1e3,
         }
     }
 }
 
 impl Hands {
-    /// The two hands open on their arms (`urdfs`, A then B) with the arms' `tcp`s at `tcps`
-    /// (world), stepped every `dt` s, over the table with their objects; arm A's beside the box
-    /// of `scene` too; the gloves failing as `faults` say (a replay's: none, it reads what came
-    /// through).
+    /// `s`'s two hands (`cfg`, its `[hands]`) open on their arms with the arms' `tcp`s at
+    /// `tcps` (world), stepped every control period, over the table with their objects; arm
+    /// A's beside the box too; the gloves' noise from `seed`, the gloves failing as `faults` say
+    /// (a replay's: none, it reads what came through).
     pub fn new(
+        s: &DualScenario,
         cfg: &HandsConfig,
-        scene_cfg: &SceneConfig,
-        urdfs: [&str; 2],
         tcps: [Isometry3<f64>; 2],
-        (dt, seed): (f64, u64),
+        seed: u64,
         faults: &Faults,
     ) -> Result<Self> {
+        let (scene_cfg, dt) = (&s.scene, 1.0 / s.control.rate_hz);
         if let Some(f) = faults
             .0
             .iter()
@@ -387,7 +386,7 @@ impl Hands {
                 glove_posture(cfg.side(k), 0.0, &mut [0.0; SENSORS]),
                 &mut posture,
             )?;
-            let tcp_from_palm = palm_in_tcp(urdfs[k], palm_link)
+            let tcp_from_palm = palm_in_tcp(s.urdf(k), palm_link)
                 .with_context(|| format!("where arm {}'s hand sits", super::ARMS[k]))?;
             let palm = tcps[k] * tcp_from_palm;
             let objects = [object(cfg, scene_cfg, k)?];

@@ -222,11 +222,10 @@ pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Res
     let workcell = Workcell::new(chain, Point3::from(s.scene.prism), s.scene.capture_radius_m);
     let hands = match &s.hands {
         Some(h) => Some(hands::Hands::new(
+            s,
             h,
-            &s.scene,
-            [s.urdf(0), s.urdf(1)],
             [0, 1].map(|k| tcp_in_world(&servos[k])),
-            (1.0 / s.control.rate_hz, seed),
+            seed,
             faults,
         )?),
         None => None,

@@ -347,10 +347,12 @@ fn can_plan(h: &super::HandsConfig, b0: Point3<f64>) -> Vec<(&'static str, Step)
     ]
 }
 
-/// How long the operator waits for the arm to settle on the prism before closing the hand, s.
+/// How long an operator waits for the arm to settle — the hand on its object before closing,
+/// the object on the floor or the table before opening — s.
 const SETTLE_S: f64 = 0.5;
 
-/// How far the carried prism's foot clears the box's walls, m.
+/// How far a carried object's foot clears what it is carried over (the prism: the box's walls;
+/// the can: the table), m.
 const CLEAR_M: f64 = 0.05;
 
 /// Where the operator's hands start, tracker frames.

@@ -79,14 +79,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     let dt = 1.0 / s.control.rate_hz;
     let tcps = |servos: &[super::Servo]| [0, 1].map(|k| super::tcp_in_world(&servos[k]));
     let mut hands = match &s.hands {
-        Some(h) => Some(Hands::new(
-            h,
-            &s.scene,
-            [s.urdf(0), s.urdf(1)],
-            tcps(&servos),
-            (dt, seed),
-            &Default::default(),
-        )?),
+        Some(h) => Some(Hands::new(&s, h, tcps(&servos), seed, &Default::default())?),
         None => None,
     };
     // The tick whose hand torques have been computed (both hands' at once, as the run does).
