@@ -58,6 +58,45 @@ fn a_bad_config_is_refused_with_the_key() {
 }
 
 #[test]
+fn a_robot_with_a_mesh_link_is_refused_naming_the_link_and_the_files() {
+    // Vendor URDFs give links as meshes; the collision guard does not model them, so such a
+    // robot must be refused, not run with the link unchecked.
+    let dir = std::env::temp_dir().join(format!("gauntlet-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let urdf = gauntlet::config::DEFAULT_URDF;
+    let start = urdf.find("<link name=\"wrist_1_link\">").expect("link");
+    let end = start + urdf[start..].find("</link>").expect("end");
+    let meshed = format!(
+        "{}<link name=\"wrist_1_link\"><collision><geometry><mesh filename=\"meshes/wrist1.stl\"/></geometry></collision>{}",
+        &urdf[..start],
+        &urdf[end..]
+    );
+    std::fs::write(dir.join("meshed.urdf"), meshed).expect("write urdf");
+    let text = gauntlet::config::DEFAULT_SCENARIO
+        .replace("# urdf = \"my_robot.urdf\"", "urdf = \"meshed.urdf\"");
+    assert_ne!(text, gauntlet::config::DEFAULT_SCENARIO);
+    let path = dir.join("meshed.toml");
+    std::fs::write(&path, text).expect("write");
+    let (code, out, err) = gauntlet(
+        &[
+            "run",
+            "--config",
+            path.to_str().expect("utf-8"),
+            "--no-record",
+        ],
+        "",
+    );
+    assert_ne!(code, 0, "{out}");
+    assert!(
+        err.contains("`wrist_1_link`")
+            && err.contains("meshes/wrist1.stl")
+            && err.contains("meshed.urdf"),
+        "{err}"
+    );
+    assert!(!out.contains("task success"), "{out}");
+}
+
+#[test]
 fn json_summary_and_fuzzy_eval_through_the_binary() {
     let (code, out, _) = gauntlet(
         &[

@@ -1,5 +1,6 @@
 //! Collision checking with `parry3d` (f64): each robot's links as the primitive shapes of its
-//! URDF (collision shapes, else visual), a scene of boxes, and checks of self, robot–robot and
+//! URDF (collision shapes, else visual; a link whose geometry is a mesh is refused, never
+//! skipped), a scene of boxes, and checks of self, robot–robot and
 //! robot–environment pairs with a clearance margin, every call. A bounding-sphere test skips
 //! pairs that are far apart; the hot path allocates nothing.
 
@@ -22,6 +23,22 @@ pub enum CollisionError {
         link: String,
         /// What is wrong.
         reason: String,
+    },
+    /// A link whose geometry Gauntlet does not model (a mesh): refused, never skipped, so that
+    /// no link of a robot goes unchecked.
+    #[error(
+        "link `{link}`: its {role} geometry is a mesh (`{file}`), which the \
+         collision guard does not model; the robot is refused rather than the link left \
+         unchecked (replace the mesh by boxes, cylinders, capsules or spheres)"
+    )]
+    Unmodelled {
+        /// The link.
+        link: String,
+        /// `collision`, or `visual` where the link has no collision element and its visual
+        /// geometry stands in.
+        role: &'static str,
+        /// The mesh's file name as the URDF gives it.
+        file: String,
     },
 }
 
@@ -47,13 +64,14 @@ fn part(
     local: Isometry3<f64>,
     g: &urdf_rs::Geometry,
     link: &str,
-) -> Result<Option<Part>, CollisionError> {
+    role: &'static str,
+) -> Result<Part, CollisionError> {
     let bad = |reason: String| CollisionError::BadShape {
         link: link.to_owned(),
         reason,
     };
     let ok = |v: f64| v.is_finite() && v > 0.0;
-    Ok(Some(match g {
+    Ok(match g {
         urdf_rs::Geometry::Box { size } => {
             let [x, y, z] = **size;
             if !(ok(x) && ok(y) && ok(z)) {
@@ -95,8 +113,14 @@ fn part(
                 radius: *radius,
             }
         }
-        urdf_rs::Geometry::Mesh { .. } => return Ok(None),
-    }))
+        urdf_rs::Geometry::Mesh { filename, .. } => {
+            return Err(CollisionError::Unmodelled {
+                link: link.to_owned(),
+                role,
+                file: filename.clone(),
+            });
+        }
+    })
 }
 
 fn iso(p: &urdf_rs::Pose) -> Isometry3<f64> {
@@ -241,6 +265,9 @@ impl CollisionChecker {
             urdf_rs::read_from_string(urdf).map_err(|e| CollisionError::Model(e.to_string()))?;
         let r = self.robots.len();
         let mut bodies = Vec::new();
+        // Built aside and added only once every link is modelled: a refused robot leaves
+        // nothing behind.
+        let mut new_bodies = Vec::new();
         let links: Vec<String> = std::iter::once(base.to_owned())
             .chain(chain.link_names().map(str::to_owned))
             .collect();
@@ -249,28 +276,24 @@ impl CollisionChecker {
             let Some(link) = robot.links.iter().find(|l| &l.name == link_name) else {
                 continue;
             };
-            let shapes: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if link.collision.is_empty() {
-                link.visual
-                    .iter()
-                    .map(|v| (&v.origin, &v.geometry))
-                    .collect()
-            } else {
-                link.collision
-                    .iter()
-                    .map(|c| (&c.origin, &c.geometry))
-                    .collect()
-            };
-            let mut parts = Vec::new();
-            for (o, g) in shapes {
-                if let Some(p) = part(iso(o), g, link_name)? {
-                    parts.push(p);
-                }
-            }
+            let (role, shapes): (_, Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)>) =
+                if link.collision.is_empty() {
+                    let v = link.visual.iter().map(|v| (&v.origin, &v.geometry));
+                    ("visual", v.collect())
+                } else {
+                    let c = link.collision.iter().map(|c| (&c.origin, &c.geometry));
+                    ("collision", c.collect())
+                };
+            let parts = shapes
+                .into_iter()
+                .map(|(o, g)| part(iso(o), g, link_name, role))
+                .collect::<Result<Vec<_>, _>>()?;
+            // A link with no geometry at all (a frame such as `tcp`) has nothing to check.
             if parts.is_empty() {
                 continue;
             }
             bodies.push(index);
-            self.bodies.push(Body {
+            new_bodies.push(Body {
                 name: format!("{name}/{link_name}"),
                 robot: Some(r),
                 index,
@@ -278,8 +301,10 @@ impl CollisionChecker {
                 parts,
                 world: Isometry3::identity(),
             });
-            self.poses.push(Isometry3::identity());
         }
+        self.poses
+            .extend(new_bodies.iter().map(|_| Isometry3::identity()));
+        self.bodies.extend(new_bodies);
         let dof_counts = chain.link_dof_counts();
         self.robots.push(RobotModel {
             name: name.to_owned(),
@@ -307,8 +332,7 @@ impl CollisionChecker {
                 size: urdf_rs::Vec3(b.size),
             };
             let local = Isometry3::translation(b.center[0], b.center[1], b.center[2]);
-            parts
-                .push(part(local, &g, b.name)?.ok_or_else(|| CollisionError::Model("box".into()))?);
+            parts.push(part(local, &g, b.name, "scene")?);
         }
         if parts.is_empty() {
             return Err(CollisionError::Model(format!("{name}: a body of no boxes")));

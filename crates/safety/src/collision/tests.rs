@@ -112,3 +112,43 @@ fn a_moved_body_is_checked_where_it_was_moved_to() {
     assert!(!c.move_body(10_000, Isometry3::identity()));
     assert!(c.add_body("nothing", &[]).is_err());
 }
+
+/// The UR3e with `link`'s geometry made a mesh (as vendor URDFs give it).
+fn with_mesh(link: &str, element: &str) -> String {
+    let start = URDF.find(&format!("<link name=\"{link}\">")).expect("link");
+    let end = start + URDF[start..].find("</link>").expect("end of link");
+    let mesh = format!(
+        "<{element}><geometry><mesh filename=\"package://ur_description/meshes/{link}.stl\"/></geometry></{element}>"
+    );
+    format!(
+        "{}<link name=\"{link}\">{mesh}{}",
+        &URDF[..start],
+        &URDF[end..]
+    )
+}
+
+#[test]
+fn a_link_whose_geometry_is_a_mesh_is_refused_naming_it() {
+    for element in ["collision", "visual"] {
+        let urdf = with_mesh("forearm_link", element);
+        let mut c = CollisionChecker::new(0.005);
+        let err = c
+            .add_robot("a", &urdf, "base_link", "tcp", Isometry3::identity())
+            .expect_err("a mesh link is not skipped");
+        assert_eq!(
+            err,
+            CollisionError::Unmodelled {
+                link: "forearm_link".into(),
+                role: element,
+                file: "package://ur_description/meshes/forearm_link.stl".into(),
+            }
+        );
+        let text = err.to_string();
+        assert!(
+            text.contains("`forearm_link`") && text.contains("forearm_link.stl"),
+            "{text}"
+        );
+        // Nothing of the refused robot is left in the checker.
+        assert!(c.robots().is_empty() && c.body_names().next().is_none());
+    }
+}
