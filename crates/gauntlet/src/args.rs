@@ -4,7 +4,6 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 use gauntlet::config::ControllerKind;
-use gauntlet::scenarios::GLOVE_FUZZY_UR3E;
 
 /// Teleoperate robot arms from data gloves and wrist trackers — filtered, mapped, fuzzy- or
 /// piecewise-controlled or servoed through IK, supervised for safety, recorded; in simulation.
@@ -37,10 +36,8 @@ pub enum Command {
     /// Run a scenario (default: the embedded `glove-fuzzy-ur3e`, seed 000's grasp experiment
     /// in simulation), record it, and print a summary.
     Run {
-        /// Scenario: `glove-fuzzy-ur3e` (seed 000), `dual-arm` or `dual-hand` (seed 002),
-        /// `arm-hand`, `arm-hand-tower`, `arm-hand-drawer`, `arm-hand-pinch` or `arm-hand-sphere`
-        /// (seed 001); `--list` says what each is.
-        #[arg(default_value = GLOVE_FUZZY_UR3E)]
+        // The help names every registered scenario.
+        #[arg(default_value = gauntlet::scenarios::default_scenario().name, help = scenario_help())]
         scenario: String,
         /// List the scenarios, one line each, and exit.
         #[arg(long)]
@@ -74,13 +71,8 @@ pub enum Command {
         /// on (implies --realtime).
         #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "8765")]
         live: Option<u16>,
-        /// Inject a fault, to see what the arms and the recording do (repeatable):
-        /// `DEVICE:KIND[=VALUE]@FROM[-UNTIL]`, times in s. Devices: `left-glove`, `right-glove`,
-        /// `arm` (glove-fuzzy-ur3e); `a-tracker`, `b-tracker`, `a-arm`, `b-arm` (dual-arm);
-        /// `recording`. Kinds: vanish, silence (lose-lock), stutter=N, flood=N, nan, jump=S,
-        /// drop=N, delay=S, duplicate, reorder; disconnect, protective-stop (arms);
-        /// disk-full=BYTES (recording). E.g. `--fault right-glove:nan@10-10.5`.
-        #[arg(long, value_name = "SPEC")]
+        // The help names every registered scenario's devices.
+        #[arg(long, value_name = "SPEC", help = fault_help())]
         fault: Vec<String>,
         /// Drive a robot instead of the simulated arm: `ur://HOST[:RTDE_PORT]` (a UR controller
         /// or `gauntlet fake-ur`) or `zenoh://HOST:PORT` (`gauntlet robot` on another machine,
@@ -590,4 +582,27 @@ pub enum SignalCommand {
         #[arg(long)]
         prime: bool,
     },
+}
+
+/// `gauntlet run`'s scenario argument, naming every registered scenario.
+fn scenario_help() -> String {
+    let names: Vec<String> = gauntlet::scenarios::all()
+        .map(|(_, n)| format!("`{}`", n.name))
+        .collect();
+    format!(
+        "Scenario: {} (`--list` says what each is)",
+        names.join(", ")
+    )
+}
+
+/// `--fault`'s help, with each registered scenario's devices.
+pub(crate) fn fault_help() -> String {
+    format!(
+        "Inject a fault, to see what the arms and the recording do (repeatable): \
+         `DEVICE:KIND[=VALUE]@FROM[-UNTIL]`, times in s. Devices: {}. Kinds: vanish, silence \
+         (lose-lock), stutter=N, flood=N, nan, jump=S, drop=N, delay=S, duplicate, reorder; \
+         disconnect, protective-stop (arms); disk-full=BYTES (recording). E.g. \
+         `--fault right-glove:nan@10-10.5`.",
+        gauntlet::scenarios::fault_devices_help()
+    )
 }

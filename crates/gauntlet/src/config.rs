@@ -378,7 +378,9 @@ impl Loaded {
         Self::from_text(&text, &path.display().to_string(), path.parent())
     }
 
-    fn from_text(text: &str, origin: &str, dir: Option<&Path>) -> Result<Self> {
+    /// A scenario from its text; the files it names are read from `dir` (or the working
+    /// directory).
+    pub fn from_text(text: &str, origin: &str, dir: Option<&Path>) -> Result<Self> {
         let scenario = Scenario::parse(text, origin)?;
         let load = |p: &Option<PathBuf>, embedded: &str, what: &str| -> Result<(String, String)> {
             match p {
@@ -439,40 +441,6 @@ impl Loaded {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn every_shipped_scenario_parses() {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios");
-        let mut n = 0;
-        for entry in std::fs::read_dir(dir).expect("scenarios folder") {
-            let path = entry.expect("entry").path();
-            if path.extension().is_some_and(|e| e == "toml") {
-                let text = std::fs::read_to_string(&path).expect("readable");
-                // Each file is one scenario kind: seed 002's dual-arm files say so by name.
-                if text.contains("\nname = \"arm-hand") {
-                    crate::scenarios::arm_hand::ArmHandScenario::parse(
-                        &text,
-                        &path.display().to_string(),
-                    )
-                    .unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
-                } else if text.contains("\nname = \"dual-arm\"")
-                    || text.contains("\nname = \"dual-hand\"")
-                {
-                    crate::scenarios::dual_arm::DualScenario::parse(
-                        &text,
-                        &path.display().to_string(),
-                    )
-                    .unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
-                } else {
-                    Loaded::from_file(&path)
-                        .unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
-                }
-                n += 1;
-            }
-        }
-        assert!(n >= 2);
-        assert!(Loaded::embedded().is_ok());
-    }
 
     #[test]
     fn unknown_keys_are_refused_by_name() {

@@ -10,12 +10,8 @@ use std::io::IsTerminal;
 use anyhow::{Context, Result};
 use args::{Cli, Command, HandActionArg, SignalCommand};
 use clap::Parser;
-use gauntlet::config::{DEFAULT_SCENARIO, Loaded};
 use gauntlet::exit::{Exit, Internal, status_of, write_file};
-use gauntlet::scenarios::{
-    self, ARM_HAND, ARM_HAND_ALL, ARM_HAND_DRAWER, ARM_HAND_PINCH, ARM_HAND_SPHERE, ARM_HAND_TOWER,
-    DUAL_ARM, DUAL_HAND, RunOptions, arm_hand, dual_arm, glove_fuzzy_ur3e,
-};
+use gauntlet::scenarios::{self, RunOptions, ScenarioFile};
 use gauntlet::text;
 use gauntlet_runtime::{Progress, RecordingSummary};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -147,20 +143,6 @@ fn run_status(success: bool, interrupted: bool) -> Exit {
     }
 }
 
-/// The embedded scenario file of a scenario named in `scenarios::LIST`.
-fn embedded_scenario(scenario: &str) -> &'static str {
-    match scenario {
-        DUAL_ARM => dual_arm::DUAL_SCENARIO,
-        DUAL_HAND => dual_arm::DUAL_HAND_SCENARIO,
-        ARM_HAND => arm_hand::ARM_HAND_SCENARIO,
-        ARM_HAND_TOWER => arm_hand::ARM_HAND_TOWER_SCENARIO,
-        ARM_HAND_DRAWER => arm_hand::ARM_HAND_DRAWER_SCENARIO,
-        ARM_HAND_PINCH => arm_hand::ARM_HAND_PINCH_SCENARIO,
-        ARM_HAND_SPHERE => arm_hand::ARM_HAND_SPHERE_SCENARIO,
-        _ => DEFAULT_SCENARIO,
-    }
-}
-
 fn run(cli: Cli) -> Result<Exit> {
     match cli.command {
         Command::Run {
@@ -181,34 +163,26 @@ fn run(cli: Cli) -> Result<Exit> {
         } => {
             if list {
                 let mut s = String::new();
-                for (name, what) in scenarios::LIST {
-                    s.push_str(&format!("{name:<18} {what}\n"));
+                for (_, n) in scenarios::all() {
+                    s.push_str(&format!("{:<18} {}\n", n.name, n.about));
                 }
                 emit(&s)?;
                 return Ok(Exit::Success);
             }
-            if !scenarios::LIST.iter().any(|(n, _)| *n == scenario) {
-                anyhow::bail!(
-                    "unknown scenario `{scenario}` (available: {}; `gauntlet run --list` says what each is)",
-                    scenarios::LIST.map(|(n, _)| n).join(", ")
-                );
-            }
+            let (kind, named) = scenarios::named(&scenario)?;
             if show_default_config {
-                emit(embedded_scenario(&scenario))?;
+                emit(named.file)?;
                 return Ok(Exit::Success);
             }
             // The scenario file: `--config`, or the embedded one (named so in errors).
-            let scenario_text = || -> Result<(String, String)> {
-                Ok(match &config {
-                    Some(p) => (
-                        gauntlet::exit::read_text(p).context("reading the scenario")?,
-                        p.display().to_string(),
-                    ),
-                    None => (
-                        embedded_scenario(&scenario).to_owned(),
-                        format!("embedded {scenario}"),
-                    ),
-                })
+            let file = match &config {
+                Some(p) => ScenarioFile {
+                    text: gauntlet::exit::read_text(p)
+                        .with_context(|| format!("reading scenario {}", p.display()))?,
+                    origin: p.display().to_string(),
+                    path: Some(p.clone()),
+                },
+                None => ScenarioFile::embedded(named),
             };
             let faults = gauntlet_runtime::Faults(
                 fault
@@ -219,92 +193,39 @@ fn run(cli: Cli) -> Result<Exit> {
             );
             let stop = gauntlet_runtime::Stop::new();
             stop_on_signals(&stop)?;
-            let opts = |name: &str| RunOptions {
-                record: match &record {
-                    Some(p) => Some(p.clone()),
-                    None if no_record => None,
-                    None => Some(text::default_recording(name)),
-                },
+            let mut opts = RunOptions {
+                record: None,
                 live,
                 controller,
                 seed,
                 realtime,
                 stop: stop.clone(),
-                faults: faults.clone(),
-                robot: robot.clone(),
-                credentials: credentials.clone(),
+                faults,
+                robot,
+                credentials,
+            };
+            kind.refuse(&opts, named.name)?;
+            opts.record = match record {
+                Some(p) => Some(p),
+                None if no_record => None,
+                None => Some(text::default_recording(&kind.recording_stem(&file, named)?)),
             };
             let mut bar = Bar(None);
-            let (printed, recording, recording_error, status) = if ARM_HAND_ALL
-                .contains(&scenario.as_str())
-            {
-                if robot.is_some() {
-                    anyhow::bail!(
-                        "--robot drives one UR arm with seed 000's controller; `arm-hand` runs its Staubli arm and hand in simulation only"
-                    );
-                }
-                if controller.is_some() {
-                    anyhow::bail!(
-                        "--controller chooses seed 000's joint-velocity controller; `arm-hand` servos the SpaceMouse's TCP target through IK and has none"
-                    );
-                }
-                let (text_, origin) = scenario_text()?;
-                let s = arm_hand::run(&text_, &origin, opts(&scenario), &mut bar)?;
-                let printed = if json {
-                    serde_json::to_string_pretty(&s)? + "\n"
-                } else {
-                    text::arm_hand_summary(&s)
-                };
-                let status = run_status(s.task_success, s.interrupted);
-                (printed, s.recording, s.recording_error, status)
-            } else if scenario == DUAL_ARM || scenario == DUAL_HAND {
-                if robot.is_some() {
-                    anyhow::bail!(
-                        "--robot drives one UR arm; `dual-arm` drives two and runs in simulation only"
-                    );
-                }
-                if controller.is_some() {
-                    anyhow::bail!(
-                        "--controller chooses seed 000's joint-velocity controller; `dual-arm` servos poses through IK and has none"
-                    );
-                }
-                let (text_, origin) = scenario_text()?;
-                let s = dual_arm::run(&text_, &origin, opts(&scenario), &mut bar)?;
-                let printed = if json {
-                    serde_json::to_string_pretty(&s)? + "\n"
-                } else {
-                    text::dual_summary(&s)
-                };
-                let status = run_status(s.task_success, s.interrupted);
-                (printed, s.recording, s.recording_error, status)
-            } else {
-                let loaded = match &config {
-                    Some(path) => Loaded::from_file(path)?,
-                    None => Loaded::embedded()?,
-                };
-                let s = glove_fuzzy_ur3e::run(&loaded, opts(&loaded.scenario.name), &mut bar)?;
-                let printed = if json {
-                    serde_json::to_string_pretty(&s)? + "\n"
-                } else {
-                    text::glove_summary(&s)
-                };
-                let status = run_status(s.task_success, s.interrupted);
-                (printed, s.recording, s.recording_error, status)
-            };
+            let ran = kind.run(&file, opts, &mut bar)?;
             if let Some(b) = bar.0 {
                 b.finish_and_clear();
             }
-            emit(&printed)?;
-            if let Some(r) = &recording {
+            emit(if json { &ran.json } else { &ran.text })?;
+            if let Some(r) = &ran.recording {
                 recorded(r);
             }
-            if let Some(e) = recording_error {
+            if let Some(e) = ran.recording_error {
                 // The summary is printed; what was written before the failure is readable.
                 return Err(anyhow::Error::new(Internal(format!(
                     "{e}; what was recorded before is readable up to its last complete chunk"
                 ))));
             }
-            return Ok(status);
+            return Ok(run_status(ran.success, ran.interrupted));
         }
         Command::Calibrate {
             glove,
@@ -571,11 +492,12 @@ fn run(cli: Cli) -> Result<Exit> {
         Command::Mine { command } => offline::mine(command)?,
         Command::Replay { file, json } => {
             let rec = gauntlet::replay::Recording::open(&file)?;
-            let r = gauntlet::replay::replay(&rec)?;
+            let kind = scenarios::kind_of(&rec)?;
+            let r = kind.replay(&rec)?;
             if json {
                 emit(&format!("{}\n", serde_json::to_string_pretty(&r)?))?;
             } else {
-                emit(&text::replay(&file, &r))?;
+                emit(&text::replay(&file, &r, kind.inputs()))?;
             }
             // A difference fails; damage before any difference is partial, even with nothing
             // before it to compare.
@@ -600,7 +522,7 @@ fn run(cli: Cli) -> Result<Exit> {
         }
         Command::Report { file, out } => {
             let rec = gauntlet::replay::Recording::open(&file)?;
-            let html = gauntlet::report::report(&rec)?;
+            let html = scenarios::report(&rec)?;
             let out = out.unwrap_or_else(|| file.with_extension("html"));
             write_file(&out, html)?;
             if let Some(d) = &rec.contents.damage {

@@ -1,19 +1,17 @@
-//! Replay of recordings: the recorded scenario rebuilt from the recording's own texts, fed the
-//! recorded operator inputs, every command compared with the recorded one bit for bit.
+//! Recordings read back, and what a replay found: each scenario kind replays its own recordings
+//! (its folder's `replay.rs`: the recorded scenario rebuilt from the recording's own texts, fed
+//! the recorded operator inputs, every command compared with the recorded one bit for bit).
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use gauntlet_core::clock::seconds;
-use gauntlet_core::{GLOVE_CHANNELS, GloveSample, NullTap};
-use gauntlet_mapping::{Fuzzy, JointVelocityController, Piecewise};
-use gauntlet_record::{Contents, Damage, FORMAT_VERSION, JointStateMsg, topic};
+use gauntlet_record::{Contents, Damage, FORMAT_VERSION};
 use serde::Serialize;
 
-use crate::config::{ControllerKind, Loaded};
-use crate::scenarios::glove_fuzzy_ur3e::assemble;
-use crate::scenarios::{ARM_HAND, DUAL_ARM, DUAL_HAND, GLOVE_FUZZY_UR3E};
+/// The kind of a recording made before recordings named their kind (seed 000's scenario was
+/// then the only one).
+pub const KIND_OF_UNNAMED: &str = "glove-fuzzy-ur3e";
 
 /// A recording read into memory with its metadata checked.
 pub struct Recording {
@@ -80,7 +78,7 @@ impl Recording {
     pub fn kind(&self) -> Result<&str> {
         let m = self.gauntlet_metadata()?;
         Ok(m.get("scenario_kind")
-            .map_or(GLOVE_FUZZY_UR3E, String::as_str))
+            .map_or(KIND_OF_UNNAMED, String::as_str))
     }
 
     /// Refuse a recording of another format version, naming both.
@@ -106,25 +104,6 @@ impl Recording {
         self.get("seed")?
             .parse()
             .with_context(|| format!("{}: `seed` is not a number", self.origin))
-    }
-
-    /// Rebuild seed 000's recorded scenario, refusing a recording of another format version.
-    pub fn scenario(&self) -> Result<(Loaded, ControllerKind, u64)> {
-        self.check_format()?;
-        let get = |k: &str| self.get(k);
-        let loaded = Loaded::from_texts(
-            get("scenario_toml")?,
-            get("fll")?,
-            get("urdf")?,
-            get("calibration")?,
-            &format!("{} (recorded scenario)", self.origin),
-        )?;
-        let kind = match get("controller")? {
-            "fuzzy" => ControllerKind::Fuzzy,
-            "piecewise" => ControllerKind::Piecewise,
-            other => bail!("{}: unknown controller `{other}`", self.origin),
-        };
-        Ok((loaded, kind, self.seed()?))
     }
 }
 
@@ -198,105 +177,4 @@ impl ReplayReport {
     pub fn reproduced(&self) -> bool {
         self.commands > 0 && self.identical == self.commands
     }
-}
-
-enum Event {
-    Sample(GloveSample),
-    Command(u64, Vec<f64>),
-}
-
-/// Re-drive the recorded scenario from its recorded operator inputs and compare its commands
-/// with the recorded ones, bit for bit.
-pub fn replay(rec: &Recording) -> Result<ReplayReport> {
-    match rec.kind()? {
-        GLOVE_FUZZY_UR3E => replay_gloves(rec),
-        DUAL_ARM | DUAL_HAND => crate::scenarios::dual_arm::replay(rec),
-        ARM_HAND => crate::scenarios::arm_hand::replay(rec),
-        other => bail!(
-            "{}: recorded by scenario `{other}`, which this Gauntlet cannot replay",
-            rec.origin
-        ),
-    }
-}
-
-/// Seed 000: the recorded glove samples through the rebuilt pipeline, guard and supervisor.
-fn replay_gloves(rec: &Recording) -> Result<ReplayReport> {
-    let (loaded, kind, seed) = rec.scenario()?;
-    let mut events = Vec::new();
-    let mut bad = None;
-    gauntlet_record::walk(&rec.bytes, |m| {
-        if bad.is_some() {
-            return;
-        }
-        let raw = m.channel.topic.ends_with("/raw");
-        let hand = topic::glove_hand(&m.channel.topic);
-        if !(raw || m.channel.topic == "/arm/command") {
-            return;
-        }
-        match JointStateMsg::decode(m.data) {
-            Ok(j) => match hand {
-                Some(hand) if raw => {
-                    let mut v = [f64::NAN; GLOVE_CHANNELS];
-                    v.iter_mut().zip(&j.position).for_each(|(a, b)| *a = *b);
-                    events.push(Event::Sample(GloveSample::new(hand, seconds(j.stamp), v)));
-                }
-                _ => events.push(Event::Command(j.stamp, j.velocity)),
-            },
-            Err(e) => {
-                bad = Some(format!(
-                    "{} message at {} ns: {e}",
-                    m.channel.topic, m.log_time
-                ))
-            }
-        }
-    })?;
-    if let Some(e) = bad {
-        bail!("{}: {e}", rec.origin);
-    }
-    let mut report = ReplayReport::new(rec)?;
-    let halt = rec.halt_started_s();
-    match kind {
-        ControllerKind::Fuzzy => {
-            let c = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1)?;
-            drive(&loaded, c, seed, &events, halt, &mut report)?;
-        }
-        ControllerKind::Piecewise => drive(&loaded, Piecewise, seed, &events, halt, &mut report)?,
-    }
-    Ok(report)
-}
-
-fn drive<C: JointVelocityController>(
-    loaded: &Loaded,
-    controller: C,
-    seed: u64,
-    events: &[Event],
-    halt_started_s: Option<f64>,
-    report: &mut ReplayReport,
-) -> Result<()> {
-    let mut a = assemble(loaded, controller, seed)?;
-    let halt = halt_started_s.unwrap_or(f64::INFINITY);
-    for e in events {
-        match e {
-            Event::Sample(s) => {
-                // A sample the pipeline refuses changes nothing, as in the run.
-                let _ = a.pipeline.on_sample(s, &mut NullTap);
-                report.samples += 1;
-            }
-            Event::Command(ns, recorded) => {
-                let t = seconds(*ns);
-                if t >= halt {
-                    a.joints
-                        .brake(t, &mut a.guard, &mut NullTap)
-                        .with_context(|| format!("replayed braking at t = {t} s"))?;
-                } else {
-                    let command = a.pipeline.command(t, &mut NullTap);
-                    a.send(command, &mut NullTap)
-                        .with_context(|| format!("replayed command at t = {t} s"))?;
-                }
-                let replayed = a.joints.arm().inner().last_command();
-                report.compare("/arm/command", t, recorded, replayed.as_slice());
-            }
-        }
-    }
-    Ok(())
 }

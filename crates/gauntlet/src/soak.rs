@@ -94,7 +94,7 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
         .map_err(|e| crate::exit::Internal(format!("creating {}: {e}", o.dir.display())))?;
     let origin = "soak (embedded dual-arm)";
     let mut r = SoakReport {
-        scenario: crate::scenarios::DUAL_ARM,
+        scenario: crate::scenarios::dual_arm::DUAL_ARM,
         rate_hz: o.rate_hz,
         wall_time_s: 0.0,
         runs: 0,

@@ -5,11 +5,12 @@
 
 use std::path::{Path, PathBuf};
 
-use gauntlet::replay::{Recording, replay};
+use gauntlet::replay::Recording;
 use gauntlet::scenarios::RunOptions;
 use gauntlet::scenarios::arm_hand::{
     self, ARM_HAND_DRAWER_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandSummary,
 };
+use gauntlet::scenarios::replay;
 use gauntlet_record::JointStateMsg;
 
 use crate::common;
@@ -82,7 +83,7 @@ fn the_can_is_picked_by_the_autograsp_and_placed_and_the_run_replays_bit_for_bit
 
     let rec = Recording::open(&path).expect("opens");
     // Its report: Fig. 11 with every joint that switched, and the holds.
-    let html = gauntlet::report::report(&rec).expect("a report");
+    let html = gauntlet::scenarios::report(&rec).expect("a report");
     assert!(html.contains("id=\"fig11\"") && html.contains("id=\"hold\""));
     let switched = format!(
         "<tr><th>joints switched to torque control</th><td>{} of 13</td></tr>",

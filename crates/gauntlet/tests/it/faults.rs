@@ -5,8 +5,9 @@
 use std::path::{Path, PathBuf};
 
 use gauntlet::config::Loaded;
-use gauntlet::replay::{Recording, ReplayReport, replay};
+use gauntlet::replay::{Recording, ReplayReport};
 use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO, DualSummary};
+use gauntlet::scenarios::replay;
 use gauntlet::scenarios::{RunOptions, glove_fuzzy_ur3e};
 use gauntlet_record::JointStateMsg;
 use gauntlet_runtime::{Fault, Faults};

@@ -12,6 +12,7 @@ mod dual_record;
 mod faults;
 mod live;
 mod record;
+mod registry;
 mod report;
 mod robot;
 mod scenario;

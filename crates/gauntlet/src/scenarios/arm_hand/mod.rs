@@ -11,12 +11,15 @@ mod buttons;
 mod camera;
 mod config;
 mod devices;
+mod figures;
+mod kind;
 mod operator;
 mod plan;
 mod replay;
 mod station;
 mod streams;
 mod summary;
+mod text;
 
 use anyhow::{Context, Result, bail};
 use gauntlet_core::{ArmDriver, Stage, Tap, TrackerSample};
@@ -40,10 +43,12 @@ pub use config::{
     ARM_HAND_DRAWER_SCENARIO, ARM_HAND_PINCH_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_SPHERE_SCENARIO,
     ARM_HAND_TOWER_SCENARIO, ArmHandScenario,
 };
+pub use kind::{ARM_HAND, Kind};
 pub use replay::replay;
 pub use streams::{GLOVE_SENSOR_NAMES, live_scene, recording_info};
 pub use summary::ArmHandSummary;
 use summary::summarise;
+pub use text::summary_text;
 
 use super::{RunOptions, run_on_runtime};
 use devices::DeviceFaults;

@@ -233,7 +233,7 @@ pub fn recording_info(
 ) -> RecordingInfo {
     let metadata = [
         ("scenario", name.to_owned()),
-        ("scenario_kind", crate::scenarios::ARM_HAND.to_owned()),
+        ("scenario_kind", super::ARM_HAND.to_owned()),
         ("scenario_toml", text.to_owned()),
         ("scenario_origin", origin.to_owned()),
         ("urdf", URDF.to_owned()),

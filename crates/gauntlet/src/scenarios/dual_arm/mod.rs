@@ -5,10 +5,13 @@
 //! is the runtime's.
 
 mod config;
+mod figures;
 mod hands;
+mod kind;
 mod operator;
 mod replay;
 mod streams;
+mod text;
 
 use anyhow::{Context, Result, bail};
 use gauntlet_core::{ArmDriver, Stage, Tap, TrackerSample};
@@ -27,8 +30,10 @@ use serde::Serialize;
 
 pub use config::{DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualRobot, DualScenario};
 pub use hands::{HandsConfig, HandsSummary};
+pub use kind::{DUAL_ARM, DUAL_HAND, Kind};
 pub use replay::replay;
 pub use streams::{live_scene, recording_info, streams};
+pub use text::summary_text;
 
 use super::{RunOptions, run_on_runtime};
 use config::{ArmConfig, SceneConfig, tracker_model};

@@ -222,9 +222,9 @@ pub fn recording_info(
         (
             "scenario_kind",
             if a.hands.is_some() {
-                crate::scenarios::DUAL_HAND
+                super::DUAL_HAND
             } else {
-                crate::scenarios::DUAL_ARM
+                super::DUAL_ARM
             }
             .to_owned(),
         ),

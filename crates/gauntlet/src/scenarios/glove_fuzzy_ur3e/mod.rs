@@ -1,9 +1,15 @@
 //! The `glove-fuzzy-ur3e` scenario (seed 000): its assembly and its part of the loop (the loop
 //! itself is the runtime's); `run.rs` has its streams, its run and its summary.
 
+mod figures;
+mod kind;
+pub mod replay;
 mod run;
+mod text;
 
+pub use kind::{Kind, NAME};
 pub use run::{Summary, SupervisorCounts, recording_info, run, streams};
+pub use text::summary_text;
 
 use anyhow::{Context, Result, bail};
 use gauntlet_core::{

@@ -7,9 +7,9 @@ use anyhow::{Result, anyhow};
 use gauntlet_hands::Mode;
 use gauntlet_record::JointStateMsg;
 
-use super::{Figures, MAX_POINTS, Series, decode_each};
 use crate::plot::{Line, color, lines, svg};
 use crate::replay::Recording;
+use crate::report::{Figures, MAX_POINTS, Series, decode_each};
 
 /// How long after the grasp began Fig. 11 shows, s.
 const WINDOW_S: f64 = 3.0;

@@ -1,43 +1,39 @@
 //! `gauntlet report`: an HTML page (inline SVG, no network) with the seed's figures of one
-//! recorded run — seed 000's for `glove-fuzzy-ur3e`, seed 002's for `dual-arm`, seed 001's for
-//! `arm-hand`.
-
-mod dual;
-mod glove;
-mod hand;
+//! recorded run, each scenario kind drawing its own (its folder's `figures.rs`: seed 000's for
+//! `glove-fuzzy-ur3e`, seed 002's for `dual-arm`, seed 001's for `arm-hand`) with the helpers
+//! here.
 
 use std::fmt::Write as _;
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use gauntlet_core::clock::seconds;
 use plotters::prelude::*;
 
 use crate::plot::{LEGEND_W, Line, chart_on, color, equal_scale, legend, plotting_size, show, svg};
 use crate::replay::Recording;
-use crate::scenarios::{ARM_HAND, DUAL_ARM, DUAL_HAND, GLOVE_FUZZY_UR3E};
 
 /// A figure: its id, its SVG, its caption.
-type Figure = (String, String, String);
+pub type Figure = (String, String, String);
 /// A scenario's figures, and the rows it adds to the summary table.
-type Figures = (Vec<Figure>, Vec<(String, String)>);
+pub type Figures = (Vec<Figure>, Vec<(String, String)>);
 
 /// Most points a line of a figure keeps (a 500 Hz run of minutes is more than an SVG needs).
-const MAX_POINTS: usize = 3000;
+pub(crate) const MAX_POINTS: usize = 3000;
 
 /// A time series of vectors.
 #[derive(Debug, Default)]
-struct Series {
-    t: Vec<f64>,
-    v: Vec<Vec<f64>>,
+pub(crate) struct Series {
+    pub(crate) t: Vec<f64>,
+    pub(crate) v: Vec<Vec<f64>>,
 }
 
 impl Series {
-    fn push(&mut self, t: f64, v: Vec<f64>) {
+    pub(crate) fn push(&mut self, t: f64, v: Vec<f64>) {
         self.t.push(t);
         self.v.push(v);
     }
 
-    fn column(&self, j: usize) -> impl Iterator<Item = (f64, f64)> + '_ {
+    pub(crate) fn column(&self, j: usize) -> impl Iterator<Item = (f64, f64)> + '_ {
         self.t
             .iter()
             .zip(&self.v)
@@ -45,14 +41,14 @@ impl Series {
     }
 
     /// Every `k`-th point of column `j`, at most about `max`.
-    fn thinned(&self, j: usize, max: usize) -> Vec<(f64, f64)> {
+    pub(crate) fn thinned(&self, j: usize, max: usize) -> Vec<(f64, f64)> {
         let k = (self.t.len() / max.max(1)).max(1);
         self.column(j).step_by(k).collect()
     }
 }
 
 /// One line per joint, joint `j` in colour `j`.
-fn joint_lines(s: &Series, unit: &str) -> Vec<Line> {
+pub(crate) fn joint_lines(s: &Series, unit: &str) -> Vec<Line> {
     let n = s.v.first().map_or(0, Vec::len);
     (0..n)
         .map(|j| {
@@ -67,7 +63,7 @@ fn joint_lines(s: &Series, unit: &str) -> Vec<Line> {
 
 /// Walk `rec`'s messages, each given to `visit` as (topic, time in s, bytes) to decode; the
 /// first message that does not decode fails the report, named by its topic and time.
-fn decode_each(
+pub(crate) fn decode_each(
     rec: &Recording,
     mut visit: impl FnMut(&str, f64, &[u8]) -> Result<(), gauntlet_record::cdr::DecodeError>,
 ) -> Result<()> {
@@ -85,15 +81,18 @@ fn decode_each(
 }
 
 /// A marked event on a spatial view.
-struct Mark {
-    label: &'static str,
-    at: [f64; 3],
-    color: RGBColor,
+pub(crate) struct Mark {
+    pub(crate) label: &'static str,
+    pub(crate) at: [f64; 3],
+    pub(crate) color: RGBColor,
 }
 
 /// Top (y over x) and side (z over x) views of 3-D paths in mm, at equal scale in each view,
 /// with each path's start and end and the `marks`.
-fn tcp_views(paths: &[(&str, Vec<[f64; 3]>, RGBColor)], marks: &[Mark]) -> Result<String> {
+pub(crate) fn tcp_views(
+    paths: &[(&str, Vec<[f64; 3]>, RGBColor)],
+    marks: &[Mark],
+) -> Result<String> {
     const SIZE: (u32, u32) = (1000, 460);
     let panel_w = (SIZE.0 - LEGEND_W) / 2;
     svg(SIZE, |a| {
@@ -145,18 +144,6 @@ fn tcp_views(paths: &[(&str, Vec<[f64; 3]>, RGBColor)], marks: &[Mark]) -> Resul
     })
 }
 
-/// Write the report of `rec` as one HTML page.
-pub fn report(rec: &Recording) -> Result<String> {
-    let (figures, rows) = match rec.kind()? {
-        GLOVE_FUZZY_UR3E => glove::figures(rec)?,
-        // `dual-hand` records every stream of `dual-arm` (seed 002's figures are the arms').
-        DUAL_ARM | DUAL_HAND => dual::figures(rec)?,
-        ARM_HAND => hand::figures(rec)?,
-        other => bail!("{}: no report for scenario `{other}`", rec.origin),
-    };
-    page(rec, &rows, &figures)
-}
-
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -164,7 +151,9 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn page(rec: &Recording, rows: &[(String, String)], figures: &[Figure]) -> Result<String> {
+/// The report of `rec` as one HTML page: its metadata and summary, `rows` and `figures` (its
+/// kind's, [`crate::scenarios::ScenarioKind::figures`]).
+pub fn page(rec: &Recording, (figures, rows): &Figures) -> Result<String> {
     let meta = rec.gauntlet_metadata()?;
     let mut h = String::new();
     let get = |k: &str| escape(meta.get(k).map_or("?", String::as_str));

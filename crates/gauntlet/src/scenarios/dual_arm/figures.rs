@@ -9,9 +9,9 @@ use gauntlet_record::{EventMsg, JointStateMsg, PoseMsg, VerdictMsg};
 use nalgebra::Point3;
 use plotters::prelude::*;
 
-use super::{Figures, MAX_POINTS, Mark, Series, decode_each, tcp_views};
 use crate::plot::{LEGEND_W, Line, chart_on, color, legend, lines, svg};
 use crate::replay::Recording;
+use crate::report::{Figures, MAX_POINTS, Mark, Series, decode_each, tcp_views};
 use crate::scenarios::dual_arm::{ARMS, DualScenario, arm_topic, base_in_world, guard};
 
 /// What one arm's streams hold.

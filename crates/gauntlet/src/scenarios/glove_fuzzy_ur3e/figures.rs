@@ -7,9 +7,9 @@ use gauntlet_kinematics::Chain;
 use gauntlet_mapping::{JointVelocityController, LEFT_RING, Piecewise, TABLE1};
 use gauntlet_record::{DecisionMsg, JointStateMsg, topic};
 
-use super::{Figure, Figures, Series, joint_lines, tcp_views};
 use crate::plot::{INK, Line, bounds, color, histogram, lines, svg};
 use crate::replay::Recording;
+use crate::report::{Figure, Figures, Series, joint_lines, tcp_views};
 use crate::surface::{SurfaceSpec, sample, to_svg};
 
 /// The streams a report draws.
@@ -105,12 +105,12 @@ fn hand_name(h: usize) -> &'static str {
     if h == 0 { "left" } else { "right" }
 }
 
-use super::MAX_POINTS;
+use crate::report::MAX_POINTS;
 
 /// Write the report of `rec` as one HTML page.
 /// Seed 000's figures of `rec`, and what the summary table adds (commands, supervisor).
 pub fn figures(rec: &Recording) -> Result<Figures> {
-    let (loaded, kind, _) = rec.scenario()?;
+    let (loaded, kind, _) = super::replay::recorded_scenario(rec)?;
     let s = collect(rec)?;
     let mut figures: Vec<Figure> = Vec::new();
 
