@@ -54,7 +54,7 @@ pub struct JointVelocityCommand<const N: usize> {
     /// Time the command is issued, seconds on the scenario clock.
     pub t: f64,
     /// Time of the oldest operator sample this command was computed from; the supervisor's
-    /// watchdog compares it with `t` (DESIGN.md invariant 3).
+    /// watchdog compares it with `t` (docs/design.md invariant 3).
     pub input_t: f64,
     /// Commanded joint velocities, rad/s.
     pub velocity: SVector<f64, N>,

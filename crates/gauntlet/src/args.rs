@@ -236,9 +236,9 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Re-drive the pipeline from a recording's glove samples and check that every command
-    /// reproduces bit for bit (exit status 0 if so, 1 if not, 3 if the file is damaged and what
-    /// came before reproduces).
+    /// Re-drive the recorded scenario from its recorded operator inputs (gloves, trackers, the
+    /// SpaceMouse) and check that every command reproduces bit for bit (exit status 0 if so, 1
+    /// if not, 3 if the file is damaged and what came before reproduces).
     Replay {
         /// The recording.
         file: PathBuf,
@@ -254,8 +254,8 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Write an HTML report of a recording (inline SVG, no network): seed 000's figures for
-    /// that run and its latency histogram.
+    /// Write an HTML report of a recording (inline SVG, no network): the seed's figures of
+    /// that run, drawn by its scenario's kind.
     Report {
         /// The recording.
         file: PathBuf,

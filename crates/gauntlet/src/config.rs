@@ -451,7 +451,7 @@ mod tests {
 
     #[test]
     fn a_scenario_without_limits_does_not_load() {
-        // DESIGN.md invariant 5: there is no default for the acceleration limits.
+        // docs/design.md invariant 5: there is no default for the acceleration limits.
         let text: String = DEFAULT_SCENARIO
             .lines()
             .filter(|l| !l.starts_with("acceleration_limit_deg_s2"))

@@ -1,8 +1,4 @@
-//! Gauntlet: teleoperation of robot arms and hands from data gloves.
-//!
-//! This crate is the command-line program and the scenarios it runs; the parts live in the
-//! `gauntlet-*` crates (see the workspace README). [`scenarios`] holds the scenarios, one per file,
-//! [`pipeline::Pipeline`] is seed 000's operator-side pipeline.
+#![doc = include_str!("../README.md")]
 
 pub mod autograsp;
 pub mod calibrate;

@@ -1,4 +1,4 @@
-//! The control step of every scenario allocates nothing once warm (DESIGN.md: the loop never
+//! The control step of every scenario allocates nothing once warm (docs/design.md: the loop never
 //! allocates): seed 000's glove polling, filter, normalisation, mapping, six fuzzy evaluations,
 //! guard, supervisor and command; seed 002's tracker polling, coupling, IK, guard — holds,
 //! refusals and re-synchronisations included — limiter and watchdog for both arms.

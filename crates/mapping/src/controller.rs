@@ -103,7 +103,7 @@ impl JointVelocityController for Fuzzy {
     }
 }
 
-/// Seed 000 Eq. (4), reproduced literally (thresholds 0.5, slope 1; DESIGN.md).
+/// Seed 000 Eq. (4), reproduced literally (thresholds 0.5, slope 1; docs/design.md).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Piecewise;
 

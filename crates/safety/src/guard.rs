@@ -2,7 +2,7 @@
 //! only if it is within the joint limits, keeps the TCP inside the workspace, is not at a
 //! singularity the motion approaches, follows the commanded pose closely enough, and is free
 //! of collisions — itself and the configuration the arm would stop at if it braked from there.
-//! Otherwise the last valid configuration is held (DESIGN.md invariants 2 and 4).
+//! Otherwise the last valid configuration is held (docs/design.md invariants 2 and 4).
 
 use nalgebra::{SVector, Vector6};
 

@@ -1,5 +1,5 @@
 //! The joint limiter: position, velocity and acceleration limits and finite values
-//! (DESIGN.md invariant 1), as a wrapper around any arm driver.
+//! (docs/design.md invariant 1), as a wrapper around any arm driver.
 //!
 //! Strategy: *clamp*. Each joint's commanded velocity is clamped, in this order of
 //! authority, to the window allowed by the acceleration limit from the previous command,

@@ -2,7 +2,7 @@
 
 use nalgebra::SVector;
 
-/// Errors that stop a supervisor from being built (DESIGN.md invariant 5).
+/// Errors that stop a supervisor from being built (docs/design.md invariant 5).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SafetyError {

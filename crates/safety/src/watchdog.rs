@@ -1,4 +1,4 @@
-//! The stale-input watchdog (DESIGN.md invariant 3).
+//! The stale-input watchdog (docs/design.md invariant 3).
 
 use gauntlet_core::{ArmDriver, DriverError, JointState, JointVelocityCommand};
 use nalgebra::SVector;

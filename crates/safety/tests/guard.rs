@@ -1,4 +1,4 @@
-//! DESIGN.md invariants 2 and 4 as properties over random scenes and configurations: the guard
+//! docs/design.md invariants 2 and 4 as properties over random scenes and configurations: the guard
 //! never passes a configuration (or a braking point) the collision checker finds in contact,
 //! and at a singularity it passes only motion that leaves it.
 

@@ -1,4 +1,4 @@
-//! DESIGN.md invariants 1 and 3 as properties over random command sequences.
+//! docs/design.md invariants 1 and 3 as properties over random command sequences.
 
 use gauntlet_core::{ArmDriver, DriverError, JointState, JointVelocityCommand};
 use gauntlet_safety::{ArmLimits, Supervisor};

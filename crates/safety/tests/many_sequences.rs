@@ -1,4 +1,4 @@
-//! DESIGN.md's supervisor and guard invariants over very many random command sequences: a
+//! docs/design.md's supervisor and guard invariants over very many random command sequences: a
 //! short run in the default tests, and the long one — 10⁶ sequences of each kind — with
 //! `cargo test --release -p gauntlet-safety --test integration many_sequences -- --ignored --nocapture`
 //! (`GAUNTLET_PROPERTY_CASES=N` changes the count). Plain random generation (no shrinking), so

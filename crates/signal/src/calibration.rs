@@ -1,7 +1,7 @@
 //! Per-operator calibration and the normalisation of seed 000 Eq. (1)–(2).
 //!
 //! Seed 000 Eq. (1), θ̂ = 2θ_c/θ_j − 1, is the θ_min = 0 case of
-//! θ̂ = 2(θ − θ_min)/(θ_max − θ_min) − 1 (DESIGN.md): straight is −1, fully bent +1.
+//! θ̂ = 2(θ − θ_min)/(θ_max − θ_min) − 1 (docs/design.md): straight is −1, fully bent +1.
 //! The joint constraints of Eq. (2) (MCP 0–90°, PIP 0–110°, DIP 0–90°, spread −15…15°)
 //! are clamps on the angle, so a sensor reading past its calibrated end never leaves [−1, 1].
 //!

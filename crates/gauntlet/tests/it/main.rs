@@ -8,6 +8,7 @@ mod arm_hand;
 mod calibrate;
 mod cli;
 mod devices;
+mod docs;
 mod dual_record;
 mod faults;
 mod live;

@@ -17,7 +17,7 @@ fn hand_scenario() -> DualScenario {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(std::env::var("GAUNTLET_PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(8)))]
-    /// DESIGN.md invariants 1, 2 and 4 for any operator: random hand jumps and sweeps
+    /// docs/design.md invariants 1, 2 and 4 for any operator: random hand jumps and sweeps
     /// (through the table, the other arm, the workspace edges), clutch presses and garbage
     /// readings; whatever the arms are commanded, no sent configuration collides or leaves
     /// the workspace — with grippers or with `dual-hand`'s SAH.
