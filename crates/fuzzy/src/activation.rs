@@ -94,7 +94,7 @@ pub enum Activation {
 impl Activation {
     /// The FLL text.
     pub fn to_fll(self) -> String {
-        let n = crate::fll::format_number;
+        let n = crate::number::format_number;
         match self {
             Activation::General => "General".into(),
             Activation::First { rules, threshold } => format!("First {rules} {}", n(threshold)),

@@ -4,8 +4,8 @@
 //! numbers as walking the tree. Anything else (hedges, `any`, parentheses that are not
 //! left-deep, mixed operators, outputs in antecedents) walks the tree, also reading the cache.
 
-use crate::engine::{Expr, InputVariable, OutputVariable, Rule, RuleBlock};
 use crate::function::Vars;
+use crate::rules::{Expr, InputVariable, OutputVariable, Rule, RuleBlock};
 use crate::{Hedge, SNorm, TNorm, Term};
 
 /// How one rule's antecedent is evaluated.

@@ -230,7 +230,7 @@ impl Compiled {
             let row: Vec<String> = x
                 .iter()
                 .chain(&self.values[cell * no..(cell + 1) * no])
-                .map(|v| crate::fll::format_number(*v))
+                .map(|v| crate::number::format_number(*v))
                 .collect();
             s.push_str(&row.join(","));
             s.push('\n');

@@ -395,10 +395,6 @@ pub(crate) fn weighted(
     if sum { y * weights } else { y }
 }
 
-pub(crate) use crate::envelope::{
-    ExactScratch, closed_form_centroid, exact_bisector, exact_centroid,
-};
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use crate::engine::Conclusion;
+use crate::rules::Conclusion;
 use crate::{
     Activation, Defuzzifier, Engine, Expr, FuzzyError, Hedge, InputVariable, OutputVariable, Rule,
     RuleBlock, SNorm, Shape, TNorm, Term, WeightedType,
@@ -620,7 +620,7 @@ impl Engine {
             s(first.and_then(|o| o.aggregation), "aggregation")?
         );
         let _ = writeln!(out, "DefuzzMethod='{defuzz}'");
-        let n = crate::fll::format_number;
+        let n = crate::number::format_number;
         let mf = |t: &Term| -> Result<String, FuzzyError> {
             if t.height != 1.0 {
                 return Err(no(format!("term `{}` has height {}", t.name, t.height)));

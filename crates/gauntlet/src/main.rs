@@ -477,7 +477,7 @@ fn run(cli: Cli) -> Result<Exit> {
             emit(&if json {
                 serde_json::to_string_pretty(&r)? + "\n"
             } else {
-                text::soak(&r, max_growth_mb)
+                gauntlet::soak::soak_text(&r, max_growth_mb)
             })?;
             let passed = r.dropped == 0
                 && r.invalid_configurations_sent == 0

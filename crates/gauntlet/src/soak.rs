@@ -12,6 +12,7 @@ use serde::Serialize;
 use crate::config::with_values;
 use crate::scenarios::RunOptions;
 use crate::scenarios::dual_arm::{self, DUAL_SCENARIO};
+use crate::text::out;
 
 /// What a soak asks for.
 #[derive(Debug, Clone)]
@@ -209,4 +210,66 @@ fn check_and_remove(path: &Path, keep: bool) -> Result<()> {
         std::fs::remove_file(path).with_context(|| format!("removing {}", path.display()))?;
     }
     Ok(())
+}
+
+/// What `gauntlet soak` prints.
+pub fn soak_text(r: &SoakReport, max_growth_mb: f64) -> String {
+    let mut s = String::new();
+    let p = &r.control_step_us;
+    out!(
+        s,
+        "soak                {} at {} Hz in real time, recorded, {:.1} min wall",
+        r.scenario,
+        r.rate_hz,
+        r.wall_time_s / 60.0
+    );
+    out!(
+        s,
+        "runs                {} back to back ({} failed tasks), {} control steps{}",
+        r.runs,
+        r.failed_runs,
+        r.steps,
+        if r.interrupted {
+            "; STOPPED by Ctrl-C"
+        } else {
+            ""
+        }
+    );
+    out!(
+        s,
+        "deadline misses     {} ({:.4} % of steps)",
+        r.deadline_misses,
+        100.0 * r.deadline_misses as f64 / r.steps.max(1) as f64
+    );
+    out!(
+        s,
+        "control step        p50 {:.1} us   p99 {:.1} us   p99.9 {:.1} us   p99.99 {:.1} us   max {:.1} us",
+        p.p50,
+        p.p99,
+        p.p99_9,
+        p.p99_99,
+        p.max
+    );
+    out!(
+        s,
+        "memory (RSS)        start {:.1} MB, a quarter through {:.1} MB, peak {:.1} MB, end {:.1} MB: growth {:+.1} MB (bound {max_growth_mb} MB)",
+        r.rss_start_mb,
+        r.rss_warm_mb,
+        r.rss_peak_mb,
+        r.rss_end_mb,
+        r.growth_mb()
+    );
+    out!(
+        s,
+        "recording           {} messages, {:.1} MB, {} dropped; every file read back whole",
+        r.messages,
+        r.bytes as f64 / 1e6,
+        r.dropped
+    );
+    out!(
+        s,
+        "invalid sent        {} configurations",
+        r.invalid_configurations_sent
+    );
+    s
 }

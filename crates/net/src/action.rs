@@ -23,41 +23,7 @@ use crate::msg::wall_ns;
 /// A goal's id (`unique_identifier_msgs/UUID`).
 pub type GoalId = [u8; 16];
 
-/// The hand's two actions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum HandAction {
-    /// `gauntlet_msgs/action/Preshape` on `/gauntlet/hand/preshape`.
-    Preshape,
-    /// `gauntlet_msgs/action/Grasp` on `/gauntlet/hand/grasp`.
-    Grasp,
-}
-
-impl HandAction {
-    /// Both.
-    pub const ALL: [Self; 2] = [Self::Preshape, Self::Grasp];
-
-    fn names(self) -> (&'static str, &'static str) {
-        match self {
-            Self::Preshape => ("preshape", "Preshape"),
-            Self::Grasp => ("grasp", "Grasp"),
-        }
-    }
-
-    /// The key expression of one of its parts: `send_goal`, `get_result` or `feedback`, in
-    /// rmw_zenoh's layout (`crate::keys`).
-    pub fn key(self, part: &str) -> String {
-        let (topic, ty) = self.names();
-        let dds = match part {
-            "send_goal" => format!("{ty}_SendGoal_"),
-            "get_result" => format!("{ty}_GetResult_"),
-            _ => format!("{ty}_FeedbackMessage_"),
-        };
-        crate::keys::key(
-            &format!("gauntlet/hand/{topic}/_action/{part}"),
-            &format!("gauntlet_msgs::action::dds_::{dds}"),
-        )
-    }
-}
+pub use crate::keys::HandAction;
 
 /// A goal.
 #[derive(Debug, Clone, PartialEq)]

@@ -5,8 +5,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use crate::NetError;
-use crate::action::HandAction;
-use crate::keys;
+use crate::keys::{self, HandAction};
 
 /// The identity allowed to command the robot.
 pub const OPERATOR: &str = "operator";

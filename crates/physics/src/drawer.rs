@@ -10,7 +10,7 @@ use nalgebra::{Isometry3, Vector3};
 use rapier3d_f64::prelude::*;
 use serde::Deserialize;
 
-use crate::scene::PhysicsError;
+use crate::error::PhysicsError;
 
 /// Wall and roof thickness, m.
 const WALL_M: f64 = 0.005;

@@ -6,6 +6,7 @@ use rapier3d_f64::prelude::*;
 
 use crate::convert::{isometry, na_vector};
 use crate::drawer::{Drawer, DrawerSpec};
+use crate::error::PhysicsError;
 use crate::hand::SimHand;
 use crate::objects::{GraspMonitor, ObjectEvents, ObjectSpec, Shape};
 
@@ -21,32 +22,6 @@ pub const LENGTH_UNIT_M: f64 = 0.02;
 /// `gauntlet run arm-hand` step in p50 255 µs instead of 812 µs (release build), and that task
 /// (before its holds were added) succeeded for the same number of seeds, 9 of 1–12, either way.
 pub const SOLVER_SUBSTEPS: usize = 1;
-
-/// What went wrong building a scene.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum PhysicsError {
-    /// A bad value, named.
-    #[error("{what} = {value} {why}")]
-    Parameter {
-        /// Which value.
-        what: String,
-        /// The value.
-        value: f64,
-        /// The rule it breaks.
-        why: &'static str,
-    },
-    /// Slices of the wrong length.
-    #[error("{what}: {got} values where {expected} are needed")]
-    Length {
-        /// Which slice.
-        what: &'static str,
-        /// Needed.
-        expected: usize,
-        /// Given.
-        got: usize,
-    },
-}
 
 struct Object {
     spec: ObjectSpec,

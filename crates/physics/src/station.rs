@@ -11,7 +11,8 @@ use gauntlet_hands::{
 };
 use nalgebra::Isometry3;
 
-use crate::scene::{PhysicsError, Scene};
+use crate::error::PhysicsError;
+use crate::scene::Scene;
 use crate::trial::TrialSpec;
 
 /// How long bringing the palm to the object takes at the start of a grasp, s.

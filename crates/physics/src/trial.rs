@@ -13,8 +13,9 @@ use nalgebra::{Isometry3, Vector3};
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 
+use crate::error::PhysicsError;
 use crate::objects::ObjectSpec;
-use crate::scene::{PhysicsError, Scene};
+use crate::scene::Scene;
 
 /// How the hand is commanded while it closes and holds.
 #[derive(Debug, Clone, Copy, PartialEq)]

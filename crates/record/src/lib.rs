@@ -1,7 +1,6 @@
 #![doc = include_str!("../README.md")]
 
 pub mod cdr;
-mod output;
 pub mod reader;
 pub mod schema;
 pub mod stream;

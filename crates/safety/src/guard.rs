@@ -443,8 +443,7 @@ impl<const N: usize> ConfigurationGuard<N> {
     }
 }
 
-/// Most robots one guard watches (the slices are kept on the stack).
-pub const MAX_ROBOTS: usize = 8;
+pub use crate::collision::MAX_ROBOTS;
 
 /// The committed configurations with robot `r`'s replaced by `q`, without allocating.
 fn configurations<'a, const N: usize>(

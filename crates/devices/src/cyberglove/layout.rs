@@ -21,6 +21,33 @@ use gauntlet_core::GLOVE_CHANNELS;
 
 use super::Record;
 
+/// The names of a 22-sensor glove's sensors, in its own order (REFERENCES.md): the joint
+/// names of a recorded CyberGlove stream.
+pub const SENSOR_NAMES_22: [&str; 22] = [
+    "thumb_roll",
+    "thumb_mcp",
+    "thumb_ip",
+    "thumb_index_abduction",
+    "index_mcp",
+    "index_pip",
+    "index_dip",
+    "middle_mcp",
+    "middle_pip",
+    "middle_dip",
+    "middle_index_abduction",
+    "ring_mcp",
+    "ring_pip",
+    "ring_dip",
+    "ring_middle_abduction",
+    "little_mcp",
+    "little_pip",
+    "little_dip",
+    "little_ring_abduction",
+    "palm_arch",
+    "wrist_pitch",
+    "wrist_yaw",
+];
+
 /// Sensor index for each channel of a 22-sensor glove.
 pub const LAYOUT_22: [usize; GLOVE_CHANNELS] = [
     3, 1, 2, 0, // thumb: thumb–index abduction, MCP, IP, roll

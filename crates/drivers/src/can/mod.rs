@@ -4,7 +4,6 @@
 
 mod bus;
 mod frame;
-mod master;
 mod timing;
 
 pub mod broadcast;

@@ -12,6 +12,7 @@ mod docs;
 mod dual_record;
 mod faults;
 mod live;
+mod module_cycles;
 mod record;
 mod registry;
 mod report;

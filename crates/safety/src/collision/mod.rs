@@ -9,6 +9,10 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Rot3, Vec3};
 use parry3d_f64::shape::SharedShape;
 
+/// Most robots one checker (and one guard) watches in a swept check: their configurations
+/// are kept on the stack.
+pub const MAX_ROBOTS: usize = 8;
+
 /// Errors building a collision model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -537,11 +541,11 @@ impl CollisionChecker {
         // The far end first, then `q` itself, which leaves the bodies placed at `q` for the
         // pair checks below.
         for ends in [end, qr] {
-            let mut with_end: [&[f64]; crate::guard::MAX_ROBOTS] = [&[]; crate::guard::MAX_ROBOTS];
-            for (k, c) in q.iter().take(crate::guard::MAX_ROBOTS).enumerate() {
+            let mut with_end: [&[f64]; MAX_ROBOTS] = [&[]; MAX_ROBOTS];
+            for (k, c) in q.iter().take(MAX_ROBOTS).enumerate() {
                 with_end[k] = if k == robot { ends } else { c };
             }
-            self.place(&with_end[..q.len().min(crate::guard::MAX_ROBOTS)]);
+            self.place(&with_end[..q.len().min(MAX_ROBOTS)]);
             let model = &self.robots[robot];
             // Joint k's axis point: the origin of the first link it moves.
             let mut axis = [nalgebra::Vector3::zeros(); MAX_DOF];

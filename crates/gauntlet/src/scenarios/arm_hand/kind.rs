@@ -4,13 +4,10 @@ use anyhow::Result;
 use gauntlet_runtime::Progress;
 
 use super::{
-    ARM_HAND_DRAWER_SCENARIO, ARM_HAND_PINCH_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_SPHERE_SCENARIO,
-    ARM_HAND_TOWER_SCENARIO, ArmHandScenario, DEVICES, run, text,
+    ARM_HAND, ARM_HAND_DRAWER_SCENARIO, ARM_HAND_PINCH_SCENARIO, ARM_HAND_SCENARIO,
+    ARM_HAND_SPHERE_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandScenario, DEVICES, run, text,
 };
 use crate::scenarios::{Named, Ran, RunOptions, ScenarioFile, ScenarioKind, ran};
-
-/// Name of seed 001's scenario (and the kind its variants record).
-pub const ARM_HAND: &str = "arm-hand";
 
 /// Seed 001's station: one arm, its hand, the SpaceMouse and the glove.
 pub struct Kind;

@@ -43,12 +43,15 @@ pub use config::{
     ARM_HAND_DRAWER_SCENARIO, ARM_HAND_PINCH_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_SPHERE_SCENARIO,
     ARM_HAND_TOWER_SCENARIO, ArmHandScenario,
 };
-pub use kind::{ARM_HAND, Kind};
+pub use kind::Kind;
 pub use replay::replay;
-pub use streams::{GLOVE_SENSOR_NAMES, live_scene, recording_info};
+pub use streams::{live_scene, recording_info};
 pub use summary::ArmHandSummary;
 use summary::summarise;
 pub use text::summary_text;
+
+/// Name of seed 001's scenario (and the kind its variants record).
+pub const ARM_HAND: &str = "arm-hand";
 
 use super::{RunOptions, run_on_runtime};
 use devices::DeviceFaults;

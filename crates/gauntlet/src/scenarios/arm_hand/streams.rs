@@ -1,6 +1,7 @@
 //! What an arm-hand run records and what its live view draws.
 
 use gauntlet_core::Stage;
+use gauntlet_devices::cyberglove::layout::SENSOR_NAMES_22;
 use gauntlet_hands::OPERATOR_FINGERS;
 use gauntlet_kinematics::Chain;
 use gauntlet_record::{JointField, Links, RecordingInfo, StreamKind, StreamSpec};
@@ -22,32 +23,6 @@ pub mod topics {
     /// The hand's actuator torques.
     pub const HAND_COMMAND: &str = "/hand/command";
 }
-
-/// The CyberGlove's 22 sensors in its own order (REFERENCES.md).
-pub const GLOVE_SENSOR_NAMES: [&str; 22] = [
-    "thumb_roll",
-    "thumb_mcp",
-    "thumb_ip",
-    "thumb_index_abduction",
-    "index_mcp",
-    "index_pip",
-    "index_dip",
-    "middle_mcp",
-    "middle_pip",
-    "middle_dip",
-    "middle_index_abduction",
-    "ring_mcp",
-    "ring_pip",
-    "ring_dip",
-    "ring_middle_abduction",
-    "little_mcp",
-    "little_pip",
-    "little_dip",
-    "little_ring_abduction",
-    "palm_arch",
-    "wrist_pitch",
-    "wrist_yaw",
-];
 
 fn owned(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| (*s).to_owned()).collect()
@@ -102,7 +77,7 @@ pub fn streams(a: &ArmHand) -> Vec<StreamSpec> {
         StreamSpec::new(
             Stage::GloveAngles(0),
             topics::GLOVE,
-            joint_kind(owned(&GLOVE_SENSOR_NAMES), JointField::Position),
+            joint_kind(owned(&SENSOR_NAMES_22), JointField::Position),
         ),
         StreamSpec::new(
             Stage::TrackerRaw(0),

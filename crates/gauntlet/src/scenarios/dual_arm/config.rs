@@ -52,7 +52,7 @@ pub struct DualScenario {
     pub operator: DualOperatorConfig,
     /// Seed 002's hands (`dual-hand`): absent, the arms carry grippers only (`dual-arm`).
     #[serde(default)]
-    pub hands: Option<super::hands::HandsConfig>,
+    pub hands: Option<super::hands_config::HandsConfig>,
 }
 
 /// The arms `dual-arm` can drive, each with a parallel gripper: seed 002's Stäubli TX90, and

@@ -3,13 +3,10 @@
 use anyhow::Result;
 use gauntlet_runtime::Progress;
 
-use super::{DEVICES, DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualScenario, hands, run, text};
+use super::{
+    DEVICES, DUAL_ARM, DUAL_HAND, DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualScenario, hands, run, text,
+};
 use crate::scenarios::{Named, Ran, RunOptions, ScenarioFile, ScenarioKind, ran};
-
-/// Name of seed 002's scenario.
-pub const DUAL_ARM: &str = "dual-arm";
-/// Name of seed 002's scenario with its hands.
-pub const DUAL_HAND: &str = "dual-hand";
 
 /// Seed 002's scenario kind: two arms, with or without their hands.
 pub struct Kind;

@@ -7,6 +7,7 @@
 mod config;
 mod figures;
 mod hands;
+mod hands_config;
 mod kind;
 mod operator;
 mod replay;
@@ -30,10 +31,15 @@ use serde::Serialize;
 
 pub use config::{DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualRobot, DualScenario};
 pub use hands::{HandsConfig, HandsSummary};
-pub use kind::{DUAL_ARM, DUAL_HAND, Kind};
+pub use kind::Kind;
 pub use replay::replay;
 pub use streams::{live_scene, recording_info, streams};
 pub use text::summary_text;
+
+/// Name of seed 002's scenario.
+pub const DUAL_ARM: &str = "dual-arm";
+/// Name of seed 002's scenario with its hands.
+pub const DUAL_HAND: &str = "dual-hand";
 
 use super::{RunOptions, run_on_runtime};
 use config::{ArmConfig, SceneConfig, tracker_model};

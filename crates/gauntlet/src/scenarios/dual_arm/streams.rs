@@ -144,7 +144,7 @@ pub fn streams(a: &DualArm) -> Vec<StreamSpec> {
                     Stage::GloveAngles(i),
                     format!("/{p}/glove/angles"),
                     joints(
-                        crate::scenarios::arm_hand::GLOVE_SENSOR_NAMES
+                        gauntlet_devices::cyberglove::layout::SENSOR_NAMES_22
                             .iter()
                             .map(|s| (*s).to_owned())
                             .collect(),

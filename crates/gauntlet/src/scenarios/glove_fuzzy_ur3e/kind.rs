@@ -3,12 +3,9 @@
 use anyhow::Result;
 use gauntlet_runtime::Progress;
 
-use super::{DEVICES, replay, run, text};
+use super::{DEVICES, NAME, replay, run, text};
 use crate::config::{DEFAULT_SCENARIO, Loaded, Scenario};
 use crate::scenarios::{Named, Ran, RunOptions, ScenarioFile, ScenarioKind, ran};
-
-/// Name of seed 000's scenario.
-pub const NAME: &str = "glove-fuzzy-ur3e";
 
 /// Seed 000's scenario kind.
 pub struct Kind;

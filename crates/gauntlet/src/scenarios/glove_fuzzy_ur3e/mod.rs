@@ -7,9 +7,12 @@ pub mod replay;
 mod run;
 mod text;
 
-pub use kind::{Kind, NAME};
+pub use kind::Kind;
 pub use run::{Summary, SupervisorCounts, recording_info, run, streams};
 pub use text::summary_text;
+
+/// Name of seed 000's scenario.
+pub const NAME: &str = "glove-fuzzy-ur3e";
 
 use anyhow::{Context, Result, bail};
 use gauntlet_core::{

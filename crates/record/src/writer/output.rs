@@ -8,8 +8,8 @@ use std::io::{BufWriter, Seek, SeekFrom, Write};
 use gauntlet_core::clock::nanos;
 use mcap::records::{MessageHeader, Metadata};
 
+use super::{CHUNK_BYTES, FLUSH_EVERY, Mirror, RecordingInfo};
 use crate::stream::{JointField, Links, StreamKind};
-use crate::writer::{CHUNK_BYTES, FLUSH_EVERY, Mirror, RecordingInfo};
 use crate::{FORMAT_VERSION, cdr, schema, topic};
 
 /// One channel of the output.

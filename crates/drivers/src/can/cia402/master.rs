@@ -1,9 +1,9 @@
 //! The CiA 402 master: brings drives to Operation Enabled, runs them cycle by cycle (RPDO1,
 //! SYNC, TPDO1), reads and writes their objects by SDO, and resets faults.
 
-use super::canopen::{NmtCommand, Sdo, abort, pdo_u16_i32};
-use super::cia402::{State, controlword_toward_enabled};
-use super::{CanBus, CanError, CanFrame, CanId};
+use super::{State, controlword_toward_enabled};
+use crate::can::canopen::{NmtCommand, Sdo, abort, pdo_u16_i32};
+use crate::can::{CanBus, CanError, CanFrame, CanId};
 
 /// What the master knows of one drive after a cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -158,10 +158,10 @@ impl<B: CanBus> Cia402Master<B> {
         for (k, &n) in self.nodes.iter().enumerate() {
             let cw = controlwords.get(k).copied().unwrap_or(0);
             let target = targets.get(k).copied().unwrap_or(self.feedback[k].position);
-            self.bus.send(&super::canopen::rpdo1(n, cw, target))?;
+            self.bus.send(&crate::can::canopen::rpdo1(n, cw, target))?;
             self.controlwords[k] = cw;
         }
-        self.bus.send(&super::canopen::sync())?;
+        self.bus.send(&crate::can::canopen::sync())?;
         while let Some(f) = self.bus.recv()? {
             self.absorb(&f);
         }

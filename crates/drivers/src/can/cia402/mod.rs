@@ -10,7 +10,9 @@ use gauntlet_control::{Drive, DriveParams, JointController, Pid, PidGains};
 use super::canopen::{NmtCommand, NmtState, Sdo, abort, emcy, heartbeat, pdo_u16_i32, tpdo1};
 use super::{CanError, CanFrame, CanId, CanNode};
 
-pub use super::master::{Cia402Master, Feedback};
+mod master;
+
+pub use master::{Cia402Master, Feedback};
 
 /// Device states (CiA 402 Fig. 6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

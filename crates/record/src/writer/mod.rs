@@ -1,6 +1,8 @@
 //! The recorder: a [`Tap`] on the control thread that only copies into a lock-free ring, and a
 //! thread that encodes and writes the MCAP file.
 
+mod output;
+
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
@@ -11,8 +13,8 @@ use std::thread::JoinHandle;
 use gauntlet_core::{Stage, Tap};
 
 use crate::RecordError;
-use crate::output::Output;
 use crate::stream::StreamSpec;
+use output::Output;
 
 /// Values per record, at most: a glove sample is 20, a robot's joint state twice its joints, a
 /// dexterous hand's state three values per degree of freedom (39 for the 13-DOF HIT/DLR hand;
@@ -160,7 +162,7 @@ impl Recorder {
         budget: Option<u64>,
     ) -> Result<Self, RecordError> {
         let file = match path {
-            Some(p) => Some(BufWriter::new(crate::output::Sink::new(
+            Some(p) => Some(BufWriter::new(output::Sink::new(
                 File::create(p).map_err(|e| RecordError::Io {
                     path: p.to_owned(),
                     source: e,
