@@ -107,4 +107,22 @@ pub trait ArmDriver<const N: usize>: Send {
     fn state(&self) -> JointState<N>;
     /// Send a velocity command; the driver's own joint loops track it until the next one.
     fn command(&mut self, command: &JointVelocityCommand<N>) -> Result<(), DriverError>;
+    /// The scenario's physics step of `dt` seconds: a simulated arm integrates its joint loops
+    /// here; a real one moves by itself (the default does nothing).
+    fn advance(&mut self, dt: f64) {
+        let _ = dt;
+    }
+}
+
+/// Any driver, boxed: what a scenario takes when the caller hands in its own.
+impl<const N: usize> ArmDriver<N> for Box<dyn ArmDriver<N>> {
+    fn state(&self) -> JointState<N> {
+        (**self).state()
+    }
+    fn command(&mut self, command: &JointVelocityCommand<N>) -> Result<(), DriverError> {
+        (**self).command(command)
+    }
+    fn advance(&mut self, dt: f64) {
+        (**self).advance(dt);
+    }
 }

@@ -88,7 +88,14 @@ fn fuzzy(c: &mut Criterion) {
 fn control_step(c: &mut Criterion) {
     let loaded = Loaded::embedded().expect("embedded scenario");
     let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("loads");
-    let mut a = assemble(&loaded, controller, 1).expect("assembles");
+    let mut a = assemble(
+        &loaded,
+        controller,
+        1,
+        &Default::default(),
+        &Default::default(),
+    )
+    .expect("assembles");
     let mut g = c.benchmark_group("control_step");
     // Worst case: a fresh sample from both gloves (filter, normalise, six fuzzy evaluations
     // at resolution 1000), then the command through the supervisor.

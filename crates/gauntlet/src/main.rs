@@ -193,18 +193,31 @@ fn run(cli: Cli) -> Result<Exit> {
             );
             let stop = gauntlet_runtime::Stop::new();
             stop_on_signals(&stop)?;
+            kind.refuse(
+                &scenarios::Asked {
+                    controller: controller.is_some(),
+                    robot: robot.is_some(),
+                },
+                named.name,
+            )?;
+            // `--robot URL`: parsed here, connected when the scenario is assembled; a real robot
+            // runs in real time.
+            let arms = match &robot {
+                Some(url) => gauntlet::robots::RobotTarget::parse(url, credentials.as_deref())
+                    .map_err(anyhow::Error::msg)?
+                    .drivers(),
+                None => scenarios::ArmDrivers::default(),
+            };
             let mut opts = RunOptions {
                 record: None,
                 live,
                 controller,
                 seed,
-                realtime,
+                realtime: realtime || robot.is_some(),
                 stop: stop.clone(),
                 faults,
-                robot,
-                credentials,
+                arms,
             };
-            kind.refuse(&opts, named.name)?;
             opts.record = match record {
                 Some(p) => Some(p),
                 None if no_record => None,

@@ -1,4 +1,7 @@
-//! `gauntlet fake-ur`: a fake UR controller on the simulated UR3e, for tests and demos.
+//! Real robots from the command line — `--robot ur://HOST` (a UR over RTDE) and
+//! `--robot zenoh://HOST:PORT` (`gauntlet robot` on another machine), parsed here into the
+//! drivers a scenario is handed ([`RobotTarget::drivers`]) — and `gauntlet fake-ur`, a fake UR
+//! controller on the simulated UR3e for tests and demos.
 
 use std::io::Write;
 use std::net::IpAddr;
@@ -7,7 +10,97 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use gauntlet_drivers::ur::{FakeUr, FakeUrConfig};
 
+use gauntlet_core::ArmDriver;
+use gauntlet_drivers::ur::{UrOptions, UrRtdeArm};
+use gauntlet_net::{Credentials, ZenohArm};
+
 use crate::config::Loaded;
+use crate::scenarios::arm::ArmDrivers;
+
+/// Which robot a scenario drives, when not the simulated arm (`--robot URL`).
+#[derive(Debug, Clone)]
+pub enum RobotTarget {
+    /// A UR over RTDE: `ur://HOST[:PORT]`.
+    Ur(String),
+    /// `gauntlet robot` over Zenoh: `zenoh://HOST:PORT`, as the identity in `credentials`.
+    Zenoh {
+        /// The robot's address as given.
+        url: String,
+        /// A `user:password` file (`gauntlet keys`).
+        credentials: std::path::PathBuf,
+    },
+}
+
+impl RobotTarget {
+    /// From `--robot URL` and `--credentials FILE`.
+    pub fn parse(
+        url: &str,
+        credentials: Option<&std::path::Path>,
+    ) -> std::result::Result<Self, String> {
+        if url.starts_with("ur://") {
+            if credentials.is_some() {
+                return Err("--credentials is for zenoh:// robots; a UR takes none".into());
+            }
+            return Ok(Self::Ur(url.to_owned()));
+        }
+        if let Some(rest) = url.strip_prefix("zenoh://") {
+            if rest
+                .rsplit_once(':')
+                .is_none_or(|(h, p)| h.is_empty() || p.parse::<u16>().is_err())
+            {
+                return Err(format!("`{url}`: a Zenoh robot is named zenoh://HOST:PORT"));
+            }
+            let Some(c) = credentials else {
+                return Err(format!(
+                    "`{url}`: --credentials FILE is needed (make one with `gauntlet keys`)"
+                ));
+            };
+            return Ok(Self::Zenoh {
+                url: url.to_owned(),
+                credentials: c.to_owned(),
+            });
+        }
+        Err(format!(
+            "`{url}`: a robot is named ur://HOST[:RTDE_PORT] or zenoh://HOST:PORT"
+        ))
+    }
+
+    /// The URL as given.
+    pub fn url(&self) -> &str {
+        match self {
+            Self::Ur(url) | Self::Zenoh { url, .. } => url,
+        }
+    }
+
+    /// The Zenoh endpoint of a `zenoh://HOST:PORT` address.
+    pub fn endpoint(url: &str) -> String {
+        format!("tcp/{}", url.trim_start_matches("zenoh://"))
+    }
+
+    /// Connect to the robot.
+    pub fn connect(&self) -> Result<Box<dyn ArmDriver<6>>> {
+        Ok(match self {
+            Self::Ur(url) => {
+                let options = UrOptions::from_url(url).map_err(anyhow::Error::msg)?;
+                Box::new(UrRtdeArm::connect(options).with_context(|| format!("--robot {url}"))?)
+            }
+            Self::Zenoh { url, credentials } => {
+                let who = Credentials::from_file(credentials).context("--credentials")?;
+                Box::new(
+                    ZenohArm::connect(&Self::endpoint(url), &who, Duration::from_secs(5))
+                        .with_context(|| format!("--robot {url}"))?,
+                )
+            }
+        })
+    }
+
+    /// The drivers of a one-arm scenario driving this robot: it is connected when the scenario
+    /// is assembled.
+    pub fn drivers(&self) -> ArmDrivers {
+        let target = self.clone();
+        ArmDrivers::new(format!("--robot {}", self.url()), move |_| target.connect())
+    }
+}
 
 /// Where the fake controller listens and how long it runs.
 pub struct FakeUrOptions {

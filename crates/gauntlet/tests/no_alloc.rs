@@ -55,7 +55,14 @@ static GLOBAL: Counting = Counting;
 fn control_step_allocates_nothing() {
     let loaded = Loaded::embedded().expect("embedded");
     let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("loads");
-    let mut a = assemble(&loaded, controller, 3).expect("assembles");
+    let mut a = assemble(
+        &loaded,
+        controller,
+        3,
+        &Default::default(),
+        &Default::default(),
+    )
+    .expect("assembles");
     let mut in_control = 0;
     for k in 0..6000 {
         let t = k as f64 * a.dt;
@@ -80,7 +87,8 @@ fn the_dual_arm_control_step_allocates_nothing_through_holds_and_resyncs() {
     // control (the hands' physics runs after the commands, outside the measured step).
     for text in [DUAL_SCENARIO, dual_arm::DUAL_HAND_SCENARIO] {
         let s = DualScenario::parse(text, "embedded").expect("parses");
-        let mut a = dual_arm::assemble(&s, 7).expect("assembles");
+        let mut a =
+            dual_arm::assemble(&s, 7, &Default::default(), &Default::default()).expect("assembles");
         let dt = a.period_s();
         let mut in_control = 0;
         let mut k = 0u64;

@@ -224,6 +224,10 @@ impl<D: ArmDriver<N>, const N: usize> ArmDriver<N> for JointLimiter<D, N> {
         self.inner.state()
     }
 
+    fn advance(&mut self, dt: f64) {
+        self.inner.advance(dt);
+    }
+
     fn command(&mut self, command: &JointVelocityCommand<N>) -> Result<(), DriverError> {
         let velocity = self.limit(&command.velocity);
         self.inner.command(&JointVelocityCommand {

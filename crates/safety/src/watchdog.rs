@@ -62,6 +62,10 @@ impl<D: ArmDriver<N>, const N: usize> ArmDriver<N> for Watchdog<JointLimiter<D, 
         self.inner.state()
     }
 
+    fn advance(&mut self, dt: f64) {
+        self.inner.advance(dt);
+    }
+
     fn command(&mut self, command: &JointVelocityCommand<N>) -> Result<(), DriverError> {
         let age = command.t - command.input_t;
         // A NaN timestamp fails the range check, so it counts as stale.

@@ -164,6 +164,10 @@ impl<const N: usize> ArmDriver<N> for SimArm<N> {
         self.state
     }
 
+    fn advance(&mut self, dt: f64) {
+        SimArm::advance(self, dt);
+    }
+
     fn command(&mut self, command: &JointVelocityCommand<N>) -> Result<(), DriverError> {
         if !self.connected {
             return Err(DriverError::Disconnected {

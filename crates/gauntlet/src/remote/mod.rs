@@ -25,7 +25,8 @@ use nalgebra::SVector;
 use serde::Serialize;
 
 use crate::config::Loaded;
-use crate::scenarios::arm::RobotTarget;
+use crate::robots::RobotTarget;
+use crate::scenarios::ArmDrivers;
 use crate::scenarios::glove_fuzzy_ur3e::{RobotSide, robot_side};
 
 mod hand;
@@ -97,13 +98,15 @@ pub fn robot_node(
     let refusals = denials::install();
     let loaded = Loaded::embedded()?;
     let watchdog_s = loaded.scenario.control.watchdog_s;
-    let target = o.robot.as_ref().map(|u| RobotTarget::Ur(u.clone()));
+    let arms = o.robot.as_ref().map_or_else(ArmDrivers::default, |u| {
+        RobotTarget::Ur(u.clone()).drivers()
+    });
     let RobotSide {
         mut joints,
         mut guard,
         dt,
         ..
-    } = robot_side(&loaded, &Faults::default(), target.as_ref())?;
+    } = robot_side(&loaded, &Faults::default(), &arms)?;
     // The collision-check service answers with its own copy of the guard's collision model.
     let checker = std::sync::Mutex::new(guard.clone());
     let mut link = RobotLink::open(&o.listen, &o.users, move |q| {

@@ -10,6 +10,7 @@ use gauntlet_runtime::{
 };
 use serde::Serialize;
 
+use super::arm::ArmDrivers;
 use crate::config::ControllerKind;
 use crate::live::Scene;
 use crate::replay::{self, ReplayReport};
@@ -87,15 +88,16 @@ pub trait ScenarioKind: Sync {
     /// Parse and check a scenario file of this kind (`origin` names it in errors).
     fn check(&self, text: &str, origin: &str) -> Result<()>;
 
-    /// Refuse the options this kind does not take, saying why. By default `--robot` and
-    /// `--controller` are seed 000's alone.
-    fn refuse(&self, opts: &RunOptions, name: &str) -> Result<()> {
-        if opts.robot.is_some() {
+    /// Refuse the command-line options this kind does not take, saying why. By default
+    /// `--robot URL` (one arm driven over RTDE or Zenoh) and `--controller` are seed 000's
+    /// alone; a program hands any kind its own drivers through [`RunOptions::arms`].
+    fn refuse(&self, asked: &Asked, name: &str) -> Result<()> {
+        if asked.robot {
             anyhow::bail!(
                 "--robot drives one UR arm with seed 000's controller; `{name}` runs its robots in simulation only"
             );
         }
-        if opts.controller.is_some() {
+        if asked.controller {
             anyhow::bail!(
                 "--controller chooses seed 000's joint-velocity controller; `{name}` servos poses through IK and has none"
             );
@@ -122,6 +124,15 @@ pub trait ScenarioKind: Sync {
 
     /// The report's figures of one of its recordings, and the rows it adds to the table.
     fn figures(&self, rec: &replay::Recording) -> Result<Figures>;
+}
+
+/// Which of the options only some kinds take the command line asked for.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Asked {
+    /// `--controller`.
+    pub controller: bool,
+    /// `--robot URL`.
+    pub robot: bool,
 }
 
 /// A run's summary as [`Ran`]: `text` prints it; `success` and `interrupted` say how it ended.
@@ -160,18 +171,16 @@ pub struct RunOptions {
     pub stop: gauntlet_runtime::Stop,
     /// Faults to inject into the scenario's devices (`--fault`).
     pub faults: gauntlet_runtime::Faults,
-    /// Drive this robot instead of the simulated arm (`ur://HOST[:PORT]` or
-    /// `zenoh://HOST:PORT`); implies real time.
-    pub robot: Option<String>,
-    /// The identity to connect to a `zenoh://` robot as (a `user:password` file).
-    pub credentials: Option<PathBuf>,
+    /// The arms' drivers: the simulated ones by default, or the caller's (a real robot must
+    /// be paced in real time: set `realtime`).
+    pub arms: ArmDrivers,
 }
 
 impl RunOptions {
     /// Real time when asked for or when a live view is served; otherwise as fast as the machine
     /// allows.
     pub fn pacing(&self) -> Pacing {
-        if self.realtime || self.live.is_some() || self.robot.is_some() {
+        if self.realtime || self.live.is_some() {
             Pacing::RealTime
         } else {
             Pacing::Simulated

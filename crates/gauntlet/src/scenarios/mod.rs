@@ -8,7 +8,8 @@ pub mod dual_arm;
 pub mod glove_fuzzy_ur3e;
 mod kind;
 
-pub use kind::{Named, Ran, RunOptions, ScenarioFile, ScenarioKind};
+pub use arm::{Arm, ArmDrivers, ArmSlot};
+pub use kind::{Asked, Named, Ran, RunOptions, ScenarioFile, ScenarioKind};
 pub(crate) use kind::{ran, run_on_runtime};
 
 /// Every scenario kind. A new kind is its folder and one line here; everything that lists,

@@ -177,7 +177,7 @@ fn a_foxglove_client_sees_the_channels_and_receives_the_run() {
 #[test]
 fn the_dual_arm_view_shows_both_arms_and_follows_the_operators_camera() {
     let s = dual_arm::DualScenario::parse(dual_arm::DUAL_SCENARIO, "embedded").expect("parses");
-    let a = dual_arm::assemble(&s, 1).expect("assembles");
+    let a = dual_arm::assemble(&s, 1, &Default::default(), &Default::default()).expect("assembles");
     let info = dual_arm::recording_info(&a, dual_arm::DUAL_SCENARIO, "embedded", &s.name, 1);
     let got = serve(
         dual_arm::live_scene(&s),
@@ -208,7 +208,7 @@ fn the_arm_hand_view_takes_the_camera_seed_001s_rule_recorded() {
     // while the glove moves the hand) and records it on `/camera`; the live view follows it.
     let text = arm_hand::ARM_HAND_SCENARIO;
     let s = arm_hand::ArmHandScenario::parse(text, "embedded").expect("parses");
-    let a = arm_hand::assemble_run(&s, 1).expect("assembles");
+    let a = arm_hand::assemble(&s, 1, &Default::default(), &Default::default()).expect("assembles");
     for (decided, shown) in [
         (1.0, "\"camera\":\"hand-eye\",\"active_input\":\"hand\""),
         (0.0, "\"camera\":\"world\",\"active_input\":\"arm\""),

@@ -60,7 +60,14 @@ fn same_seed_same_run_other_seed_other_run() {
 fn a_vanished_glove_brings_the_arm_to_rest() {
     let loaded = Loaded::embedded().expect("embedded");
     let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("loads");
-    let mut a = assemble(&loaded, controller, 3).expect("assembles");
+    let mut a = assemble(
+        &loaded,
+        controller,
+        3,
+        &Default::default(),
+        &Default::default(),
+    )
+    .expect("assembles");
     let mut t = 0.0;
     // Run until the arm is moving fast, then pull the right glove.
     let mut k = 0;
@@ -111,7 +118,14 @@ fn a_vanished_glove_brings_the_arm_to_rest() {
 fn nan_samples_never_reach_the_robot() {
     let loaded = Loaded::embedded().expect("embedded");
     let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("loads");
-    let mut a = assemble(&loaded, controller, 3).expect("assembles");
+    let mut a = assemble(
+        &loaded,
+        controller,
+        3,
+        &Default::default(),
+        &Default::default(),
+    )
+    .expect("assembles");
     let good = |hand, t| GloveSample::new(hand, t, [500.0; GLOVE_CHANNELS]);
     a.pipeline
         .on_sample(&good(Hand::Left, 0.0), &mut NullTap)
@@ -157,8 +171,14 @@ fn the_collision_guard_brakes_an_arm_driven_into_the_pad() {
     use nalgebra::SVector;
     let loaded = Loaded::embedded().expect("embedded");
     let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("rule base");
-    let mut a =
-        gauntlet::scenarios::glove_fuzzy_ur3e::assemble(&loaded, controller, 1).expect("assembles");
+    let mut a = gauntlet::scenarios::glove_fuzzy_ur3e::assemble(
+        &loaded,
+        controller,
+        1,
+        &Default::default(),
+        &Default::default(),
+    )
+    .expect("assembles");
     // Swing over the object, then lower the TCP as the plan's grasp does (elbow up, wrist 1
     // down) and keep going, into the pad under it.
     for k in 0..6000u64 {

@@ -439,6 +439,10 @@ impl<D: ArmDriver<N>, const N: usize> ArmDriver<N> for FaultyArm<D> {
         self.inner.state()
     }
 
+    fn advance(&mut self, dt: f64) {
+        self.inner.advance(dt);
+    }
+
     fn command(&mut self, command: &JointVelocityCommand<N>) -> Result<(), DriverError> {
         match self.plan.arm_fault(command.t) {
             None => self.inner.command(command),

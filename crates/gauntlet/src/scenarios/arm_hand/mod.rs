@@ -35,7 +35,6 @@ use gauntlet_safety::guard::ConfigurationGuard;
 use gauntlet_safety::{ArmLimits, Supervisor};
 use gauntlet_servo::{PoseServo, PoseServoConfig};
 use gauntlet_signal::Butterworth;
-use gauntlet_sim::SimArm;
 use nalgebra::{Isometry3, SVector, Vector3};
 use serde::Serialize;
 
@@ -53,6 +52,7 @@ pub use text::summary_text;
 /// Name of seed 001's scenario (and the kind its variants record).
 pub const ARM_HAND: &str = "arm-hand";
 
+use super::arm::{Arm, ArmDrivers, ArmSlot};
 use super::{RunOptions, run_on_runtime};
 use devices::DeviceFaults;
 use operator::{BUTTONS, Operator, Readings, View};
@@ -77,7 +77,7 @@ const TARGET_LEAD_RAD: f64 = 0.1;
 pub const DEVICES: ([&str; 2], [&str; 1]) = ([devices::SPACEMOUSE, devices::GLOVE], ["arm"]);
 
 /// One arm's servo: a simulated TX60 behind its fault plan.
-pub type Servo = PoseServo<FaultyArm<SimArm>>;
+pub type Servo = PoseServo<FaultyArm<Arm>>;
 
 /// Where the operator's inputs come from.
 enum Inputs {
@@ -179,18 +179,24 @@ enum Support {
     Tray,
 }
 
-/// The scenario for `seed` as a run starts it (the simulated operator, no faults): what a live
-/// view or a recording of it is built from.
-pub fn assemble_run(s: &ArmHandScenario, seed: u64) -> Result<ArmHand> {
-    assemble(s, seed, &Faults::default(), None)
-}
-
-/// Assemble the scenario for `seed`, its arm failing as `faults` say; `recorded` replaces the
-/// simulated operator with a recording's device readings.
-fn assemble(
+/// Assemble the scenario for `seed` with its simulated operator, its devices failing as
+/// `faults` say, its arm driven by `arms`' driver (the simulated TX60 by default).
+pub fn assemble(
     s: &ArmHandScenario,
     seed: u64,
     faults: &Faults,
+    arms: &ArmDrivers,
+) -> Result<ArmHand> {
+    assemble_inputs(s, seed, faults, arms, None)
+}
+
+/// [`assemble`], `recorded` replacing the simulated operator with a recording's device
+/// readings (a replay).
+fn assemble_inputs(
+    s: &ArmHandScenario,
+    seed: u64,
+    faults: &Faults,
+    arms: &ArmDrivers,
     recorded: Option<Box<replay::Recorded>>,
 ) -> Result<ArmHand> {
     faults
@@ -236,7 +242,13 @@ fn assemble(
         SVector::from_fn(|j, _| lim[j].velocity),
         deg6(a.acceleration_limit_deg_s2),
     )?;
-    let driver = FaultyArm::new(tx60(home, &chain)?, faults.plan("arm"));
+    let slot = ArmSlot {
+        index: 0,
+        name: "arm",
+        home,
+        chain: &chain,
+    };
+    let driver = FaultyArm::new(arms.make(&slot, || tx60(home, &chain))?, faults.plan("arm"));
     let arm = Supervisor::new(driver, limits, dt, s.control.watchdog_s)?;
     let m = &s.spacemouse;
     let filter = Butterworth::lowpass(m.filter_order, m.cutoff_hz, s.control.rate_hz)
@@ -683,7 +695,7 @@ pub fn run(
 ) -> Result<ArmHandSummary> {
     let s = ArmHandScenario::parse(text, origin)?;
     let seed = opts.seed.unwrap_or(s.seed);
-    let mut a = assemble(&s, seed, &opts.faults, None)?;
+    let mut a = assemble(&s, seed, &opts.faults, &opts.arms)?;
     let info = recording_info(&a, text, origin, &s.name, seed);
     let out = run_on_runtime(
         &mut a,

@@ -12,7 +12,7 @@ use gauntlet_runtime::{Fault, Faults, Pacing, Stop};
 
 use super::operator::{BUTTONS, Readings};
 use super::streams::topics;
-use super::{ArmHandScenario, Inputs, assemble};
+use super::{ArmHandScenario, Inputs, assemble_inputs};
 use crate::replay::{Recording, ReplayReport};
 
 /// A recording's inputs and commands, as the replayed scenario consumes them.
@@ -144,7 +144,13 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
         halt_at: rec.halt_started_s(),
         report: ReplayReport::new(rec)?,
     };
-    let mut a = assemble(&s, seed, &faults, Some(Box::new(recorded)))?;
+    let mut a = assemble_inputs(
+        &s,
+        seed,
+        &faults,
+        &Default::default(),
+        Some(Box::new(recorded)),
+    )?;
     let end = gauntlet_runtime::run(
         &mut a,
         Pacing::Simulated,

@@ -20,7 +20,7 @@ fn the_embedded_scenario_parses_and_unknown_keys_are_refused_by_name() {
 #[test]
 fn button_4_selects_the_next_preshape_and_buttons_2_and_3_take_the_selected_one() {
     let s = ArmHandScenario::parse(ARM_HAND_SCENARIO, "embedded").expect("parses");
-    let mut a = assemble(&s, 1, &Faults::default(), None).expect("assembles");
+    let mut a = assemble(&s, 1, &Faults::default(), &Default::default()).expect("assembles");
     let names: Vec<String> = a.preshapes.iter().map(|p| p.name.clone()).collect();
     assert_eq!(names, gauntlet_hands::SEED001_PRESHAPES);
     // The run starts with the scenario's `hand.preshape` selected.
@@ -68,7 +68,7 @@ fn the_guard_sees_the_drawer_tray_where_it_is_as_pinocchio_and_coal_do() {
     ))
     .expect("fixture");
     let s = ArmHandScenario::parse(ARM_HAND_DRAWER_SCENARIO, "embedded").expect("parses");
-    let mut a = assemble(&s, 1, &Faults::default(), None).expect("assembles");
+    let mut a = assemble(&s, 1, &Faults::default(), &Default::default()).expect("assembles");
     assert_eq!(a.tray.parts.len(), 7);
     let samples = fixture["samples"].as_array().expect("samples");
     assert!(samples.len() >= 50);

@@ -41,6 +41,7 @@ pub const DUAL_ARM: &str = "dual-arm";
 /// Name of seed 002's scenario with its hands.
 pub const DUAL_HAND: &str = "dual-hand";
 
+use super::arm::{Arm, ArmDrivers, ArmSlot};
 use super::{RunOptions, run_on_runtime};
 use config::{ArmConfig, SceneConfig, tracker_model};
 use operator::HandOperator;
@@ -139,8 +140,8 @@ fn tx90(q: SVector<f64, 6>, chain: &Chain) -> Result<SimArm> {
         .context("the TX90's chain has not six joints")
 }
 
-/// One arm's servo: a simulated arm behind its fault plan.
-pub type Servo = PoseServo<FaultyArm<SimArm>>;
+/// One arm's servo: its driver (simulated, or handed in) behind its fault plan.
+pub type Servo = PoseServo<FaultyArm<Arm>>;
 
 /// Where an arm's TCP (a hand's palm) is in the world, from its measured joints.
 fn tcp_in_world(servo: &Servo) -> Isometry3<f64> {
@@ -151,12 +152,13 @@ fn tcp_in_world(servo: &Servo) -> Isometry3<f64> {
 /// (`--fault DEVICE:…`); in `dual-hand` the gloves too (`a-glove`, `b-glove`).
 pub const DEVICES: ([&str; 2], [&str; 2]) = (["a-tracker", "b-tracker"], ["a-arm", "b-arm"]);
 
-/// The guard over both arms, the arms' servos at home (their drivers failing as `faults` say)
-/// and their trackers.
-pub fn build(
+/// The guard over both arms, the arms' servos at home (their drivers, `arms`' or the
+/// simulated ones, failing as `faults` say) and their trackers.
+pub fn assemble_arms(
     s: &DualScenario,
     seed: u64,
     faults: &Faults,
+    arms: &ArmDrivers,
 ) -> Result<(ConfigurationGuard<6>, Vec<Servo>, Vec<SimTracker>)> {
     let mut streams = DEVICES.0.to_vec();
     if s.hands.is_some() {
@@ -187,11 +189,17 @@ pub fn build(
             deg6(a.acceleration_limit_deg_s2),
         )?;
         let home = deg6(a.home_deg);
-        let sim = match s.robot {
-            DualRobot::Ur3e => SimArm::ur3e(home),
-            DualRobot::Tx90 => tx90(home, &chain)?,
+        let slot = ArmSlot {
+            index: k,
+            name: ARMS[k],
+            home,
+            chain: &chain,
         };
-        let driver = FaultyArm::new(sim, faults.plan(&format!("{}-arm", ARMS[k])));
+        let arm = arms.make(&slot, || match s.robot {
+            DualRobot::Ur3e => Ok(SimArm::ur3e(home)),
+            DualRobot::Tx90 => tx90(home, &chain),
+        })?;
+        let driver = FaultyArm::new(arm, faults.plan(&format!("{}-arm", ARMS[k])));
         let arm = Supervisor::new(driver, limits, dt, s.control.watchdog_s)?;
         let config = PoseServoConfig {
             base_in_world: base_in_world(a),
@@ -214,14 +222,15 @@ pub fn build(
     Ok((guard, servos, trackers))
 }
 
-/// Assemble the scenario for `seed`.
-pub fn assemble(s: &DualScenario, seed: u64) -> Result<DualArm> {
-    assemble_with_faults(s, seed, &Faults::default())
-}
-
-/// Assemble the scenario for `seed`, its devices failing as `faults` say.
-pub fn assemble_with_faults(s: &DualScenario, seed: u64, faults: &Faults) -> Result<DualArm> {
-    let (guard, servos, trackers) = build(s, seed, faults)?;
+/// Assemble the scenario for `seed`, its devices failing as `faults` say, its arms driven by
+/// `arms`' drivers (the simulated ones by default).
+pub fn assemble(
+    s: &DualScenario,
+    seed: u64,
+    faults: &Faults,
+    arms: &ArmDrivers,
+) -> Result<DualArm> {
+    let (guard, servos, trackers) = assemble_arms(s, seed, faults, arms)?;
     let tracker_faults = ARMS
         .iter()
         .map(|a| faults.plan(&format!("{a}-tracker")))
@@ -502,7 +511,7 @@ pub fn run(
 ) -> Result<DualSummary> {
     let s = DualScenario::parse(text, origin)?;
     let seed = opts.seed.unwrap_or(s.seed);
-    let mut a = assemble_with_faults(&s, seed, &opts.faults)?;
+    let mut a = assemble(&s, seed, &opts.faults, &opts.arms)?;
     let info = recording_info(&a, text, origin, &s.name, seed);
     let out = run_on_runtime(
         &mut a,

@@ -10,7 +10,7 @@ use gauntlet_core::{NullTap, TrackerSample, pose_from_values};
 use gauntlet_record::{ButtonsMsg, EventMsg, JointStateMsg, PoseMsg};
 
 use super::hands::{HANDS, Hands};
-use super::{ARMS, DualScenario, arm_topic, build};
+use super::{ARMS, DualScenario, arm_topic};
 use crate::replay::{Recording, ReplayReport};
 
 /// What the walk over the file found, in file order.
@@ -75,7 +75,8 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     if let Some(e) = bad {
         bail!("{}: {e}", rec.origin);
     }
-    let (mut guard, mut servos, _) = build(&s, seed, &Default::default())?;
+    let (mut guard, mut servos, _) =
+        super::assemble_arms(&s, seed, &Default::default(), &Default::default())?;
     let dt = 1.0 / s.control.rate_hz;
     let tcps = |servos: &[super::Servo]| [0, 1].map(|k| super::tcp_in_world(&servos[k]));
     let mut hands = match &s.hands {

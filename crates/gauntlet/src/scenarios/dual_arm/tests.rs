@@ -32,7 +32,7 @@ proptest! {
     ) {
         // The grippers' guard, or dual-hand's (arm A's SAH as two boxes).
         let s = if hands { hand_scenario() } else { scenario() };
-        let (mut guard, mut arms, mut trackers) = build(&s, seed, &Default::default()).expect("builds");
+        let (mut guard, mut arms, mut trackers) = assemble_arms(&s, seed, &Default::default(), &Default::default()).expect("builds");
         let dt = 1.0 / s.control.rate_hz;
         let start = hand_start();
         let mut hand = start;
@@ -140,7 +140,8 @@ fn each_hand_mount_matches_the_hand_and_the_glove_postures_it_carries() {
     use gauntlet_hands::{HandModel, JointMap, kin};
     let s = hand_scenario();
     let h = s.hands.as_ref().expect("hands");
-    let (_, servos, _) = build(&s, 1, &Default::default()).expect("builds");
+    let (_, servos, _) =
+        assemble_arms(&s, 1, &Default::default(), &Default::default()).expect("builds");
     for (k, (hand, table, palm_link)) in hands::HANDS.iter().enumerate() {
         let model = HandModel::embedded(hand).expect("model");
         let (map, _) = JointMap::embedded(table).expect("table");

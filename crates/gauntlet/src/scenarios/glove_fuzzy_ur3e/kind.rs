@@ -5,7 +5,7 @@ use gauntlet_runtime::Progress;
 
 use super::{DEVICES, NAME, replay, run, text};
 use crate::config::{DEFAULT_SCENARIO, Loaded, Scenario};
-use crate::scenarios::{Named, Ran, RunOptions, ScenarioFile, ScenarioKind, ran};
+use crate::scenarios::{Asked, Named, Ran, RunOptions, ScenarioFile, ScenarioKind, ran};
 
 /// Seed 000's scenario kind.
 pub struct Kind;
@@ -45,7 +45,7 @@ impl ScenarioKind for Kind {
     }
 
     /// Seed 000's scenario takes `--robot` and `--controller`.
-    fn refuse(&self, _opts: &RunOptions, _name: &str) -> Result<()> {
+    fn refuse(&self, _asked: &Asked, _name: &str) -> Result<()> {
         Ok(())
     }
 

@@ -18,13 +18,11 @@ use anyhow::{Context, Result, bail};
 use gauntlet_core::{
     ArmDriver, GLOVE_CHANNELS, GloveSource, Hand, JointVelocityCommand, Stage, Tap,
 };
-use gauntlet_drivers::ur::{UrOptions, UrRtdeArm};
 use gauntlet_kinematics::Chain;
 use gauntlet_mapping::{ARM_JOINTS, Gripper, IntentMapper, JointVelocityController};
 use gauntlet_runtime::{Faults, FaultyArm, FaultyGlove};
 
-use super::arm::{Arm, RobotTarget};
-use gauntlet_net::{Credentials, ZenohArm};
+use super::arm::{Arm, ArmDrivers, ArmSlot};
 use gauntlet_safety::collision::{CollisionChecker, SceneBox};
 use gauntlet_safety::guard::{ConfigurationGuard, GuardConfig, Workspace};
 use gauntlet_safety::{ArmLimits, Supervisor};
@@ -32,7 +30,6 @@ use gauntlet_servo::GuardedJoints;
 use gauntlet_signal::{Butterworth, Calibration, ChannelRange};
 use gauntlet_sim::{Action, OperatorConfig, SimArm, SimGlove, SimOperator, SpeedCurve, Workcell};
 use nalgebra::{Point3, SVector};
-use std::time::Duration;
 
 use crate::config::Loaded;
 use crate::pipeline::Pipeline;
@@ -73,23 +70,6 @@ pub struct Assembly<C> {
 /// (`--fault DEVICE:…`).
 pub const DEVICES: ([&str; 2], [&str; 1]) = (["left-glove", "right-glove"], ["arm"]);
 
-/// Check that the robot at `url` stands at `home` (the task starts there).
-fn at_home(arm: &impl ArmDriver<6>, url: &str, home: &SVector<f64, 6>) -> Result<()> {
-    let q = arm.state().position;
-    for j in 0..6 {
-        if (q[j] - home[j]).abs() > 0.05 {
-            bail!(
-                "--robot {url}: joint {} is at {:.1} deg, but the task starts at its home pose \
-                 {:.1} deg (`task.home_deg`); move the robot there first",
-                j + 1,
-                q[j].to_degrees(),
-                home[j].to_degrees()
-            );
-        }
-    }
-    Ok(())
-}
-
 /// The robot's half of the scenario: the arm (simulated, or a UR over RTDE) behind the
 /// supervisor and the configuration guard, the chain, and the task's points. It is all a robot
 /// needs without its operator: `gauntlet robot` builds only this.
@@ -110,12 +90,9 @@ pub struct RobotSide {
     pub dt: f64,
 }
 
-/// Build the robot's half of the scenario, driving `robot` (`ur://HOST[:PORT]`) if given.
-pub fn robot_side(
-    loaded: &Loaded,
-    faults: &Faults,
-    robot: Option<&RobotTarget>,
-) -> Result<RobotSide> {
+/// Build the robot's half of the scenario, its arm driven by `arms`' driver (the simulated
+/// UR3e by default).
+pub fn robot_side(loaded: &Loaded, faults: &Faults, arms: &ArmDrivers) -> Result<RobotSide> {
     let s = &loaded.scenario;
     let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
         .with_context(|| format!("robot description {}", loaded.urdf.1))?;
@@ -160,22 +137,15 @@ pub fn robot_side(
     )?;
     let dt = 1.0 / s.control.rate_hz;
     let home = deg(s.task.home_deg);
-    let driver = match robot {
-        None => Arm::Sim(SimArm::ur3e(home)),
-        Some(RobotTarget::Ur(url)) => {
-            let options = UrOptions::from_url(url).map_err(anyhow::Error::msg)?;
-            let arm = UrRtdeArm::connect(options).with_context(|| format!("--robot {url}"))?;
-            at_home(&arm, url, &home)?;
-            Arm::Ur(Box::new(arm))
-        }
-        Some(RobotTarget::Zenoh { url, credentials }) => {
-            let who = Credentials::from_file(credentials).context("--credentials")?;
-            let arm = ZenohArm::connect(&RobotTarget::endpoint(url), &who, Duration::from_secs(5))
-                .with_context(|| format!("--robot {url}"))?;
-            at_home(&arm, url, &home)?;
-            Arm::Net(Box::new(arm))
-        }
-    };
+    let driver = arms.make(
+        &ArmSlot {
+            index: 0,
+            name: "arm",
+            home,
+            chain: &chain,
+        },
+        || Ok(SimArm::ur3e(home)),
+    )?;
     let arm = Supervisor::new(
         FaultyArm::new(driver, faults.plan("arm")),
         limits,
@@ -251,33 +221,15 @@ pub fn robot_side(
     })
 }
 
-/// Build the scenario with controller `C`.
+/// Build the scenario with controller `C`, its devices failing as `faults` say, its arm driven
+/// by `arms`' driver (the simulated UR3e by default; a handed-in one must stand at the task's
+/// home pose).
 pub fn assemble<C: JointVelocityController>(
-    loaded: &Loaded,
-    controller: C,
-    seed: u64,
-) -> Result<Assembly<C>> {
-    assemble_with_faults(loaded, controller, seed, &Faults::default())
-}
-
-/// Build the scenario with controller `C`, its devices failing as `faults` say.
-pub fn assemble_with_faults<C: JointVelocityController>(
-    loaded: &Loaded,
-    controller: C,
-    seed: u64,
-    faults: &Faults,
-) -> Result<Assembly<C>> {
-    assemble_on(loaded, controller, seed, faults, None)
-}
-
-/// Build the scenario driving `robot` (`ur://HOST[:PORT]`) instead of the simulated arm, if
-/// given: the robot must stand at the task's home pose.
-pub fn assemble_on<C: JointVelocityController>(
     loaded: &Loaded,
     mut controller: C,
     seed: u64,
     faults: &Faults,
-    robot: Option<&RobotTarget>,
+    arms: &ArmDrivers,
 ) -> Result<Assembly<C>> {
     faults
         .check(&DEVICES.0, &DEVICES.1)
@@ -291,7 +243,7 @@ pub fn assemble_on<C: JointVelocityController>(
         target,
         home,
         dt,
-    } = robot_side(loaded, faults, robot)?;
+    } = robot_side(loaded, faults, arms)?;
     let filter = Butterworth::lowpass(s.filter.order, s.filter.cutoff_hz, s.glove.rate_hz)
         .context("`[filter]`")?;
     let calibration = Calibration::from_toml(&loaded.calibration.0, &loaded.calibration.1)?;

@@ -7,9 +7,12 @@ use gauntlet_core::{GLOVE_CHANNELS, GloveSample, NullTap};
 use gauntlet_mapping::{Fuzzy, JointVelocityController, Piecewise};
 use gauntlet_record::{JointStateMsg, topic};
 
+use gauntlet_runtime::Faults;
+
 use super::assemble;
 use crate::config::{ControllerKind, Loaded};
 use crate::replay::{Recording, ReplayReport};
+use crate::scenarios::ArmDrivers;
 
 /// Rebuild seed 000's recorded scenario, refusing a recording of another format version.
 pub fn recorded_scenario(rec: &Recording) -> Result<(Loaded, ControllerKind, u64)> {
@@ -89,7 +92,13 @@ fn drive<C: JointVelocityController>(
     halt_started_s: Option<f64>,
     report: &mut ReplayReport,
 ) -> Result<()> {
-    let mut a = assemble(loaded, controller, seed)?;
+    let mut a = assemble(
+        loaded,
+        controller,
+        seed,
+        &Faults::default(),
+        &ArmDrivers::default(),
+    )?;
     let halt = halt_started_s.unwrap_or(f64::INFINITY);
     for e in events {
         match e {

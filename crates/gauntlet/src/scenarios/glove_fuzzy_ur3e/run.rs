@@ -11,9 +11,8 @@ use gauntlet_servo::GuardCounts;
 use nalgebra::Point3;
 use serde::Serialize;
 
-use super::{Assembly, assemble_on, deg};
+use super::{Assembly, assemble, deg};
 use crate::config::{ControllerKind, Loaded};
-use crate::scenarios::arm::RobotTarget;
 use crate::scenarios::{RunOptions, run_on_runtime};
 
 /// What a run measured.
@@ -217,13 +216,7 @@ fn run_with<C: JointVelocityController>(
 ) -> Result<Summary> {
     let name = controller.name();
     let seed = opts.seed.unwrap_or(loaded.scenario.seed);
-    let target = match &opts.robot {
-        Some(url) => {
-            Some(RobotTarget::parse(url, opts.credentials.as_deref()).map_err(anyhow::Error::msg)?)
-        }
-        None => None,
-    };
-    let mut a = assemble_on(loaded, controller, seed, &opts.faults, target.as_ref())?;
+    let mut a = assemble(loaded, controller, seed, &opts.faults, &opts.arms)?;
     let scene = || {
         let chain = Chain::from_urdf(&loaded.urdf.0, "base_link", "tcp")
             .with_context(|| format!("robot description {}", loaded.urdf.1))?;
