@@ -38,7 +38,7 @@ impl ControllerKind {
 /// A scenario file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Scenario {
+pub struct GloveScenario {
     /// Scenario name.
     pub name: String,
     /// Simulation seed.
@@ -169,7 +169,7 @@ pub struct Task {
 #[derive(Debug, Clone)]
 pub struct Loaded {
     /// The parsed scenario.
-    pub scenario: Scenario,
+    pub scenario: GloveScenario,
     /// Scenario text and where it came from.
     pub text: (String, String),
     /// Rule base text and where it came from.
@@ -269,7 +269,7 @@ pub(crate) fn parse_checked<T: serde::de::DeserializeOwned>(
     Ok(s)
 }
 
-impl Scenario {
+impl GloveScenario {
     /// Parse scenario text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
         parse_checked(text, origin, Self::check)
@@ -381,7 +381,7 @@ impl Loaded {
     /// A scenario from its text; the files it names are read from `dir` (or the working
     /// directory).
     pub fn from_text(text: &str, origin: &str, dir: Option<&Path>) -> Result<Self> {
-        let scenario = Scenario::parse(text, origin)?;
+        let scenario = GloveScenario::parse(text, origin)?;
         let load = |p: &Option<PathBuf>, embedded: &str, what: &str| -> Result<(String, String)> {
             match p {
                 None => Ok((embedded.to_owned(), format!("embedded {what}"))),
@@ -429,7 +429,7 @@ impl Loaded {
         origin: &str,
     ) -> Result<Self> {
         Ok(Self {
-            scenario: Scenario::parse(scenario, origin)?,
+            scenario: GloveScenario::parse(scenario, origin)?,
             text: (scenario.to_owned(), origin.to_owned()),
             fll: (fll.to_owned(), format!("{origin}: rule base")),
             urdf: (urdf.to_owned(), format!("{origin}: robot description")),
@@ -445,7 +445,7 @@ mod tests {
     #[test]
     fn unknown_keys_are_refused_by_name() {
         let text = DEFAULT_SCENARIO.replace("[loop]\n", "[loop]\nrate_hz_typo = 3\n");
-        let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
+        let e = format!("{:#}", GloveScenario::parse(&text, "x.toml").unwrap_err());
         assert!(e.contains("rate_hz_typo") && e.contains("x.toml"), "{e}");
     }
 
@@ -457,7 +457,7 @@ mod tests {
             .filter(|l| !l.starts_with("acceleration_limit_deg_s2"))
             .map(|l| format!("{l}\n"))
             .collect();
-        let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
+        let e = format!("{:#}", GloveScenario::parse(&text, "x.toml").unwrap_err());
         assert!(e.contains("acceleration_limit_deg_s2"), "{e}");
     }
 
@@ -477,7 +477,7 @@ mod tests {
         ] {
             assert!(DEFAULT_SCENARIO.contains(from), "{from}");
             let text = DEFAULT_SCENARIO.replacen(from, to, 1);
-            let e = format!("{:#}", Scenario::parse(&text, "x.toml").expect_err(to));
+            let e = format!("{:#}", GloveScenario::parse(&text, "x.toml").expect_err(to));
             assert!(e.contains(&format!("`{key}`")), "{to}: {e}");
         }
     }
@@ -485,14 +485,14 @@ mod tests {
     #[test]
     fn out_of_range_values_name_the_key() {
         let text = DEFAULT_SCENARIO.replace("watchdog_s = 0.1", "watchdog_s = -1");
-        let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
+        let e = format!("{:#}", GloveScenario::parse(&text, "x.toml").unwrap_err());
         assert!(e.contains("loop.watchdog_s") && e.contains("-1"), "{e}");
         let text =
             DEFAULT_SCENARIO.replace("speed_scale_deg_s = [30.0,", "speed_scale_deg_s = [nan,");
-        let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
+        let e = format!("{:#}", GloveScenario::parse(&text, "x.toml").unwrap_err());
         assert!(e.contains("speed_scale_deg_s[0]"), "{e}");
         let text = DEFAULT_SCENARIO.replace("controller = \"fuzzy\"", "controller = \"pid\"");
-        let e = format!("{:#}", Scenario::parse(&text, "x.toml").unwrap_err());
+        let e = format!("{:#}", GloveScenario::parse(&text, "x.toml").unwrap_err());
         assert!(e.contains("pid"), "{e}");
     }
 }

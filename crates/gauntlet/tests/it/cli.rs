@@ -39,7 +39,7 @@ fn help_lists_the_subcommands() {
 fn show_default_config_prints_a_loadable_scenario() {
     let (code, out, _) = gauntlet(&["run", "--show-default-config"], "");
     assert_eq!(code, 0);
-    gauntlet::config::Scenario::parse(&out, "printed").expect("parses");
+    gauntlet::config::GloveScenario::parse(&out, "printed").expect("parses");
 }
 
 #[test]

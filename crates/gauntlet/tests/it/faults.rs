@@ -27,7 +27,7 @@ fn opts(path: &Path, faults: &[&str]) -> RunOptions {
 }
 
 /// Seed 000 for 14 s (the arm is moving from about 2 s on), with `faults`.
-fn glove_run(name: &str, faults: &[&str]) -> (glove_fuzzy_ur3e::Summary, PathBuf) {
+fn glove_run(name: &str, faults: &[&str]) -> (glove_fuzzy_ur3e::GloveSummary, PathBuf) {
     let path = temp(name);
     let loaded = Loaded::embedded()
         .and_then(|l| l.with_time_limit(14.0))

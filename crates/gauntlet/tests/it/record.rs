@@ -26,7 +26,7 @@ fn short(seconds: f64) -> Loaded {
         .expect("loads")
 }
 
-fn record(loaded: &Loaded, path: &Path) -> gauntlet::scenarios::glove_fuzzy_ur3e::Summary {
+fn record(loaded: &Loaded, path: &Path) -> gauntlet::scenarios::glove_fuzzy_ur3e::GloveSummary {
     let opts = RunOptions {
         record: Some(path.to_owned()),
         ..RunOptions::default()

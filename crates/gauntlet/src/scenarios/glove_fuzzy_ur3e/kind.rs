@@ -4,7 +4,7 @@ use anyhow::Result;
 use gauntlet_runtime::Progress;
 
 use super::{DEVICES, NAME, replay, run, text};
-use crate::config::{DEFAULT_SCENARIO, Loaded, Scenario};
+use crate::config::{DEFAULT_SCENARIO, GloveScenario, Loaded};
 use crate::scenarios::{Asked, Named, Ran, RunOptions, ScenarioFile, ScenarioKind, ran};
 
 /// Seed 000's scenario kind.
@@ -41,7 +41,7 @@ impl ScenarioKind for Kind {
     }
 
     fn check(&self, text: &str, origin: &str) -> Result<()> {
-        Scenario::parse(text, origin).map(drop)
+        GloveScenario::parse(text, origin).map(drop)
     }
 
     /// Seed 000's scenario takes `--robot` and `--controller`.

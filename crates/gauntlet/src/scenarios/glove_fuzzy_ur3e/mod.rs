@@ -8,7 +8,7 @@ mod run;
 mod text;
 
 pub use kind::Kind;
-pub use run::{Summary, SupervisorCounts, recording_info, run, streams};
+pub use run::{GloveSummary, SupervisorCounts, recording_info, run, streams};
 pub use text::summary_text;
 
 /// Name of seed 000's scenario.
@@ -39,7 +39,7 @@ pub(crate) fn deg(v: [f64; 6]) -> SVector<f64, 6> {
 }
 
 /// Everything a run needs, assembled and validated.
-pub struct Assembly<C> {
+pub struct Glove<C> {
     /// Operator-side pipeline.
     pub pipeline: Pipeline<C>,
     /// The simulated arm behind the configuration guard and the supervisor.
@@ -230,7 +230,7 @@ pub fn assemble<C: JointVelocityController>(
     seed: u64,
     faults: &Faults,
     arms: &ArmDrivers,
-) -> Result<Assembly<C>> {
+) -> Result<Glove<C>> {
     faults
         .check(&DEVICES.0, &DEVICES.1)
         .map_err(anyhow::Error::msg)?;
@@ -333,7 +333,7 @@ pub fn assemble<C: JointVelocityController>(
         scale,
         seed ^ 33,
     );
-    Ok(Assembly {
+    Ok(Glove {
         pipeline,
         joints,
         gloves,
@@ -353,7 +353,7 @@ pub fn assemble<C: JointVelocityController>(
     })
 }
 
-impl<C: JointVelocityController> Assembly<C> {
+impl<C: JointVelocityController> Glove<C> {
     /// The world before the control step: the operator watches the arm and moves; the
     /// gloves sense the hands.
     pub fn world_step(&mut self, t: f64) {
@@ -421,7 +421,7 @@ impl<C: JointVelocityController> Assembly<C> {
     }
 }
 
-impl<C: JointVelocityController> gauntlet_runtime::Scenario for Assembly<C> {
+impl<C: JointVelocityController> gauntlet_runtime::Scenario for Glove<C> {
     fn period_s(&self) -> f64 {
         self.dt
     }

@@ -11,13 +11,13 @@ use gauntlet_servo::GuardCounts;
 use nalgebra::Point3;
 use serde::Serialize;
 
-use super::{Assembly, assemble, deg};
+use super::{Glove, assemble, deg};
 use crate::config::{ControllerKind, Loaded};
 use crate::scenarios::{RunOptions, run_on_runtime};
 
 /// What a run measured.
 #[derive(Debug, Clone, Serialize)]
-pub struct Summary {
+pub struct GloveSummary {
     /// Scenario name.
     pub scenario: String,
     /// Controller used.
@@ -196,7 +196,7 @@ pub fn recording_info(loaded: &Loaded, kind: ControllerKind, seed: u64) -> Resul
 }
 
 /// Run the scenario to completion and summarise.
-pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut dyn Progress) -> Result<Summary> {
+pub fn run(loaded: &Loaded, opts: RunOptions, progress: &mut dyn Progress) -> Result<GloveSummary> {
     let kind = opts.controller.unwrap_or(loaded.scenario.controller);
     match kind {
         ControllerKind::Fuzzy => {
@@ -213,7 +213,7 @@ fn run_with<C: JointVelocityController>(
     controller: C,
     opts: &RunOptions,
     progress: &mut dyn Progress,
-) -> Result<Summary> {
+) -> Result<GloveSummary> {
     let name = controller.name();
     let seed = opts.seed.unwrap_or(loaded.scenario.seed);
     let mut a = assemble(loaded, controller, seed, &opts.faults, &opts.arms)?;
@@ -233,7 +233,7 @@ fn run_with<C: JointVelocityController>(
     let out = run_on_runtime(&mut a, opts, info, scene, progress, |a, run| {
         summarise(loaded, a, name, seed, run)
     })?;
-    Ok(Summary {
+    Ok(GloveSummary {
         recording: out.recording,
         recording_error: out.recording_error,
         ..out.summary
@@ -242,11 +242,11 @@ fn run_with<C: JointVelocityController>(
 
 fn summarise<C: JointVelocityController>(
     loaded: &Loaded,
-    a: &Assembly<C>,
+    a: &Glove<C>,
     controller: &'static str,
     seed: u64,
     run: &RunStats,
-) -> Summary {
+) -> GloveSummary {
     let s = &loaded.scenario;
     let w = a.workcell.state();
     let placement_error_mm = (w.object_in_world - a.target).norm() * 1e3;
@@ -278,7 +278,7 @@ fn summarise<C: JointVelocityController>(
     };
     let m = &a.metrics;
     let rms = |j: usize| (m.jerk_sq[j] / m.jerk_n.max(1) as f64).sqrt().to_degrees();
-    Summary {
+    GloveSummary {
         scenario: s.name.clone(),
         controller,
         seed,

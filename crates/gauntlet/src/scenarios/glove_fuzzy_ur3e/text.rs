@@ -1,10 +1,10 @@
 //! What `gauntlet run glove-fuzzy-ur3e` prints.
 
-use super::Summary;
+use super::GloveSummary;
 use crate::text::{control_step, out, task_line};
 
 /// The summary of a `glove-fuzzy-ur3e` run, as printed.
-pub fn summary_text(s: &Summary) -> String {
+pub fn summary_text(s: &GloveSummary) -> String {
     let mut text = String::new();
     let t = &mut text;
     let row = |v: &[f64; 6], digits: usize| {
