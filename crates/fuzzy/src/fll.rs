@@ -78,6 +78,209 @@ struct PendingRule {
     text: String,
 }
 
+/// One `key: value` line of a section, with what reading its value needs.
+struct Line<'a> {
+    cx: &'a Ctx<'a>,
+    ln: usize,
+    /// The value's column.
+    vcol: usize,
+    key: &'a str,
+    value: &'a str,
+}
+
+impl Line<'_> {
+    fn err(&self, m: String) -> FuzzyError {
+        self.cx.err(self.ln, self.vcol, m)
+    }
+
+    fn unknown(&self) -> FuzzyError {
+        self.err(format!("unknown key `{}` here", self.key))
+    }
+
+    fn boolean(&self) -> Result<bool, FuzzyError> {
+        match self.value {
+            "true" => Ok(true),
+            "false" => Ok(false),
+            v => Err(self.err(format!("`{}` must be true or false, found `{v}`", self.key))),
+        }
+    }
+
+    fn num(&self, t: Tok<'_>) -> Result<f64, FuzzyError> {
+        parse_number(t.text).ok_or_else(|| {
+            self.cx.err(
+                self.ln,
+                t.col,
+                format!("expected a number, found `{}`", t.text),
+            )
+        })
+    }
+
+    fn range(&self) -> Result<(f64, f64), FuzzyError> {
+        let value = self.value;
+        let t = tokens(value, self.vcol);
+        if t.len() != 2 {
+            return Err(self.err(format!("`range` needs two numbers, found `{value}`")));
+        }
+        let (a, b) = (self.num(t[0])?, self.num(t[1])?);
+        // An empty range (`0 0`) is fuzzylite's for outputs that only weighted defuzzifiers
+        // read (e.g. its `juggler` example).
+        if !(a.is_finite() && b.is_finite() && a <= b) {
+            return Err(self.err(format!(
+                "range `{value}` must be finite with minimum not above maximum"
+            )));
+        }
+        Ok((a, b))
+    }
+
+    fn term(&self) -> Result<Term, FuzzyError> {
+        let (value, vcol, ln) = (self.value, self.vcol, self.ln);
+        let t = tokens(value, vcol);
+        let (Some(name), Some(class)) = (t.first(), t.get(1)) else {
+            return Err(self.err(format!(
+                "`term` needs a name, a class and parameters, found `{value}`"
+            )));
+        };
+        if !Term::CLASSES.contains(&class.text) {
+            // Checked before the parameters, so `Function sin(x)` names the class.
+            return Err(self.cx.err(
+                ln,
+                class.col,
+                format!(
+                    "term class `{}` is not supported (supported: {})",
+                    class.text,
+                    Term::CLASSES.join(", ")
+                ),
+            ));
+        }
+        if class.text == "Function" {
+            // The rest of the line is the formula, as fuzzylite reads it.
+            let formula = value[class.col - vcol + class.text.len()..].trim();
+            return Term::function(name.text, formula).map_err(|m| {
+                self.cx
+                    .err(ln, class.col, format!("term `{}`: {m}", name.text))
+            });
+        }
+        let params = t[2..]
+            .iter()
+            .map(|p| self.num(*p))
+            .collect::<Result<Vec<_>, _>>()?;
+        if let Some((i, _)) = params.iter().enumerate().find(|(_, p)| p.is_nan()) {
+            return Err(self.cx.err(
+                ln,
+                t[2 + i].col,
+                format!("term `{}` has a NaN parameter", name.text),
+            ));
+        }
+        Term::from_parameters(name.text, class.text, &params)
+            .map_err(|m| self.cx.err(ln, class.col, m))
+    }
+
+    fn tnorm(&self) -> Result<Option<TNorm>, FuzzyError> {
+        let value = self.value;
+        if value == "none" || value.is_empty() {
+            return Ok(None);
+        }
+        TNorm::from_name(value).map(Some).ok_or_else(|| {
+            let all: Vec<&str> = TNorm::ALL.iter().map(|t| t.name()).collect();
+            self.err(format!(
+                "unknown T-norm `{value}` (supported: {}, none)",
+                all.join(", ")
+            ))
+        })
+    }
+
+    fn snorm(&self) -> Result<Option<SNorm>, FuzzyError> {
+        let value = self.value;
+        if value == "none" || value.is_empty() {
+            return Ok(None);
+        }
+        SNorm::from_name(value).map(Some).ok_or_else(|| {
+            let all: Vec<&str> = SNorm::ALL.iter().map(|t| t.name()).collect();
+            self.err(format!(
+                "unknown S-norm `{value}` (supported: {}, none)",
+                all.join(", ")
+            ))
+        })
+    }
+
+    fn defuzzifier(&self) -> Result<Option<Defuzzifier>, FuzzyError> {
+        let mut parts = self.value.split_whitespace();
+        Ok(match parts.next() {
+            None | Some("none") => None,
+            Some(class) => {
+                let parameter = parts.next();
+                if let Some(extra) = parts.next() {
+                    return Err(self.err(format!("unexpected `{extra}` after the defuzzifier")));
+                }
+                Some(Defuzzifier::from_fll(class, parameter).map_err(|m| self.err(m))?)
+            }
+        })
+    }
+
+    /// A key of an `InputVariable:` section.
+    fn input(&self, v: &mut InputVariable) -> Result<(), FuzzyError> {
+        match self.key {
+            "description" => v.description = self.value.to_owned(),
+            "enabled" => v.enabled = self.boolean()?,
+            "range" => v.range = self.range()?,
+            "lock-range" => v.lock_range = self.boolean()?,
+            "term" => v.terms.push(self.term()?),
+            _ => return Err(self.unknown()),
+        }
+        Ok(())
+    }
+
+    /// A key of an `OutputVariable:` section.
+    fn output(&self, v: &mut OutputVariable) -> Result<(), FuzzyError> {
+        let value = self.value;
+        match self.key {
+            "description" => v.description = value.to_owned(),
+            "enabled" => v.enabled = self.boolean()?,
+            "range" => v.range = self.range()?,
+            "lock-range" => v.lock_range = self.boolean()?,
+            "lock-previous" => v.lock_previous = self.boolean()?,
+            "term" => v.terms.push(self.term()?),
+            "aggregation" => v.aggregation = self.snorm()?,
+            "default" => {
+                v.default = parse_number(value).ok_or_else(|| {
+                    self.err(format!("`default` must be a number, found `{value}`"))
+                })?
+            }
+            "defuzzifier" => v.defuzzifier = self.defuzzifier()?,
+            _ => return Err(self.unknown()),
+        }
+        Ok(())
+    }
+
+    /// A key of a `RuleBlock:` section (block `b`); its rules wait in `pending` until every
+    /// variable is known.
+    fn block(
+        &self,
+        b: usize,
+        block: &mut RuleBlock,
+        pending: &mut Vec<PendingRule>,
+    ) -> Result<(), FuzzyError> {
+        match self.key {
+            "description" => block.description = self.value.to_owned(),
+            "enabled" => block.enabled = self.boolean()?,
+            "conjunction" => block.conjunction = self.tnorm()?,
+            "disjunction" => block.disjunction = self.snorm()?,
+            "implication" => block.implication = self.tnorm()?,
+            "activation" => {
+                block.activation = parse_activation(self.value).map_err(|m| self.err(m))?
+            }
+            "rule" => pending.push(PendingRule {
+                block: b,
+                line: self.ln,
+                col: self.vcol,
+                text: self.value.to_owned(),
+            }),
+            _ => return Err(self.unknown()),
+        }
+        Ok(())
+    }
+}
+
 impl Engine {
     /// Read an engine from FLL text. `source_name` (usually the path) prefixes errors, which
     /// carry a line and column.
@@ -116,12 +319,19 @@ impl Engine {
                     Ok(value.to_owned())
                 }
             };
-            match key {
-                "Engine" => {
+            let l = Line {
+                cx: &cx,
+                ln,
+                vcol,
+                key,
+                value,
+            };
+            match (key, &section) {
+                ("Engine", _) => {
                     engine.name = value.to_owned();
                     section = Section::Engine;
                 }
-                "InputVariable" => {
+                ("InputVariable", _) => {
                     engine.inputs.push(InputVariable {
                         name: need_name("an input variable")?,
                         description: String::new(),
@@ -132,7 +342,7 @@ impl Engine {
                     });
                     section = Section::Input(engine.inputs.len() - 1);
                 }
-                "OutputVariable" => {
+                ("OutputVariable", _) => {
                     let mut o = OutputVariable::new(
                         need_name("an output variable")?,
                         (f64::NEG_INFINITY, f64::INFINITY),
@@ -142,7 +352,7 @@ impl Engine {
                     engine.outputs.push(o);
                     section = Section::Output(engine.outputs.len() - 1);
                 }
-                "RuleBlock" => {
+                ("RuleBlock", _) => {
                     engine.blocks.push(RuleBlock {
                         name: value.to_owned(),
                         description: String::new(),
@@ -155,185 +365,14 @@ impl Engine {
                     });
                     section = Section::Block(engine.blocks.len() - 1);
                 }
-                _ => {
-                    let at = |m: String| cx.err(ln, vcol, m);
-                    let boolean = || match value {
-                        "true" => Ok(true),
-                        "false" => Ok(false),
-                        _ => Err(at(format!(
-                            "`{key}` must be true or false, found `{value}`"
-                        ))),
-                    };
-                    let num = |t: Tok<'_>| {
-                        parse_number(t.text).ok_or_else(|| {
-                            cx.err(ln, t.col, format!("expected a number, found `{}`", t.text))
-                        })
-                    };
-                    let range = || -> Result<(f64, f64), FuzzyError> {
-                        let t = tokens(value, vcol);
-                        if t.len() != 2 {
-                            return Err(at(format!("`range` needs two numbers, found `{value}`")));
-                        }
-                        let (a, b) = (num(t[0])?, num(t[1])?);
-                        // An empty range (`0 0`) is fuzzylite's for outputs that only
-                        // weighted defuzzifiers read (e.g. its `juggler` example).
-                        if !(a.is_finite() && b.is_finite() && a <= b) {
-                            return Err(at(format!(
-                                "range `{value}` must be finite with minimum not above maximum"
-                            )));
-                        }
-                        Ok((a, b))
-                    };
-                    let term = || -> Result<Term, FuzzyError> {
-                        let t = tokens(value, vcol);
-                        let (Some(name), Some(class)) = (t.first(), t.get(1)) else {
-                            return Err(at(format!(
-                                "`term` needs a name, a class and parameters, found `{value}`"
-                            )));
-                        };
-                        if !Term::CLASSES.contains(&class.text) {
-                            // Checked before the parameters, so `Function sin(x)` names the class.
-                            return Err(cx.err(
-                                ln,
-                                class.col,
-                                format!(
-                                    "term class `{}` is not supported (supported: {})",
-                                    class.text,
-                                    Term::CLASSES.join(", ")
-                                ),
-                            ));
-                        }
-                        if class.text == "Function" {
-                            // The rest of the line is the formula, as fuzzylite reads it.
-                            let formula = value[class.col - vcol + class.text.len()..].trim();
-                            return Term::function(name.text, formula).map_err(|m| {
-                                cx.err(ln, class.col, format!("term `{}`: {m}", name.text))
-                            });
-                        }
-                        let params = t[2..]
-                            .iter()
-                            .map(|p| num(*p))
-                            .collect::<Result<Vec<_>, _>>()?;
-                        if let Some((i, _)) = params.iter().enumerate().find(|(_, p)| p.is_nan()) {
-                            return Err(cx.err(
-                                ln,
-                                t[2 + i].col,
-                                format!("term `{}` has a NaN parameter", name.text),
-                            ));
-                        }
-                        Term::from_parameters(name.text, class.text, &params)
-                            .map_err(|m| cx.err(ln, class.col, m))
-                    };
-                    let tnorm = || -> Result<Option<TNorm>, FuzzyError> {
-                        if value == "none" || value.is_empty() {
-                            return Ok(None);
-                        }
-                        TNorm::from_name(value).map(Some).ok_or_else(|| {
-                            at(format!(
-                                "unknown T-norm `{value}` (supported: {}, none)",
-                                TNorm::ALL
-                                    .iter()
-                                    .map(|t| t.name())
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            ))
-                        })
-                    };
-                    let snorm = || -> Result<Option<SNorm>, FuzzyError> {
-                        if value == "none" || value.is_empty() {
-                            return Ok(None);
-                        }
-                        SNorm::from_name(value).map(Some).ok_or_else(|| {
-                            at(format!(
-                                "unknown S-norm `{value}` (supported: {}, none)",
-                                SNorm::ALL
-                                    .iter()
-                                    .map(|t| t.name())
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            ))
-                        })
-                    };
-                    let unknown = || at(format!("unknown key `{key}` here"));
-                    match (&section, key) {
-                        (Section::None, _) => {
-                            return Err(cx.err(
-                                ln,
-                                indent + 1,
-                                format!("`{key}` before `Engine:`"),
-                            ));
-                        }
-                        (Section::Engine, "description") => engine.description = value.to_owned(),
-                        (Section::Input(i), _) => {
-                            let v = &mut engine.inputs[*i];
-                            match key {
-                                "description" => v.description = value.to_owned(),
-                                "enabled" => v.enabled = boolean()?,
-                                "range" => v.range = range()?,
-                                "lock-range" => v.lock_range = boolean()?,
-                                "term" => v.terms.push(term()?),
-                                _ => return Err(unknown()),
-                            }
-                        }
-                        (Section::Output(i), _) => {
-                            let v = &mut engine.outputs[*i];
-                            match key {
-                                "description" => v.description = value.to_owned(),
-                                "enabled" => v.enabled = boolean()?,
-                                "range" => v.range = range()?,
-                                "lock-range" => v.lock_range = boolean()?,
-                                "lock-previous" => v.lock_previous = boolean()?,
-                                "term" => v.terms.push(term()?),
-                                "aggregation" => v.aggregation = snorm()?,
-                                "default" => {
-                                    v.default = parse_number(value).ok_or_else(|| {
-                                        at(format!("`default` must be a number, found `{value}`"))
-                                    })?
-                                }
-                                "defuzzifier" => {
-                                    let mut parts = value.split_whitespace();
-                                    v.defuzzifier = match parts.next() {
-                                        None | Some("none") => None,
-                                        Some(class) => {
-                                            let parameter = parts.next();
-                                            if let Some(extra) = parts.next() {
-                                                return Err(at(format!(
-                                                    "unexpected `{extra}` after the defuzzifier"
-                                                )));
-                                            }
-                                            Some(
-                                                Defuzzifier::from_fll(class, parameter)
-                                                    .map_err(at)?,
-                                            )
-                                        }
-                                    }
-                                }
-                                _ => return Err(unknown()),
-                            }
-                        }
-                        (Section::Block(b), _) => {
-                            let block = &mut engine.blocks[*b];
-                            match key {
-                                "description" => block.description = value.to_owned(),
-                                "enabled" => block.enabled = boolean()?,
-                                "conjunction" => block.conjunction = tnorm()?,
-                                "disjunction" => block.disjunction = snorm()?,
-                                "implication" => block.implication = tnorm()?,
-                                "activation" => {
-                                    block.activation = parse_activation(value).map_err(at)?
-                                }
-                                "rule" => pending.push(PendingRule {
-                                    block: *b,
-                                    line: ln,
-                                    col: vcol,
-                                    text: value.to_owned(),
-                                }),
-                                _ => return Err(unknown()),
-                            }
-                        }
-                        (Section::Engine, _) => return Err(unknown()),
-                    }
+                (_, Section::None) => {
+                    return Err(cx.err(ln, indent + 1, format!("`{key}` before `Engine:`")));
                 }
+                ("description", Section::Engine) => engine.description = value.to_owned(),
+                (_, Section::Engine) => return Err(l.unknown()),
+                (_, Section::Input(i)) => l.input(&mut engine.inputs[*i])?,
+                (_, Section::Output(i)) => l.output(&mut engine.outputs[*i])?,
+                (_, Section::Block(b)) => l.block(*b, &mut engine.blocks[*b], &mut pending)?,
             }
         }
         if matches!(section, Section::None) {
