@@ -135,3 +135,31 @@ fn a_recording_of_an_unknown_kind_is_refused_naming_it() {
         assert!(e.contains("`juggling`") && e.contains("dual-hand"), "{e}");
     }
 }
+
+#[test]
+fn recordings_made_before_the_registry_replay_bit_for_bit() {
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/before-the-registry");
+    let mut kinds = Vec::new();
+    for name in ["glove-fuzzy-ur3e", "dual-arm", "dual-hand", "arm-hand"] {
+        let rec = Recording::open(&dir.join(format!("{name}.mcap"))).expect("a fixture");
+        let kind = scenarios::kind_of(&rec).expect("a known kind");
+        let r = kind.replay(&rec).expect("replays");
+        assert!(r.commands >= 125, "{name}: {} commands", r.commands);
+        assert!(
+            r.reproduced(),
+            "{name}: {} of {} commands, first difference {:?}",
+            r.identical,
+            r.commands,
+            r.first_mismatch
+        );
+        kinds.push(kind);
+    }
+    for k in scenarios::KINDS {
+        assert!(
+            kinds.iter().any(|f| std::ptr::addr_eq(*f, *k)),
+            "no fixture of kind {:?}",
+            k.recorded_as()
+        );
+    }
+}
