@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use gauntlet_hands::{GraspParams, HandModel, Preshapes};
 use gauntlet_physics::{HandMode, TrialResult, TrialSpec, run_trial};
 
-use crate::exit::write_file;
+use gauntlet_runtime::files::write_file;
 
 /// What `experiment autograsp` asks for.
 #[derive(Debug, Clone)]

@@ -373,7 +373,7 @@ impl Loaded {
 
     /// A scenario file and the files it names.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = crate::exit::read_text(path)
+        let text = gauntlet_runtime::files::read_text(path)
             .with_context(|| format!("reading scenario {}", path.display()))?;
         Self::from_text(&text, &path.display().to_string(), path.parent())
     }
@@ -387,7 +387,7 @@ impl Loaded {
                 None => Ok((embedded.to_owned(), format!("embedded {what}"))),
                 Some(p) => {
                     let full = dir.map_or_else(|| p.clone(), |d| d.join(p));
-                    let text = crate::exit::read_text(&full).with_context(|| {
+                    let text = gauntlet_runtime::files::read_text(&full).with_context(|| {
                         format!("{origin}: files.{what} = {}: cannot read", full.display())
                     })?;
                     Ok((text, full.display().to_string()))

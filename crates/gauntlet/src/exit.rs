@@ -55,11 +55,7 @@ impl Exit {
     }
 }
 
-/// An error of Gauntlet's own outputs or of the machine, not of the input (exit status 5):
-/// attach it with `.context(Internal(...))` or return it.
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct Internal(pub String);
+pub use gauntlet_runtime::files::{Internal, MAX_TEXT_BYTES, read_text, write_file};
 
 /// The status an error ends a command with: [`Exit::Internal`] if the machine or Gauntlet
 /// failed (an [`Internal`] context, the runtime or the recorder), else [`Exit::BadInput`] —
@@ -80,31 +76,6 @@ pub fn status_of(e: &anyhow::Error) -> Exit {
     }
 }
 
-/// Largest text input Gauntlet reads (a scenario, calibration, rule base or URDF), bytes: the
-/// shipped ones are a few kB; a larger file is refused before it is read into memory.
-pub const MAX_TEXT_BYTES: u64 = 16 << 20;
-
-/// Read a text input, refusing one over [`MAX_TEXT_BYTES`] (bad input, naming the file).
-pub fn read_text(path: &std::path::Path) -> anyhow::Result<String> {
-    use anyhow::Context;
-    let size = std::fs::metadata(path)
-        .with_context(|| format!("reading {}", path.display()))?
-        .len();
-    if size > MAX_TEXT_BYTES {
-        anyhow::bail!(
-            "{}: {size} bytes; Gauntlet reads text inputs of at most {MAX_TEXT_BYTES} bytes",
-            path.display()
-        );
-    }
-    std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
-}
-
-/// Write `bytes` to `path`; a failure is [`Internal`] (the output, not the input, failed).
-pub fn write_file(path: &std::path::Path, bytes: impl AsRef<[u8]>) -> anyhow::Result<()> {
-    std::fs::write(path, bytes)
-        .map_err(|e| anyhow::Error::new(Internal(format!("writing {}: {e}", path.display()))))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -120,7 +91,9 @@ mod tests {
             .context(Internal("writing r.html".into()))
             .context("report");
         assert_eq!(status_of(&output.unwrap_err()), Exit::Internal);
-        let e = write_file(std::path::Path::new("/nonexistent-dir/x.html"), "x").unwrap_err();
+        let e = anyhow::Error::new(
+            write_file(std::path::Path::new("/nonexistent-dir/x.html"), "x").unwrap_err(),
+        );
         assert_eq!(status_of(&e), Exit::Internal);
         assert!(e.to_string().contains("/nonexistent-dir/x.html"), "{e}");
     }

@@ -12,8 +12,8 @@ use gauntlet_control::{
 use gauntlet_drivers::can::{broadcast, frame_bits};
 use gauntlet_fuzzy::Engine;
 
-use crate::exit::{read_text, write_file};
 use crate::plot::{self, Line};
+use gauntlet_runtime::files::{read_text, write_file};
 
 /// What `experiment tracking` asks for.
 #[derive(Debug, Clone)]

@@ -2,7 +2,7 @@
 //! convert between FLL and FIS, compile it to a lookup table).
 
 use anyhow::{Context, Result};
-use gauntlet::exit::write_file;
+use gauntlet_runtime::files::write_file;
 
 use crate::args::FuzzyCommand;
 use crate::emit;

@@ -7,7 +7,7 @@ use gauntlet_core::clock::seconds;
 use gauntlet_record::{Damage, JointStateMsg};
 use serde::Serialize;
 
-use crate::replay::Recording;
+use gauntlet_runtime::replay::Recording;
 
 /// One channel's figures.
 #[derive(Debug, Clone, Serialize)]

@@ -12,7 +12,6 @@ pub mod mine;
 pub mod pipeline;
 pub mod plot;
 pub mod remote;
-pub mod replay;
 pub mod report;
 pub mod robots;
 pub mod scenarios;

@@ -126,7 +126,7 @@ fn stop_on_signals(stop: &gauntlet_runtime::Stop) -> Result<()> {
 }
 
 /// The status of a command that read a recording: partial if the file is damaged.
-fn whole_or_partial(rec: &gauntlet::replay::Recording) -> Exit {
+fn whole_or_partial(rec: &gauntlet_runtime::replay::Recording) -> Exit {
     if rec.contents.damage.is_some() {
         Exit::Partial
     } else {
@@ -177,7 +177,7 @@ fn run(cli: Cli) -> Result<Exit> {
             // The scenario file: `--config`, or the embedded one (named so in errors).
             let file = match &config {
                 Some(p) => ScenarioFile {
-                    text: gauntlet::exit::read_text(p)
+                    text: gauntlet_runtime::files::read_text(p)
                         .with_context(|| format!("reading scenario {}", p.display()))?,
                     origin: p.display().to_string(),
                     path: Some(p.clone()),
@@ -259,7 +259,7 @@ fn run(cli: Cli) -> Result<Exit> {
             }
             let base = match &base {
                 Some(p) => gauntlet_signal::Calibration::from_toml(
-                    &gauntlet::exit::read_text(p).context("reading --base")?,
+                    &gauntlet_runtime::files::read_text(p).context("reading --base")?,
                     &p.display().to_string(),
                 )?,
                 None => gauntlet_signal::Calibration::from_toml(
@@ -504,7 +504,7 @@ fn run(cli: Cli) -> Result<Exit> {
         Command::Experiment { command } => offline::experiment(command)?,
         Command::Mine { command } => offline::mine(command)?,
         Command::Replay { file, json } => {
-            let rec = gauntlet::replay::Recording::open(&file)?;
+            let rec = gauntlet_runtime::replay::Recording::open(&file)?;
             let kind = scenarios::kind_of(&rec)?;
             let r = kind.replay(&rec)?;
             if json {
@@ -524,7 +524,7 @@ fn run(cli: Cli) -> Result<Exit> {
             );
         }
         Command::Inspect { file, json } => {
-            let rec = gauntlet::replay::Recording::open(&file)?;
+            let rec = gauntlet_runtime::replay::Recording::open(&file)?;
             let i = gauntlet::inspect::inspect(&rec)?;
             if json {
                 emit(&format!("{}\n", serde_json::to_string_pretty(&i)?))?;
@@ -534,7 +534,7 @@ fn run(cli: Cli) -> Result<Exit> {
             return Ok(whole_or_partial(&rec));
         }
         Command::Report { file, out } => {
-            let rec = gauntlet::replay::Recording::open(&file)?;
+            let rec = gauntlet_runtime::replay::Recording::open(&file)?;
             let html = scenarios::report(&rec)?;
             let out = out.unwrap_or_else(|| file.with_extension("html"));
             write_file(&out, html)?;

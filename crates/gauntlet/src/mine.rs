@@ -12,7 +12,7 @@ use gauntlet_mining::{
     Change, KMeans, Pca, Transactions, apply, apriori, association_rules, kmeans_n, propose,
 };
 
-use crate::exit::{read_text, write_file};
+use gauntlet_runtime::files::{read_text, write_file};
 
 /// A CSV file's header and its other non-empty lines' cells (trimmed), each with its line
 /// number.
@@ -441,5 +441,5 @@ pub fn write_tuned(t: &Tuned, out: &Path) -> Result<()> {
         );
     }
     text.push_str(&t.engine.to_fll());
-    write_file(out, text)
+    Ok(write_file(out, text)?)
 }

@@ -2,7 +2,7 @@
 //! tracking and seed 001's autograsp experiments; seed 003's data mining of glove postures).
 
 use anyhow::Result;
-use gauntlet::exit::write_file;
+use gauntlet_runtime::files::write_file;
 
 use crate::args::{ExperimentCommand, MineCommand};
 use crate::emit;

@@ -10,7 +10,7 @@ use gauntlet_core::clock::seconds;
 use plotters::prelude::*;
 
 use crate::plot::{LEGEND_W, Line, chart_on, color, equal_scale, legend, plotting_size, show, svg};
-use crate::replay::Recording;
+use gauntlet_runtime::replay::Recording;
 
 /// A figure: its id, its SVG, its caption.
 pub type Figure = (String, String, String);

@@ -91,8 +91,9 @@ pub fn rss_mb() -> f64 {
 
 /// Run the soak.
 pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> {
-    std::fs::create_dir_all(&o.dir)
-        .map_err(|e| crate::exit::Internal(format!("creating {}: {e}", o.dir.display())))?;
+    std::fs::create_dir_all(&o.dir).map_err(|e| {
+        gauntlet_runtime::files::Internal(format!("creating {}: {e}", o.dir.display()))
+    })?;
     let origin = "soak (embedded dual-arm)";
     let mut r = SoakReport {
         scenario: crate::scenarios::dual_arm::DUAL_ARM,
@@ -137,7 +138,9 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
                 }
                 (warm, peak)
             })
-            .map_err(|e| crate::exit::Internal(format!("starting the memory sampler: {e}")))?
+            .map_err(|e| {
+                gauntlet_runtime::files::Internal(format!("starting the memory sampler: {e}"))
+            })?
     };
     while started.elapsed() < o.duration && !o.stop.is_requested() {
         let path = o.dir.join(format!("soak-{:04}.mcap", r.runs + 1));
@@ -167,7 +170,10 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
         r.failed_runs += u64::from(!s.task_success && !s.interrupted && !cut);
         r.interrupted |= s.interrupted;
         if let Some(e) = s.recording_error {
-            anyhow::bail!(crate::exit::Internal(format!("run {}: {e}", r.runs)));
+            anyhow::bail!(gauntlet_runtime::files::Internal(format!(
+                "run {}: {e}",
+                r.runs
+            )));
         }
         if let Some(rec) = &s.recording {
             r.messages += rec.messages;
@@ -199,9 +205,9 @@ pub fn soak(o: &SoakOptions, progress: &mut dyn Progress) -> Result<SoakReport> 
 
 /// A soak's recording must read whole; then it is removed unless kept.
 fn check_and_remove(path: &Path, keep: bool) -> Result<()> {
-    let rec = crate::replay::Recording::open(path)?;
+    let rec = gauntlet_runtime::replay::Recording::open(path)?;
     if let Some(d) = &rec.contents.damage {
-        anyhow::bail!(crate::exit::Internal(format!(
+        anyhow::bail!(gauntlet_runtime::files::Internal(format!(
             "{}: the soak's recording is damaged {d}",
             path.display()
         )));

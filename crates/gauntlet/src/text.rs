@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::inspect::Inspection;
-use crate::replay::ReplayReport;
+use gauntlet_runtime::replay::ReplayReport;
 
 /// Append one formatted line to a `String`.
 macro_rules! out {

@@ -90,7 +90,7 @@ fn rows<R: Read>(
 /// Read an engine: MATLAB FIS for `.fis` files, FLL otherwise.
 pub fn load_engine(path: &std::path::Path) -> Result<Engine> {
     let name = path.display().to_string();
-    let text = crate::exit::read_text(path)?;
+    let text = gauntlet_runtime::files::read_text(path)?;
     if path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("fis"))
@@ -112,7 +112,7 @@ pub fn convert(from: &std::path::Path, to: &std::path::Path) -> Result<()> {
     } else {
         engine.to_fll()
     };
-    crate::exit::write_file(to, text)
+    Ok(gauntlet_runtime::files::write_file(to, text)?)
 }
 
 /// `gauntlet fuzzy eval`: inputs CSV → inputs and outputs CSV.
@@ -240,7 +240,7 @@ pub fn load_chain(
     tip: &str,
 ) -> Result<gauntlet_kinematics::Chain> {
     let name = urdf.display().to_string();
-    let text = crate::exit::read_text(urdf)?;
+    let text = gauntlet_runtime::files::read_text(urdf)?;
     gauntlet_kinematics::Chain::from_urdf(&text, base, tip)
         .with_context(|| format!("{name}: chain {base} → {tip}"))
 }

@@ -2,6 +2,8 @@
 
 mod device;
 pub mod fault;
+pub mod files;
+pub mod replay;
 mod run;
 mod stats;
 

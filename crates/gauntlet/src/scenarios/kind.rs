@@ -13,8 +13,8 @@ use serde::Serialize;
 use super::arm::ArmDrivers;
 use crate::config::ControllerKind;
 use crate::live::Scene;
-use crate::replay::{self, ReplayReport};
 use crate::report::Figures;
+use gauntlet_runtime::replay::{self, ReplayReport};
 
 /// A named scenario of a kind: what `gauntlet run NAME` runs.
 #[derive(Debug, Clone, Copy)]

@@ -41,7 +41,9 @@ pub fn named(name: &str) -> anyhow::Result<(&'static dyn ScenarioKind, &'static 
 
 /// The kind that made `rec`, or an error naming the kind it records and those this Gauntlet
 /// knows.
-pub fn kind_of(rec: &crate::replay::Recording) -> anyhow::Result<&'static dyn ScenarioKind> {
+pub fn kind_of(
+    rec: &gauntlet_runtime::replay::Recording,
+) -> anyhow::Result<&'static dyn ScenarioKind> {
     let kind = rec.kind()?;
     KINDS
         .iter()
@@ -62,12 +64,14 @@ pub fn kind_of(rec: &crate::replay::Recording) -> anyhow::Result<&'static dyn Sc
 }
 
 /// Replay `rec` as its kind does.
-pub fn replay(rec: &crate::replay::Recording) -> anyhow::Result<crate::replay::ReplayReport> {
+pub fn replay(
+    rec: &gauntlet_runtime::replay::Recording,
+) -> anyhow::Result<gauntlet_runtime::replay::ReplayReport> {
     kind_of(rec)?.replay(rec)
 }
 
 /// The HTML report of `rec`, with its kind's figures.
-pub fn report(rec: &crate::replay::Recording) -> anyhow::Result<String> {
+pub fn report(rec: &gauntlet_runtime::replay::Recording) -> anyhow::Result<String> {
     crate::report::page(rec, &kind_of(rec)?.figures(rec)?)
 }
 

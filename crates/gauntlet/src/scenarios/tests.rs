@@ -22,7 +22,7 @@ fn names_and_recorded_kinds_are_unique_and_the_default_is_seed_000() {
     assert!(
         KINDS[0]
             .recorded_as()
-            .contains(&crate::replay::KIND_OF_UNNAMED)
+            .contains(&gauntlet_runtime::replay::KIND_OF_UNNAMED)
     );
     assert!(named("no-such-scenario").is_err());
     for n in &names {

@@ -5,13 +5,13 @@
 
 use std::path::{Path, PathBuf};
 
-use gauntlet::replay::Recording;
 use gauntlet::scenarios::RunOptions;
 use gauntlet::scenarios::arm_hand::{
     self, ARM_HAND_DRAWER_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandSummary,
 };
 use gauntlet::scenarios::replay;
 use gauntlet_record::JointStateMsg;
+use gauntlet_runtime::replay::Recording;
 
 use crate::common;
 use common::{gauntlet, python, tool};

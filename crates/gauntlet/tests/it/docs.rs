@@ -146,7 +146,7 @@ fn words(line: &str) -> Vec<String> {
 }
 
 /// The `gauntlet …` command lines of a page: lines of code blocks, and code spans, that begin
-/// with `gauntlet ` (after a `$ ` prompt or `cargo run --release -- `), cut at a pipe, a
+/// with `gauntlet ` (after a `$ ` prompt or `cargo run [--release] -- `), cut at a pipe, a
 /// redirection, `&&`, `;` or a comment.
 fn command_lines(text: &str) -> Vec<String> {
     let mut candidates = Vec::new();
@@ -170,8 +170,9 @@ fn command_lines(text: &str) -> Vec<String> {
         .into_iter()
         .filter_map(|c| {
             let c = c.trim_start_matches("$ ").trim();
-            let c = c
-                .strip_prefix("cargo run --release -- ")
+            let c = ["cargo run -- ", "cargo run --release -- "]
+                .iter()
+                .find_map(|p| c.strip_prefix(p))
                 .map(|r| format!("gauntlet {r}"))
                 .unwrap_or_else(|| c.to_owned());
             let rest = c.strip_prefix("gauntlet ")?;

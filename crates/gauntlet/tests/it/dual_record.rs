@@ -7,11 +7,11 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use gauntlet::inspect::inspect;
-use gauntlet::replay::Recording;
 use gauntlet::scenarios::RunOptions;
 use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO, DualSummary};
 use gauntlet::scenarios::replay;
 use gauntlet_record::JointStateMsg;
+use gauntlet_runtime::replay::Recording;
 
 use crate::common;
 use common::{python, tool};

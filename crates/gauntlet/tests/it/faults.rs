@@ -5,11 +5,11 @@
 use std::path::{Path, PathBuf};
 
 use gauntlet::config::Loaded;
-use gauntlet::replay::{Recording, ReplayReport};
 use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO, DualSummary};
 use gauntlet::scenarios::replay;
 use gauntlet::scenarios::{RunOptions, glove_fuzzy_ur3e};
 use gauntlet_record::JointStateMsg;
+use gauntlet_runtime::replay::{Recording, ReplayReport};
 use gauntlet_runtime::{Fault, Faults};
 
 fn temp(name: &str) -> PathBuf {

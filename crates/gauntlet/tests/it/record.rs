@@ -6,10 +6,10 @@ use std::process::{Command, Stdio};
 
 use gauntlet::config::Loaded;
 use gauntlet::inspect::inspect;
-use gauntlet::replay::Recording;
 use gauntlet::scenarios::RunOptions;
 use gauntlet::scenarios::glove_fuzzy_ur3e::run;
 use gauntlet::scenarios::replay;
+use gauntlet_runtime::replay::Recording;
 
 use crate::common;
 

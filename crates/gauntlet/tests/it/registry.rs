@@ -4,8 +4,8 @@
 
 use std::collections::BTreeSet;
 
-use gauntlet::replay::Recording;
 use gauntlet::scenarios::{self, RunOptions, ScenarioFile};
+use gauntlet_runtime::replay::Recording;
 use gauntlet_runtime::{Fault, Faults};
 
 /// `named`'s embedded file cut to `seconds` of simulated time.

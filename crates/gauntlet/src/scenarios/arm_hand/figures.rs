@@ -8,8 +8,8 @@ use gauntlet_hands::Mode;
 use gauntlet_record::JointStateMsg;
 
 use crate::plot::{Line, color, lines, svg};
-use crate::replay::Recording;
 use crate::report::{Figures, MAX_POINTS, Series, decode_each};
+use gauntlet_runtime::replay::Recording;
 
 /// How long after the grasp began Fig. 11 shows, s.
 const WINDOW_S: f64 = 3.0;

@@ -13,7 +13,7 @@ use gauntlet_runtime::{Fault, Faults, Pacing, Stop};
 use super::operator::{BUTTONS, Readings};
 use super::streams::topics;
 use super::{ArmHandScenario, Inputs, assemble_inputs};
-use crate::replay::{Recording, ReplayReport};
+use gauntlet_runtime::replay::{Recording, ReplayReport};
 
 /// A recording's inputs and commands, as the replayed scenario consumes them.
 pub(super) struct Recorded {

@@ -10,9 +10,9 @@ use nalgebra::Point3;
 use plotters::prelude::*;
 
 use crate::plot::{LEGEND_W, Line, chart_on, color, legend, lines, svg};
-use crate::replay::Recording;
 use crate::report::{Figures, MAX_POINTS, Mark, Series, decode_each, tcp_views};
 use crate::scenarios::dual_arm::{ARMS, DualScenario, arm_topic, base_in_world, guard};
+use gauntlet_runtime::replay::Recording;
 
 /// What one arm's streams hold.
 #[derive(Default)]

@@ -66,12 +66,15 @@ impl ScenarioKind for Kind {
         )
     }
 
-    fn replay(&self, rec: &crate::replay::Recording) -> Result<crate::replay::ReplayReport> {
+    fn replay(
+        &self,
+        rec: &gauntlet_runtime::replay::Recording,
+    ) -> Result<gauntlet_runtime::replay::ReplayReport> {
         super::replay::replay(rec)
     }
 
     /// `dual-hand` records every stream of `dual-arm`: seed 002's figures are the arms'.
-    fn figures(&self, rec: &crate::replay::Recording) -> Result<crate::report::Figures> {
+    fn figures(&self, rec: &gauntlet_runtime::replay::Recording) -> Result<crate::report::Figures> {
         super::figures::figures(rec)
     }
 }

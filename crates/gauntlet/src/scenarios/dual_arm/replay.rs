@@ -11,7 +11,7 @@ use gauntlet_record::{ButtonsMsg, EventMsg, JointStateMsg, PoseMsg};
 
 use super::hands::{HANDS, Hands};
 use super::{ARMS, DualScenario, arm_topic};
-use crate::replay::{Recording, ReplayReport};
+use gauntlet_runtime::replay::{Recording, ReplayReport};
 
 /// What the walk over the file found, in file order.
 enum Event {

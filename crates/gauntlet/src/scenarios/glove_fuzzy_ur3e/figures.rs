@@ -8,9 +8,9 @@ use gauntlet_mapping::{JointVelocityController, LEFT_RING, Piecewise, TABLE1};
 use gauntlet_record::{DecisionMsg, JointStateMsg, topic};
 
 use crate::plot::{INK, Line, bounds, color, histogram, lines, svg};
-use crate::replay::Recording;
 use crate::report::{Figure, Figures, Series, joint_lines, tcp_views};
 use crate::surface::{SurfaceSpec, sample, to_svg};
+use gauntlet_runtime::replay::Recording;
 
 /// The streams a report draws.
 #[derive(Debug, Default)]

@@ -70,11 +70,14 @@ impl ScenarioKind for Kind {
         )
     }
 
-    fn replay(&self, rec: &crate::replay::Recording) -> Result<crate::replay::ReplayReport> {
+    fn replay(
+        &self,
+        rec: &gauntlet_runtime::replay::Recording,
+    ) -> Result<gauntlet_runtime::replay::ReplayReport> {
         replay::replay(rec)
     }
 
-    fn figures(&self, rec: &crate::replay::Recording) -> Result<crate::report::Figures> {
+    fn figures(&self, rec: &gauntlet_runtime::replay::Recording) -> Result<crate::report::Figures> {
         super::figures::figures(rec)
     }
 }

@@ -11,8 +11,8 @@ use gauntlet_runtime::Faults;
 
 use super::assemble;
 use crate::config::{ControllerKind, Loaded};
-use crate::replay::{Recording, ReplayReport};
 use crate::scenarios::ArmDrivers;
+use gauntlet_runtime::replay::{Recording, ReplayReport};
 
 /// Rebuild seed 000's recorded scenario, refusing a recording of another format version.
 pub fn recorded_scenario(rec: &Recording) -> Result<(Loaded, ControllerKind, u64)> {

@@ -63,8 +63,12 @@ pub fn tool(python: &Path, script: &str, file: &Path) -> serde_json::Value {
 
 /// The recording at `path` with its scenario file edited (`from` replaced by `to`, which must
 /// occur): what a replay of the same readings through another scenario gives.
-pub fn with_scenario_edited(path: &Path, from: &str, to: &str) -> gauntlet::replay::Recording {
-    let mut rec = gauntlet::replay::Recording::open(path).expect("opens");
+pub fn with_scenario_edited(
+    path: &Path,
+    from: &str,
+    to: &str,
+) -> gauntlet_runtime::replay::Recording {
+    let mut rec = gauntlet_runtime::replay::Recording::open(path).expect("opens");
     let meta = rec.contents.metadata.get_mut("gauntlet").expect("metadata");
     let toml = meta["scenario_toml"].replace(from, to);
     assert_ne!(
