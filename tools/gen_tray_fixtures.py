@@ -5,7 +5,7 @@ assets/scenarios/arm-hand-drawer.toml, its collision cylinders placed by Pinocch
 drawer's tray (its floor, walls, handle plate and the box round its post, as
 `gauntlet_physics::DrawerSpec::tray_boxes` lays them out from `[task.drawer]`) drawn a random
 amount; for random configurations the nearest link, tray part and their distance (coal's, 0 when
-they overlap) are written to crates/gauntlet/tests/fixtures/tray_clearance_coal.json, which the
+they overlap) are written to crates/scenarios/tests/fixtures/tray_clearance_coal.json, which the
 arm-hand unit tests compare with Gauntlet's collision checker (`clearance_to`, the tray moved by
 `move_body`).
 
@@ -23,7 +23,7 @@ import pinocchio as pin
 ROOT = Path(__file__).resolve().parent.parent
 URDF = ROOT / "assets" / "robots" / "staubli_tx60.urdf"
 SCENARIO = ROOT / "assets" / "scenarios" / "arm-hand-drawer.toml"
-OUT = ROOT / "crates" / "gauntlet" / "tests" / "fixtures" / "tray_clearance_coal.json"
+OUT = ROOT / "crates" / "scenarios" / "tests" / "fixtures" / "tray_clearance_coal.json"
 # crates/physics/src/drawer.rs: wall, floor and handle-plate thickness, m.
 WALL, FLOOR, PLATE = 0.005, 0.01, 0.008
 

@@ -4,12 +4,12 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gauntlet::config::Loaded;
-use gauntlet::scenarios::glove_fuzzy_ur3e::assemble;
 use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSample, Hand, NullTap, Stage, Tap};
 use gauntlet_fuzzy::Engine;
 use gauntlet_mapping::Fuzzy;
 use gauntlet_record::{Overflow, Recorder};
+use gauntlet_scenarios::config::Loaded;
+use gauntlet_scenarios::glove_fuzzy_ur3e::assemble;
 use std::hint::black_box;
 
 /// 64 input rows spread over [−1, 1]ⁿ (a low-discrepancy sequence), as a stream of glove
@@ -128,9 +128,9 @@ fn control_step(c: &mut Criterion) {
     // ring; the writer thread encodes and writes). Records the writer cannot keep up with at
     // this rate, far above 500 Hz, are dropped rather than waited for, as in a real-time run.
     let path = std::env::temp_dir().join(format!("gauntlet-bench-{}.mcap", std::process::id()));
-    let info = gauntlet::scenarios::glove_fuzzy_ur3e::recording_info(
+    let info = gauntlet_scenarios::glove_fuzzy_ur3e::recording_info(
         &loaded,
-        gauntlet::config::ControllerKind::Fuzzy,
+        gauntlet_scenarios::config::ControllerKind::Fuzzy,
         1,
     )
     .expect("info");

@@ -11,11 +11,11 @@
 //! recorded simulation waits for the writer instead of losing data; that is a throughput
 //! limit of the simulation, not a cost of the loop.)
 
-use gauntlet::config::Loaded;
-use gauntlet::scenarios::RunOptions;
-use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO};
-use gauntlet::scenarios::glove_fuzzy_ur3e;
 use gauntlet_runtime::{Percentiles, RecordingSummary};
+use gauntlet_scenarios::RunOptions;
+use gauntlet_scenarios::config::Loaded;
+use gauntlet_scenarios::dual_arm::{self, DUAL_SCENARIO};
+use gauntlet_scenarios::glove_fuzzy_ur3e;
 
 /// What one run gives the comparison.
 struct Run {

@@ -9,11 +9,11 @@
 //! side-by-side measurement of two builds on the same machine at the same time use
 //! `tools/compare_steps.py`.
 
-use gauntlet::config::Loaded;
-use gauntlet::scenarios::RunOptions;
-use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO};
-use gauntlet::scenarios::glove_fuzzy_ur3e;
 use gauntlet_runtime::Percentiles;
+use gauntlet_scenarios::RunOptions;
+use gauntlet_scenarios::config::Loaded;
+use gauntlet_scenarios::dual_arm::{self, DUAL_SCENARIO};
+use gauntlet_scenarios::glove_fuzzy_ur3e;
 
 /// The README at `d3b2694`: scenario, control step p50 and p99, µs.
 const PREVIOUS: [(&str, f64, f64); 2] = [("glove-fuzzy-ur3e", 9.8, 30.5), ("dual-arm", 39.9, 97.4)];

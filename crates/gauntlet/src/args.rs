@@ -3,7 +3,6 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
-use gauntlet::config::ControllerKind;
 
 /// Teleoperate robot arms from data gloves and wrist trackers — filtered, mapped, fuzzy- or
 /// piecewise-controlled or servoed through IK, supervised for safety, recorded; in simulation.
@@ -37,7 +36,7 @@ pub enum Command {
     /// in simulation), record it, and print a summary.
     Run {
         // The help names every registered scenario.
-        #[arg(default_value = gauntlet::scenarios::default_scenario().name, help = scenario_help())]
+        #[arg(default_value = gauntlet_scenarios::default_scenario().name, help = scenario_help())]
         scenario: String,
         /// List the scenarios, one line each, and exit.
         #[arg(long)]
@@ -51,7 +50,7 @@ pub enum Command {
         /// Joint-velocity controller: Table 2 (fuzzy) or Eq. (4) (piecewise); `glove-fuzzy-ur3e`
         /// only.
         #[arg(long, value_enum)]
-        controller: Option<ControllerKind>,
+        controller: Option<ControllerArg>,
         /// Simulation seed (same seed, same run).
         #[arg(long, value_name = "N")]
         seed: Option<u64>,
@@ -586,7 +585,7 @@ pub enum SignalCommand {
 
 /// `gauntlet run`'s scenario argument, naming every registered scenario.
 fn scenario_help() -> String {
-    let names: Vec<String> = gauntlet::scenarios::all()
+    let names: Vec<String> = gauntlet_scenarios::all()
         .map(|(_, n)| format!("`{}`", n.name))
         .collect();
     format!(
@@ -603,6 +602,24 @@ pub(crate) fn fault_help() -> String {
          (lose-lock), stutter=N, flood=N, nan, jump=S, drop=N, delay=S, duplicate, reorder; \
          disconnect, protective-stop (arms); disk-full=BYTES (recording). E.g. \
          `--fault right-glove:nan@10-10.5`.",
-        gauntlet::scenarios::fault_devices_help()
+        gauntlet_scenarios::fault_devices_help()
     )
+}
+
+/// `--controller`: seed 000's joint-velocity controllers (the scenario's `ControllerKind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ControllerArg {
+    /// Seed 000 Table 2, Mamdani, centroid (Eq. 3).
+    Fuzzy,
+    /// Seed 000 Eq. (4).
+    Piecewise,
+}
+
+impl From<ControllerArg> for gauntlet_scenarios::config::ControllerKind {
+    fn from(c: ControllerArg) -> Self {
+        match c {
+            ControllerArg::Fuzzy => Self::Fuzzy,
+            ControllerArg::Piecewise => Self::Piecewise,
+        }
+    }
 }

@@ -9,6 +9,8 @@ pub enum Exit {
     /// fault (a device that vanished, a robot that stopped).
     Failed,
     /// The command line is wrong (clap's own status: unknown option, missing value).
+    // clap ends the process with it itself; listed so that the codes are all in one place.
+    #[allow(dead_code)]
     Usage,
     /// It worked on part of its input only: the recording is damaged or cut short, and what
     /// was before the damage checked out.
@@ -26,6 +28,7 @@ pub enum Exit {
 
 impl Exit {
     /// Every status, in the order of their codes.
+    #[cfg(test)]
     pub const ALL: [Exit; 7] = [
         Exit::Success,
         Exit::Failed,
@@ -55,19 +58,25 @@ impl Exit {
     }
 }
 
-pub use gauntlet_runtime::files::{Internal, MAX_TEXT_BYTES, read_text, write_file};
+pub use gauntlet_runtime::files::{Internal, write_file};
 
 /// The status an error ends a command with: [`Exit::Internal`] if the machine or Gauntlet
 /// failed (an [`Internal`] context, the runtime or the recorder), else [`Exit::BadInput`] —
 /// every other error of a command is about what it was given.
 pub fn status_of(e: &anyhow::Error) -> Exit {
-    // `downcast_ref` sees context layers (`.context(Internal(..))`), `chain` the sources.
+    use gauntlet_scenarios::ScenarioError;
+    // `downcast_ref` sees context layers (`.context(Internal(..))`), `chain` the sources; a
+    // scenario's error says itself whose fault it was.
     let internal = e.downcast_ref::<Internal>().is_some()
         || e.downcast_ref::<gauntlet_runtime::RuntimeError>().is_some()
         || e.chain().any(|c| {
             c.is::<Internal>()
                 || c.is::<gauntlet_runtime::RuntimeError>()
                 || c.is::<gauntlet_record::RecordError>()
+                || matches!(
+                    c.downcast_ref::<ScenarioError>(),
+                    Some(ScenarioError::Internal(_))
+                )
         });
     if internal {
         Exit::Internal

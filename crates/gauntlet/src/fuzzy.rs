@@ -15,7 +15,7 @@ pub fn run(command: FuzzyCommand) -> Result<()> {
             resolution,
             exact,
         } => {
-            gauntlet::tools::fuzzy_eval(
+            gauntlet_lab::tools::fuzzy_eval(
                 &file,
                 resolution,
                 exact,
@@ -33,7 +33,7 @@ pub fn run(command: FuzzyCommand) -> Result<()> {
             csv,
             svg,
         } => {
-            let mut engine = gauntlet::tools::load_engine(&file)?;
+            let mut engine = gauntlet_lab::tools::load_engine(&file)?;
             let at = at
                 .iter()
                 .map(|a| {
@@ -46,26 +46,26 @@ pub fn run(command: FuzzyCommand) -> Result<()> {
                     Ok((n.to_owned(), v))
                 })
                 .collect::<Result<Vec<_>>>()?;
-            let spec = gauntlet::surface::SurfaceSpec {
+            let spec = gauntlet_view::surface::SurfaceSpec {
                 x,
                 y,
                 output,
                 points,
                 at,
             };
-            let surface = gauntlet::surface::sample(&mut engine, &spec)?;
+            let surface = gauntlet_view::surface::sample(&mut engine, &spec)?;
             let text = surface.to_csv();
             match csv {
                 Some(p) => write_file(&p, text)?,
                 None => emit(&text)?,
             }
             if let Some(p) = svg {
-                write_file(&p, gauntlet::surface::to_svg(&engine, &surface)?)?;
+                write_file(&p, gauntlet_view::surface::to_svg(&engine, &surface)?)?;
             }
         }
-        FuzzyCommand::Convert { from, to } => gauntlet::tools::convert(&from, &to)?,
+        FuzzyCommand::Convert { from, to } => gauntlet_lab::tools::convert(&from, &to)?,
         FuzzyCommand::Compile { file, points, out } => {
-            let mut engine = gauntlet::tools::load_engine(&file)?;
+            let mut engine = gauntlet_lab::tools::load_engine(&file)?;
             let n: Vec<usize> = points
                 .split(',')
                 .map(|p| {

@@ -24,7 +24,7 @@ pub fn run(command: KinCommand) -> Result<()> {
             }
             let h = gauntlet_hands::HandModel::embedded(&human)?.scaled(human_scale);
             let r = gauntlet_hands::HandModel::embedded(&robot)?;
-            gauntlet::tools::kin_retarget(
+            gauntlet_lab::tools::kin_retarget(
                 &h,
                 &r,
                 cutoff_hz,
@@ -35,8 +35,8 @@ pub fn run(command: KinCommand) -> Result<()> {
             )?;
         }
         KinCommand::Fk { chain } => {
-            let c = gauntlet::tools::load_chain(&chain.urdf, &chain.base, &chain.tip)?;
-            gauntlet::tools::kin_fk(&c, std::io::stdin().lock(), std::io::stdout().lock())?;
+            let c = gauntlet_lab::tools::load_chain(&chain.urdf, &chain.base, &chain.tip)?;
+            gauntlet_lab::tools::kin_fk(&c, std::io::stdin().lock(), std::io::stdout().lock())?;
         }
         KinCommand::Ik {
             chain,
@@ -54,8 +54,8 @@ pub fn run(command: KinCommand) -> Result<()> {
                     anyhow::bail!("{name} {v}: must be a finite number above 0");
                 }
             }
-            let c = gauntlet::tools::load_chain(&chain.urdf, &chain.base, &chain.tip)?;
-            let options = gauntlet::tools::IkOptions {
+            let c = gauntlet_lab::tools::load_chain(&chain.urdf, &chain.base, &chain.tip)?;
+            let options = gauntlet_lab::tools::IkOptions {
                 ik: gauntlet_kinematics::DlsIk {
                     max_iterations: iterations.max(1),
                     tolerance_m,
@@ -65,7 +65,7 @@ pub fn run(command: KinCommand) -> Result<()> {
                 restarts,
                 time,
             };
-            gauntlet::tools::kin_ik(
+            gauntlet_lab::tools::kin_ik(
                 &c,
                 &options,
                 std::io::stdin().lock(),

@@ -1,19 +1,28 @@
-//! The `gauntlet` command.
+//! The `gauntlet` command: argument parsing (`args.rs`), exit statuses (`exit.rs`), printing
+//! (`text.rs` and each subcommand's module), and what only a command does — URLs of robots and
+//! devices turned into drivers (`robots.rs`, `devices.rs`), the robot process (`remote/`), the
+//! interactive calibration. The scenarios, the readers of recordings and the offline tools are
+//! libraries: `gauntlet-scenarios`, `gauntlet-view`, `gauntlet-lab`.
 
 mod args;
+mod calibrate;
+mod devices;
+mod exit;
 mod fuzzy;
 mod kin;
 mod offline;
+mod remote;
+mod robots;
+mod text;
 
 use std::io::IsTerminal;
 
+use crate::exit::{Exit, Internal, status_of, write_file};
 use anyhow::{Context, Result};
 use args::{Cli, Command, HandActionArg, SignalCommand};
 use clap::Parser;
-use gauntlet::exit::{Exit, Internal, status_of, write_file};
-use gauntlet::scenarios::{self, RunOptions, ScenarioFile};
-use gauntlet::text;
 use gauntlet_runtime::{Progress, RecordingSummary};
+use gauntlet_scenarios::{self as scenarios, RunOptions, ScenarioFile};
 use indicatif::{ProgressBar, ProgressStyle};
 
 struct Bar(Option<ProgressBar>);
@@ -203,7 +212,7 @@ fn run(cli: Cli) -> Result<Exit> {
             // `--robot URL`: parsed here, connected when the scenario is assembled; a real robot
             // runs in real time.
             let arms = match &robot {
-                Some(url) => gauntlet::robots::RobotTarget::parse(url, credentials.as_deref())
+                Some(url) => crate::robots::RobotTarget::parse(url, credentials.as_deref())
                     .map_err(anyhow::Error::msg)?
                     .drivers(),
                 None => scenarios::ArmDrivers::default(),
@@ -211,7 +220,7 @@ fn run(cli: Cli) -> Result<Exit> {
             let mut opts = RunOptions {
                 record: None,
                 live,
-                controller,
+                controller: controller.map(Into::into),
                 seed,
                 realtime: realtime || robot.is_some(),
                 stop: stop.clone(),
@@ -263,14 +272,14 @@ fn run(cli: Cli) -> Result<Exit> {
                     &p.display().to_string(),
                 )?,
                 None => gauntlet_signal::Calibration::from_toml(
-                    gauntlet::config::DEFAULT_CALIBRATION,
+                    gauntlet_scenarios::config::DEFAULT_CALIBRATION,
                     "embedded calibration",
                 )?,
             };
             let mut gloves = Vec::new();
             for spec in &glove {
-                let d = gauntlet::devices::open_glove(spec)
-                    .with_context(|| format!("--glove {spec}"))?;
+                let d =
+                    crate::devices::open_glove(spec).with_context(|| format!("--glove {spec}"))?;
                 let hand = if spec.ends_with(":left") {
                     gauntlet_core::Hand::Left
                 } else {
@@ -281,7 +290,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 }
                 gloves.push((hand, d));
             }
-            let cal = gauntlet::calibrate::calibrate(
+            let cal = crate::calibrate::calibrate(
                 gloves,
                 &operator,
                 base,
@@ -305,12 +314,12 @@ fn run(cli: Cli) -> Result<Exit> {
         } => {
             let mut out = std::io::stdout().lock();
             match stream {
-                None => gauntlet::devices::list(&mut out)?,
+                None => crate::devices::list(&mut out)?,
                 Some(spec) => {
                     if !(seconds.is_finite() && seconds > 0.0) {
                         anyhow::bail!("--seconds {seconds}: must be a positive number");
                     }
-                    let n = gauntlet::devices::stream_named(&spec, count, seconds, &mut out)?;
+                    let n = crate::devices::stream_named(&spec, count, seconds, &mut out)?;
                     eprintln!("{n} readings");
                 }
             }
@@ -351,13 +360,13 @@ fn run(cli: Cli) -> Result<Exit> {
                     );
                 }
             };
-            let o = gauntlet::remote::HandGoalOptions {
+            let o = crate::remote::HandGoalOptions {
                 connect,
                 credentials,
                 goal,
                 timeout_s: timeout,
             };
-            let r = gauntlet::remote::hand_goal(&o, &mut std::io::stderr())?;
+            let r = crate::remote::hand_goal(&o, &mut std::io::stderr())?;
             if json {
                 emit(&format!("{}\n", serde_json::to_string(&r)?))?;
             } else {
@@ -394,7 +403,7 @@ fn run(cli: Cli) -> Result<Exit> {
             }
             let stop = gauntlet_runtime::Stop::new();
             stop_on_signals(&stop)?;
-            let o = gauntlet::remote::RobotNodeOptions {
+            let o = crate::remote::RobotNodeOptions {
                 listen,
                 users,
                 robot: robot.map(|u| u.to_owned()),
@@ -403,7 +412,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 hand,
             };
             // Not a held lock on stderr: zenoh's threads may write to it.
-            let s = gauntlet::remote::robot_node(&o, &stop, &mut std::io::stderr())?;
+            let s = crate::remote::robot_node(&o, &stop, &mut std::io::stderr())?;
             if json {
                 emit(&format!("{}\n", serde_json::to_string(&s)?))?;
             } else {
@@ -450,7 +459,7 @@ fn run(cli: Cli) -> Result<Exit> {
         } => {
             let stop = gauntlet_runtime::Stop::new();
             stop_on_signals(&stop)?;
-            let o = gauntlet::robots::FakeUrOptions {
+            let o = crate::robots::FakeUrOptions {
                 host,
                 dashboard_port,
                 script_port,
@@ -458,7 +467,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 duration_s: duration,
                 status_every_s: status_every,
             };
-            gauntlet::robots::fake_ur(&o, &stop, &mut std::io::stdout().lock())?;
+            crate::robots::fake_ur(&o, &stop, &mut std::io::stdout().lock())?;
             return Ok(Exit::Success);
         }
         Command::Soak {
@@ -475,10 +484,15 @@ fn run(cli: Cli) -> Result<Exit> {
             if !(secs.is_finite() && secs > 0.0 && secs <= 7.0 * 86_400.0) {
                 anyhow::bail!("--minutes/--seconds: {secs} s must be above 0 and at most a week");
             }
-            gauntlet::config::within_range("--rate", rate, gauntlet::config::LOOP_RATE_HZ, "Hz")?;
+            gauntlet_scenarios::config::within_range(
+                "--rate",
+                rate,
+                gauntlet_scenarios::config::LOOP_RATE_HZ,
+                "Hz",
+            )?;
             let stop = gauntlet_runtime::Stop::new();
             stop_on_signals(&stop)?;
-            let o = gauntlet::soak::SoakOptions {
+            let o = gauntlet_lab::soak::SoakOptions {
                 duration: std::time::Duration::from_secs_f64(secs),
                 rate_hz: rate,
                 live: !no_live,
@@ -486,11 +500,11 @@ fn run(cli: Cli) -> Result<Exit> {
                 keep,
                 stop,
             };
-            let r = gauntlet::soak::soak(&o, &mut Bar(None))?;
+            let r = gauntlet_lab::soak::soak(&o, &mut Bar(None))?;
             emit(&if json {
                 serde_json::to_string_pretty(&r)? + "\n"
             } else {
-                gauntlet::soak::soak_text(&r, max_growth_mb)
+                gauntlet_lab::soak::soak_text(&r, max_growth_mb)
             })?;
             let passed = r.dropped == 0
                 && r.invalid_configurations_sent == 0
@@ -525,7 +539,7 @@ fn run(cli: Cli) -> Result<Exit> {
         }
         Command::Inspect { file, json } => {
             let rec = gauntlet_runtime::replay::Recording::open(&file)?;
-            let i = gauntlet::inspect::inspect(&rec)?;
+            let i = gauntlet_view::inspect::inspect(&rec)?;
             if json {
                 emit(&format!("{}\n", serde_json::to_string_pretty(&i)?))?;
             } else {
@@ -558,7 +572,7 @@ fn run(cli: Cli) -> Result<Exit> {
                     prime,
                 },
         } => {
-            gauntlet::tools::lowpass(
+            gauntlet_lab::tools::lowpass(
                 order,
                 cutoff,
                 rate,

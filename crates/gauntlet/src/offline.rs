@@ -19,7 +19,7 @@ pub fn experiment(command: ExperimentCommand) -> Result<()> {
             out,
             json,
         } => {
-            let o = gauntlet::experiment::TrackingOptions {
+            let o = gauntlet_lab::experiment::TrackingOptions {
                 trials,
                 seed,
                 drive,
@@ -27,7 +27,7 @@ pub fn experiment(command: ExperimentCommand) -> Result<()> {
                 tuning_rounds: tuning_rounds as usize,
                 out,
             };
-            let t = gauntlet::experiment::tracking(&o, |k, n| {
+            let t = gauntlet_lab::experiment::tracking(&o, |k, n| {
                 if k == n || k % 5 == 0 {
                     eprintln!("trial {k}/{n}");
                 }
@@ -35,9 +35,9 @@ pub fn experiment(command: ExperimentCommand) -> Result<()> {
             emit(&if json {
                 serde_json::to_string_pretty(&t)? + "\n"
             } else {
-                gauntlet::experiment::table(&t.tracking)
+                gauntlet_lab::experiment::table(&t.tracking)
                     + "\n"
-                    + &gauntlet::experiment::budget_text(&t.latency)
+                    + &gauntlet_lab::experiment::budget_text(&t.latency)
             })?;
             eprintln!(
                 "wrote {0}/tracking.csv, {0}/tracking.json, {0}/tracking.html",
@@ -51,17 +51,17 @@ pub fn experiment(command: ExperimentCommand) -> Result<()> {
             placement_error,
             json,
         } => {
-            let o = gauntlet::autograsp::AutograspOptions {
+            let o = gauntlet_lab::autograsp::AutograspOptions {
                 tremor_rad: tremor,
                 seed,
                 out,
                 placement_error_m: placement_error * 1e-3,
             };
-            let rows = gauntlet::autograsp::autograsp(&o, |line| eprintln!("{line}"))?;
+            let rows = gauntlet_lab::autograsp::autograsp(&o, |line| eprintln!("{line}"))?;
             emit(&if json {
                 serde_json::to_string_pretty(&rows)? + "\n"
             } else {
-                gauntlet::autograsp::table(&rows)
+                gauntlet_lab::autograsp::table(&rows)
             })?;
             eprintln!("wrote {}/autograsp.csv", o.out.display());
         }
@@ -80,11 +80,11 @@ pub fn mine(command: MineCommand) -> Result<()> {
             seed,
             out,
         } => {
-            let p = gauntlet::mine::read_postures(&files, &topic_suffix)?;
-            let g = gauntlet::mine::grasps(p, components, k, seed)?;
-            emit(&gauntlet::mine::grasps_text(&g)?)?;
+            let p = gauntlet_lab::mine::read_postures(&files, &topic_suffix)?;
+            let g = gauntlet_lab::mine::grasps(p, components, k, seed)?;
+            emit(&gauntlet_lab::mine::grasps_text(&g)?)?;
             if let Some(out) = out {
-                write_file(&out, gauntlet::mine::grasps_csv(&g)?)?;
+                write_file(&out, gauntlet_lab::mine::grasps_csv(&g)?)?;
                 eprintln!("wrote {}", out.display());
             }
         }
@@ -94,8 +94,8 @@ pub fn mine(command: MineCommand) -> Result<()> {
             min_confidence,
             top,
         } => {
-            let (t, rules) = gauntlet::mine::rules(&file, min_support, min_confidence)?;
-            emit(&gauntlet::mine::rules_text(&t, &rules, top))?;
+            let (t, rules) = gauntlet_lab::mine::rules(&file, min_support, min_confidence)?;
+            emit(&gauntlet_lab::mine::rules_text(&t, &rules, top))?;
         }
         MineCommand::Tune {
             scans,
@@ -105,15 +105,15 @@ pub fn mine(command: MineCommand) -> Result<()> {
             seed,
             out,
         } => {
-            if !(2..=gauntlet::experiment::MAX_TRIALS).contains(&trials) {
+            if !(2..=gauntlet_lab::experiment::MAX_TRIALS).contains(&trials) {
                 anyhow::bail!(
                     "--trials {trials}: between 2 and {}",
-                    gauntlet::experiment::MAX_TRIALS
+                    gauntlet_lab::experiment::MAX_TRIALS
                 );
             }
-            let t = gauntlet::mine::tune(&scans, rules.as_deref(), cells, trials, seed)?;
-            gauntlet::mine::write_tuned(&t, &out)?;
-            emit(&gauntlet::mine::tune_text(&t))?;
+            let t = gauntlet_lab::mine::tune(&scans, rules.as_deref(), cells, trials, seed)?;
+            gauntlet_lab::mine::write_tuned(&t, &out)?;
+            emit(&gauntlet_lab::mine::tune_text(&t))?;
             eprintln!("wrote {}", out.display());
         }
     }

@@ -14,8 +14,8 @@ use gauntlet_core::ArmDriver;
 use gauntlet_drivers::ur::{UrOptions, UrRtdeArm};
 use gauntlet_net::{Credentials, ZenohArm};
 
-use crate::config::Loaded;
-use crate::scenarios::arm::ArmDrivers;
+use gauntlet_scenarios::arm::ArmDrivers;
+use gauntlet_scenarios::config::Loaded;
 
 /// Which robot a scenario drives, when not the simulated arm (`--robot URL`).
 #[derive(Debug, Clone)]

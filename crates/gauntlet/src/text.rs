@@ -1,75 +1,11 @@
-//! What the commands print: the pieces every scenario's summary shares (each scenario prints its
-//! own, in its folder's `text.rs`), replay and inspection reports.
+//! What the commands print besides a run's summary (each scenario kind prints its own):
+//! where a run is recorded by default, replay and inspection reports.
 
 use std::path::{Path, PathBuf};
 
-use crate::inspect::Inspection;
 use gauntlet_runtime::replay::ReplayReport;
-
-/// Append one formatted line to a `String`.
-macro_rules! out {
-    ($s:expr, $($arg:tt)*) => {{
-        $s.push_str(&format!($($arg)*));
-        $s.push('\n');
-    }};
-}
-pub(crate) use out;
-
-/// The control-step line of a summary (and the deadline misses of a real-time run).
-pub(crate) fn control_step(
-    t: &mut String,
-    p: &gauntlet_runtime::Percentiles,
-    note: &str,
-    misses: u64,
-) {
-    out!(
-        t,
-        "control step        p50 {:.1} us   p99 {:.1} us   p99.9 {:.1} us   max {:.1} us{note}",
-        p.p50,
-        p.p99,
-        p.p99_9,
-        p.max
-    );
-    if misses > 0 {
-        out!(t, "deadline misses     {misses}");
-    }
-}
-
-/// The task's line of a summary, and how the arms were stopped if the run ended early.
-pub(crate) fn task_line(
-    t: &mut String,
-    failure: &Option<String>,
-    interrupted: bool,
-    halted: Option<f64>,
-) {
-    match (failure, interrupted) {
-        (None, _) => out!(t, "task                success"),
-        (Some(why), true) => out!(t, "task                STOPPED: {why}"),
-        (Some(why), false) => out!(t, "task                FAILED: {why}"),
-    }
-    if let Some(h) = halted {
-        out!(
-            t,
-            "stopping            arms braked to rest in {:.3} s (coordinated, within the acceleration limits)",
-            h
-        );
-    }
-}
-
-/// A servo's holds by reason, those that happened: "workspace 1, singularity 2", or "none".
-pub(crate) fn holds(a: &gauntlet_servo::ServoCounts) -> String {
-    let holds: Vec<String> = a
-        .holds
-        .iter()
-        .filter(|(_, v)| **v > 0)
-        .map(|(k, v)| format!("{k} {v}"))
-        .collect();
-    if holds.is_empty() {
-        "none".to_owned()
-    } else {
-        holds.join(", ")
-    }
-}
+use gauntlet_scenarios::text::out;
+use gauntlet_view::inspect::Inspection;
 
 /// `runs/<scenario>-<YYYYmmdd-HHMMSS>.mcap`, UTC.
 pub fn default_recording(scenario: &str) -> PathBuf {
@@ -96,7 +32,7 @@ pub fn default_recording(scenario: &str) -> PathBuf {
 }
 
 /// What `gauntlet replay` prints; `inputs` says what its kind's operator samples are
-/// ([`crate::scenarios::ScenarioKind::inputs`]).
+/// ([`gauntlet_scenarios::ScenarioKind::inputs`]).
 pub fn replay(file: &Path, r: &ReplayReport, inputs: &str) -> String {
     let mut s = String::new();
     out!(
@@ -198,7 +134,7 @@ pub fn inspection(i: &Inspection) -> String {
     }
     match &i.summary {
         Some(j) => {
-            let f = |k: &str| j.get(k).map(crate::plot::show).unwrap_or_default();
+            let f = |k: &str| j.get(k).map(gauntlet_view::plot::show).unwrap_or_default();
             out!(
                 s,
                 "run summary         task_success {}, placement_error_mm {}, task_time_s {}, steps {}",

@@ -7,12 +7,12 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use gauntlet::config::Loaded;
-use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO, DualScenario};
-use gauntlet::scenarios::glove_fuzzy_ur3e::assemble;
 use gauntlet_core::NullTap;
 use gauntlet_mapping::Fuzzy;
 use gauntlet_runtime::Scenario;
+use gauntlet_scenarios::config::Loaded;
+use gauntlet_scenarios::dual_arm::{self, DUAL_SCENARIO, DualScenario};
+use gauntlet_scenarios::glove_fuzzy_ur3e::assemble;
 
 struct Counting;
 

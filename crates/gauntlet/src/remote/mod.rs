@@ -24,15 +24,15 @@ use gauntlet_runtime::{Distribution, Faults, Percentiles};
 use nalgebra::SVector;
 use serde::Serialize;
 
-use crate::config::Loaded;
 use crate::robots::RobotTarget;
-use crate::scenarios::ArmDrivers;
-use crate::scenarios::glove_fuzzy_ur3e::{RobotSide, robot_side};
+use gauntlet_scenarios::ArmDrivers;
+use gauntlet_scenarios::config::Loaded;
+use gauntlet_scenarios::glove_fuzzy_ur3e::{RobotSide, robot_side};
 
 mod hand;
 
 use hand::hand_loop;
-pub use hand::{GoalOutcome, HAND_PERIOD_S, HANDS, HandCounts, HandGoalOptions, hand_goal};
+pub use hand::{HAND_PERIOD_S, HANDS, HandCounts, HandGoalOptions, hand_goal};
 
 /// How to run the robot node.
 pub struct RobotNodeOptions {

@@ -5,13 +5,13 @@
 
 use std::path::{Path, PathBuf};
 
-use gauntlet::scenarios::RunOptions;
-use gauntlet::scenarios::arm_hand::{
-    self, ARM_HAND_DRAWER_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandSummary,
-};
-use gauntlet::scenarios::replay;
 use gauntlet_record::JointStateMsg;
 use gauntlet_runtime::replay::Recording;
+use gauntlet_scenarios::RunOptions;
+use gauntlet_scenarios::arm_hand::{
+    self, ARM_HAND_DRAWER_SCENARIO, ARM_HAND_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandSummary,
+};
+use gauntlet_scenarios::replay;
 
 use crate::common;
 use common::{gauntlet, python, tool};
@@ -83,7 +83,7 @@ fn the_can_is_picked_by_the_autograsp_and_placed_and_the_run_replays_bit_for_bit
 
     let rec = Recording::open(&path).expect("opens");
     // Its report: Fig. 11 with every joint that switched, and the holds.
-    let html = gauntlet::scenarios::report(&rec).expect("a report");
+    let html = gauntlet_scenarios::report(&rec).expect("a report");
     assert!(html.contains("id=\"fig11\"") && html.contains("id=\"hold\""));
     let switched = format!(
         "<tr><th>joints switched to torque control</th><td>{} of 13</td></tr>",

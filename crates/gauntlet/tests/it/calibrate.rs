@@ -84,9 +84,11 @@ fn three_held_poses_make_a_calibration_the_scenarios_read() {
     let spread = r.range(channel(Finger::Little, FingerJoint::Spread));
     assert_eq!((spread.raw_min, spread.raw_max), (50.0, 150.0));
     // The left hand, not calibrated, keeps the embedded ranges.
-    let embedded =
-        gauntlet_signal::Calibration::from_toml(gauntlet::config::DEFAULT_CALIBRATION, "embedded")
-            .expect("embedded");
+    let embedded = gauntlet_signal::Calibration::from_toml(
+        gauntlet_scenarios::config::DEFAULT_CALIBRATION,
+        "embedded",
+    )
+    .expect("embedded");
     assert_eq!(cal.left, embedded.left);
 
     // Poses swapped: the sensors did not move the way the poses need; refused by channel.

@@ -39,7 +39,7 @@ fn help_lists_the_subcommands() {
 fn show_default_config_prints_a_loadable_scenario() {
     let (code, out, _) = gauntlet(&["run", "--show-default-config"], "");
     assert_eq!(code, 0);
-    gauntlet::config::GloveScenario::parse(&out, "printed").expect("parses");
+    gauntlet_scenarios::config::GloveScenario::parse(&out, "printed").expect("parses");
 }
 
 #[test]
@@ -47,7 +47,8 @@ fn a_bad_config_is_refused_with_the_key() {
     let dir = std::env::temp_dir().join(format!("gauntlet-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let path = dir.join("bad.toml");
-    let text = gauntlet::config::DEFAULT_SCENARIO.replace("cutoff_hz = 5.0", "cutoff_hz = 50.0");
+    let text =
+        gauntlet_scenarios::config::DEFAULT_SCENARIO.replace("cutoff_hz = 5.0", "cutoff_hz = 50.0");
     std::fs::write(&path, text).expect("write");
     let (code, _, err) = gauntlet(&["run", "--config", path.to_str().expect("utf-8")], "");
     assert_ne!(code, 0);
@@ -63,7 +64,7 @@ fn a_robot_with_a_mesh_link_is_refused_naming_the_link_and_the_files() {
     // robot must be refused, not run with the link unchecked.
     let dir = std::env::temp_dir().join(format!("gauntlet-mesh-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    let urdf = gauntlet::config::DEFAULT_URDF;
+    let urdf = gauntlet_scenarios::config::DEFAULT_URDF;
     let start = urdf.find("<link name=\"wrist_1_link\">").expect("link");
     let end = start + urdf[start..].find("</link>").expect("end");
     let meshed = format!(
@@ -72,9 +73,9 @@ fn a_robot_with_a_mesh_link_is_refused_naming_the_link_and_the_files() {
         &urdf[end..]
     );
     std::fs::write(dir.join("meshed.urdf"), meshed).expect("write urdf");
-    let text = gauntlet::config::DEFAULT_SCENARIO
+    let text = gauntlet_scenarios::config::DEFAULT_SCENARIO
         .replace("# urdf = \"my_robot.urdf\"", "urdf = \"meshed.urdf\"");
-    assert_ne!(text, gauntlet::config::DEFAULT_SCENARIO);
+    assert_ne!(text, gauntlet_scenarios::config::DEFAULT_SCENARIO);
     let path = dir.join("meshed.toml");
     std::fs::write(&path, text).expect("write");
     let (code, out, err) = gauntlet(

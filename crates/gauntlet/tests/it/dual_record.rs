@@ -6,12 +6,12 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use gauntlet::inspect::inspect;
-use gauntlet::scenarios::RunOptions;
-use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO, DualSummary};
-use gauntlet::scenarios::replay;
 use gauntlet_record::JointStateMsg;
 use gauntlet_runtime::replay::Recording;
+use gauntlet_scenarios::RunOptions;
+use gauntlet_scenarios::dual_arm::{self, DUAL_SCENARIO, DualSummary};
+use gauntlet_scenarios::replay;
+use gauntlet_view::inspect::inspect;
 
 use crate::common;
 use common::{python, tool};
@@ -324,8 +324,7 @@ fn dual_hand_pairs_each_glove_with_its_tracker_both_hands_place_their_objects_an
     let held_s = held.iter().filter(|h| **h).count() as f64 / s.steps as f64 * s.task_time_s;
     assert!(held_s > 4.0, "{held_s}");
     // Seed 002's figures of the arms, as for `dual-arm`.
-    let page =
-        gauntlet::scenarios::report(&Recording::open(&path).expect("opens")).expect("report");
+    let page = gauntlet_scenarios::report(&Recording::open(&path).expect("opens")).expect("report");
     assert!(page.contains("Fig. 5"), "no Fig. 5");
     let report = replay(&Recording::open(&path).expect("opens")).expect("replays");
     assert_eq!(report.scenario, "dual-hand");

@@ -4,13 +4,13 @@
 
 use std::path::{Path, PathBuf};
 
-use gauntlet::config::Loaded;
-use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO, DualSummary};
-use gauntlet::scenarios::replay;
-use gauntlet::scenarios::{RunOptions, glove_fuzzy_ur3e};
 use gauntlet_record::JointStateMsg;
 use gauntlet_runtime::replay::{Recording, ReplayReport};
 use gauntlet_runtime::{Fault, Faults};
+use gauntlet_scenarios::config::Loaded;
+use gauntlet_scenarios::dual_arm::{self, DUAL_SCENARIO, DualSummary};
+use gauntlet_scenarios::replay;
+use gauntlet_scenarios::{RunOptions, glove_fuzzy_ur3e};
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gauntlet-faults-{}", std::process::id()));

@@ -4,11 +4,11 @@
 use std::net::TcpStream;
 use std::time::{Duration, Instant};
 
-use gauntlet::config::{ControllerKind, DEFAULT_URDF, Loaded};
-use gauntlet::live::Scene;
-use gauntlet::scenarios::{arm_hand, dual_arm, glove_fuzzy_ur3e};
 use gauntlet_core::{Stage, Tap};
 use gauntlet_record::{JointStateMsg, Overflow, Recorder, RecordingInfo};
+use gauntlet_scenarios::config::{ControllerKind, DEFAULT_URDF, Loaded};
+use gauntlet_scenarios::{arm_hand, dual_arm, glove_fuzzy_ur3e};
+use gauntlet_view::live::Scene;
 use nalgebra::Point3;
 use tungstenite::client::IntoClientRequest;
 use tungstenite::stream::MaybeTlsStream;
@@ -40,7 +40,7 @@ fn serve(
     view_ok: impl Fn(&str) -> bool,
     tick: impl Fn(&mut Recorder, f64),
 ) -> JointStateMsg {
-    let (view, mirror) = gauntlet::live::start("127.0.0.1", 0, scene).expect("server starts");
+    let (view, mirror) = gauntlet_view::live::start("127.0.0.1", 0, scene).expect("server starts");
     let mut request = format!("ws://127.0.0.1:{}", view.port())
         .into_client_request()
         .expect("request");

@@ -74,8 +74,8 @@ fn code(text: &str) -> String {
 
 fn read_crate(dir: &Path) -> Option<Crate> {
     let src = dir.join("src");
-    let lib = src.join("lib.rs");
-    if !lib.exists() {
+    // A library's root, or a binary's.
+    if !src.join("lib.rs").exists() && !src.join("main.rs").exists() {
         return None;
     }
     let name = format!("{}", dir.file_name()?.to_string_lossy());

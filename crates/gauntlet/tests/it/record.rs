@@ -4,12 +4,12 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use gauntlet::config::Loaded;
-use gauntlet::inspect::inspect;
-use gauntlet::scenarios::RunOptions;
-use gauntlet::scenarios::glove_fuzzy_ur3e::run;
-use gauntlet::scenarios::replay;
 use gauntlet_runtime::replay::Recording;
+use gauntlet_scenarios::RunOptions;
+use gauntlet_scenarios::config::Loaded;
+use gauntlet_scenarios::glove_fuzzy_ur3e::run;
+use gauntlet_scenarios::replay;
+use gauntlet_view::inspect::inspect;
 
 use crate::common;
 
@@ -26,7 +26,7 @@ fn short(seconds: f64) -> Loaded {
         .expect("loads")
 }
 
-fn record(loaded: &Loaded, path: &Path) -> gauntlet::scenarios::glove_fuzzy_ur3e::GloveSummary {
+fn record(loaded: &Loaded, path: &Path) -> gauntlet_scenarios::glove_fuzzy_ur3e::GloveSummary {
     let opts = RunOptions {
         record: Some(path.to_owned()),
         ..RunOptions::default()

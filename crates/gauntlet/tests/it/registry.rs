@@ -4,14 +4,18 @@
 
 use std::collections::BTreeSet;
 
-use gauntlet::scenarios::{self, RunOptions, ScenarioFile};
 use gauntlet_runtime::replay::Recording;
 use gauntlet_runtime::{Fault, Faults};
+use gauntlet_scenarios::{self as scenarios, RunOptions, ScenarioFile};
 
 /// `named`'s embedded file cut to `seconds` of simulated time.
 fn short(named: &scenarios::Named, seconds: f64) -> ScenarioFile {
-    let text = gauntlet::config::with_values(named.file, named.name, &[("time_limit_s", seconds)])
-        .expect("a time limit");
+    let text = gauntlet_scenarios::config::with_values(
+        named.file,
+        named.name,
+        &[("time_limit_s", seconds)],
+    )
+    .expect("a time limit");
     ScenarioFile {
         text,
         origin: format!("{} (short)", named.name),
@@ -72,7 +76,7 @@ fn every_registered_scenario_runs_records_replays_inspects_and_reports() {
             r.commands,
             r.first_mismatch
         );
-        let i = gauntlet::inspect::inspect(&rec).expect("inspects");
+        let i = gauntlet_view::inspect::inspect(&rec).expect("inspects");
         assert!(!i.channels.is_empty(), "{}", named.name);
         let html = scenarios::report(&rec).expect("reports");
         assert!(

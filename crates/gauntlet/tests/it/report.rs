@@ -4,10 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use gauntlet::config::Loaded;
-use gauntlet::scenarios::RunOptions;
-use gauntlet::scenarios::dual_arm::{self, DUAL_SCENARIO};
-use gauntlet::scenarios::glove_fuzzy_ur3e::run;
+use gauntlet_scenarios::RunOptions;
+use gauntlet_scenarios::config::Loaded;
+use gauntlet_scenarios::dual_arm::{self, DUAL_SCENARIO};
+use gauntlet_scenarios::glove_fuzzy_ur3e::run;
 
 fn chromium() -> Option<PathBuf> {
     ["/usr/bin/chromium", "/usr/bin/chromium-browser"]

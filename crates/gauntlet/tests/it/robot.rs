@@ -28,8 +28,8 @@ fn the_scenario_drives_a_fake_ur_over_rtde() {
     let mut lines = BufReader::new(fake.stdout.take().expect("piped")).lines();
     let banner: Vec<String> = lines.by_ref().take(5).map(|l| l.expect("line")).collect();
     assert!(banner[3].contains(&format!("{ip}:30004")), "{banner:?}");
-    let short =
-        gauntlet::config::DEFAULT_SCENARIO.replace("time_limit_s = 300.0", "time_limit_s = 3.0");
+    let short = gauntlet_scenarios::config::DEFAULT_SCENARIO
+        .replace("time_limit_s = 300.0", "time_limit_s = 3.0");
     let dir = std::env::temp_dir().join(format!("gauntlet-robot-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let config = dir.join("short.toml");

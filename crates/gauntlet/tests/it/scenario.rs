@@ -1,10 +1,10 @@
 //! The default scenario end to end, and how it behaves under bad input.
 
-use gauntlet::config::{ControllerKind, Loaded};
-use gauntlet::scenarios::RunOptions;
-use gauntlet::scenarios::glove_fuzzy_ur3e::{assemble, run};
 use gauntlet_core::{ArmDriver, GLOVE_CHANNELS, GloveSample, Hand, NullTap};
 use gauntlet_mapping::Fuzzy;
+use gauntlet_scenarios::RunOptions;
+use gauntlet_scenarios::config::{ControllerKind, Loaded};
+use gauntlet_scenarios::glove_fuzzy_ur3e::{assemble, run};
 
 fn opts(controller: ControllerKind, seed: u64) -> RunOptions {
     RunOptions {
@@ -171,7 +171,7 @@ fn the_collision_guard_brakes_an_arm_driven_into_the_pad() {
     use nalgebra::SVector;
     let loaded = Loaded::embedded().expect("embedded");
     let controller = Fuzzy::from_fll(&loaded.fll.0, &loaded.fll.1).expect("rule base");
-    let mut a = gauntlet::scenarios::glove_fuzzy_ur3e::assemble(
+    let mut a = gauntlet_scenarios::glove_fuzzy_ur3e::assemble(
         &loaded,
         controller,
         1,

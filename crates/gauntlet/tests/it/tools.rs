@@ -1,6 +1,6 @@
 //! `gauntlet fuzzy eval` and `gauntlet signal lowpass`, including their bad-input errors.
 
-use gauntlet::tools::{fuzzy_eval, lowpass};
+use gauntlet_lab::tools::{fuzzy_eval, lowpass};
 
 fn root(p: &str) -> String {
     format!("{}/../../{p}", env!("CARGO_MANIFEST_DIR"))
@@ -154,7 +154,7 @@ fn lowpass_refuses_bad_input() {
 fn an_endless_line_is_refused_not_held_in_memory() {
     let long = format!(
         "left_ring,right_x\n0.5,{}\n",
-        "1".repeat(gauntlet::tools::MAX_LINE_BYTES + 10)
+        "1".repeat(gauntlet_lab::tools::MAX_LINE_BYTES + 10)
     );
     let e = format!("{:#}", eval(&long, None, false).expect_err("refused"));
     assert!(e.contains("longer than"), "{e}");

@@ -149,8 +149,8 @@ fn only_the_authorised_operator_commands_the_robot() {
     }
 
     // Seed 000's operator side in another process drives the robot's arm.
-    let short =
-        gauntlet::config::DEFAULT_SCENARIO.replace("time_limit_s = 300.0", "time_limit_s = 3.0");
+    let short = gauntlet_scenarios::config::DEFAULT_SCENARIO
+        .replace("time_limit_s = 300.0", "time_limit_s = 3.0");
     let config = dir.join("short.toml");
     std::fs::write(&config, short).expect("config");
     let r = robot(&users, &listen, "6");

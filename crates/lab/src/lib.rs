@@ -1,0 +1,7 @@
+#![doc = include_str!("../README.md")]
+
+pub mod autograsp;
+pub mod experiment;
+pub mod mine;
+pub mod soak;
+pub mod tools;
