@@ -137,16 +137,42 @@ pub struct Asked {
     pub robot: bool,
 }
 
-/// A run's summary as [`Ran`]: `text` prints it; `success` and `interrupted` say how it ended.
-pub(crate) fn ran<T: Serialize>(
-    summary: &T,
-    text: String,
-    (success, interrupted): (bool, bool),
-    recording: Option<RecordingSummary>,
-    recording_error: Option<String>,
-) -> Result<Ran> {
+/// What a kind's `<Kind>Summary` tells the registry: its text, how the run ended and where it
+/// was recorded ([`run_summary!`] implements it from the summary's fields).
+pub trait RunSummary: Serialize {
+    /// The summary as printed.
+    fn text(&self) -> String;
+    /// (the task succeeded, the run was stopped on request).
+    fn ended(&self) -> (bool, bool);
+    /// Where it was recorded, and how the recording failed if it did.
+    fn recorded(&self) -> (Option<RecordingSummary>, Option<String>);
+}
+
+/// `impl RunSummary for $summary`, printed by `$text`, from its fields `task_success`,
+/// `interrupted`, `recording` and `recording_error`.
+macro_rules! run_summary {
+    ($summary:ty, $text:path) => {
+        impl $crate::kind::RunSummary for $summary {
+            fn text(&self) -> String {
+                $text(self)
+            }
+            fn ended(&self) -> (bool, bool) {
+                (self.task_success, self.interrupted)
+            }
+            fn recorded(&self) -> (Option<gauntlet_runtime::RecordingSummary>, Option<String>) {
+                (self.recording.clone(), self.recording_error.clone())
+            }
+        }
+    };
+}
+pub(crate) use run_summary;
+
+/// A run's summary as [`Ran`].
+pub(crate) fn ran(summary: &impl RunSummary) -> Result<Ran> {
+    let (success, interrupted) = summary.ended();
+    let (recording, recording_error) = summary.recorded();
     Ok(Ran {
-        text,
+        text: summary.text(),
         json: serde_json::to_string_pretty(summary)? + "\n",
         success,
         interrupted,

@@ -4,7 +4,7 @@ use gauntlet_runtime::Progress;
 
 use super::{
     ARM_HAND, ARM_HAND_DRAWER_SCENARIO, ARM_HAND_PINCH_SCENARIO, ARM_HAND_SCENARIO,
-    ARM_HAND_SPHERE_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandScenario, DEVICES, run, text,
+    ARM_HAND_SPHERE_SCENARIO, ARM_HAND_TOWER_SCENARIO, ArmHandScenario, DEVICES, run,
 };
 use crate::error::Result;
 use crate::{Named, Ran, RunOptions, ScenarioFile, ScenarioKind, ran};
@@ -74,14 +74,7 @@ impl ScenarioKind for Kind {
         opts: RunOptions,
         progress: &mut dyn Progress,
     ) -> Result<Ran> {
-        let s = run(&file.text, &file.origin, opts, progress)?;
-        Ok(ran(
-            &s,
-            text::summary_text(&s),
-            (s.task_success, s.interrupted),
-            s.recording.clone(),
-            s.recording_error.clone(),
-        )?)
+        Ok(ran(&run(&file.text, &file.origin, opts, progress)?)?)
     }
 
     fn replay(

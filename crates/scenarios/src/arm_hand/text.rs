@@ -136,3 +136,5 @@ pub fn summary_text(s: &ArmHandSummary) -> String {
     control_step(t, &s.control_step_us, "", s.deadline_misses);
     text
 }
+
+crate::kind::run_summary!(ArmHandSummary, summary_text);

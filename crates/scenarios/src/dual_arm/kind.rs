@@ -3,7 +3,7 @@
 use gauntlet_runtime::Progress;
 
 use super::{
-    DEVICES, DUAL_ARM, DUAL_HAND, DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualScenario, hands, run, text,
+    DEVICES, DUAL_ARM, DUAL_HAND, DUAL_HAND_SCENARIO, DUAL_SCENARIO, DualScenario, hands, run,
 };
 use crate::error::Result;
 use crate::{Named, Ran, RunOptions, ScenarioFile, ScenarioKind, ran};
@@ -56,14 +56,7 @@ impl ScenarioKind for Kind {
         opts: RunOptions,
         progress: &mut dyn Progress,
     ) -> Result<Ran> {
-        let s = run(&file.text, &file.origin, opts, progress)?;
-        Ok(ran(
-            &s,
-            text::summary_text(&s),
-            (s.task_success, s.interrupted),
-            s.recording.clone(),
-            s.recording_error.clone(),
-        )?)
+        Ok(ran(&run(&file.text, &file.origin, opts, progress)?)?)
     }
 
     fn replay(

@@ -82,3 +82,5 @@ pub fn summary_text(s: &DualSummary) -> String {
     control_step(t, &s.control_step_us, &pairs, s.deadline_misses);
     text
 }
+
+crate::kind::run_summary!(DualSummary, summary_text);

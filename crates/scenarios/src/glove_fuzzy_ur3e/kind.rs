@@ -2,7 +2,7 @@
 
 use gauntlet_runtime::Progress;
 
-use super::{DEVICES, NAME, replay, run, text};
+use super::{DEVICES, NAME, replay, run};
 use crate::config::{DEFAULT_SCENARIO, GloveScenario, Loaded};
 use crate::error::Result;
 use crate::{Asked, Named, Ran, RunOptions, ScenarioFile, ScenarioKind, ran};
@@ -60,14 +60,7 @@ impl ScenarioKind for Kind {
         opts: RunOptions,
         progress: &mut dyn Progress,
     ) -> Result<Ran> {
-        let s = run(&load(file)?, opts, progress)?;
-        Ok(ran(
-            &s,
-            text::summary_text(&s),
-            (s.task_success, s.interrupted),
-            s.recording.clone(),
-            s.recording_error.clone(),
-        )?)
+        Ok(ran(&run(&load(file)?, opts, progress)?)?)
     }
 
     fn replay(

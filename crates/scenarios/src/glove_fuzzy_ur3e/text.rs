@@ -67,3 +67,5 @@ pub fn summary_text(s: &GloveSummary) -> String {
     out!(t, "rejected samples    {}", s.rejected_samples);
     text
 }
+
+crate::kind::run_summary!(GloveSummary, summary_text);
