@@ -159,11 +159,11 @@ fn recordings_made_before_the_registry_replay_bit_for_bit() {
         );
         kinds.push(kind);
     }
-    for k in scenarios::KINDS {
-        assert!(
-            kinds.iter().any(|f| std::ptr::addr_eq(*f, *k)),
-            "no fixture of kind {:?}",
-            k.recorded_as()
-        );
-    }
+    // The three kinds there were then (a kind added since has its own recordings).
+    let distinct = kinds
+        .iter()
+        .enumerate()
+        .filter(|(i, k)| !kinds[..*i].iter().any(|j| std::ptr::addr_eq(*j, **k)))
+        .count();
+    assert_eq!(distinct, 3);
 }
