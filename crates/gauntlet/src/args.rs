@@ -204,6 +204,32 @@ pub enum Command {
         #[arg(long, value_name = "S", default_value_t = 1.0)]
         status_every: f64,
     },
+    /// Run one scenario over many seeds, in parallel, as users will: the success rate with its
+    /// 95 % interval, the failures grouped by cause (with their seeds), and a row per seed
+    /// (`--csv`). A seed's row depends on the seed alone. Exit status 1 if the rate is below
+    /// `--min-rate`.
+    Sweep {
+        /// The scenario (`gauntlet run --list` names them).
+        scenario: String,
+        /// Seeds: a range `FIRST..LAST` (inclusive) or a list `A,B,C`.
+        #[arg(long, value_name = "SEEDS", default_value = "1..100")]
+        seeds: String,
+        /// Run the scenario from this TOML file instead of the embedded one.
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Runs at once (default: one per core).
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Write a row per seed to this CSV file.
+        #[arg(long, value_name = "FILE.csv")]
+        csv: Option<PathBuf>,
+        /// Print the result as JSON (rows included).
+        #[arg(long)]
+        json: bool,
+        /// Fail (exit status 1) below this success rate, 0 to 1.
+        #[arg(long, value_name = "RATE", default_value_t = 0.0)]
+        min_rate: f64,
+    },
     /// Soak test: the busiest scenario (`dual-arm`) in real time at 1 kHz with recording and the
     /// live view on, run after run for a bounded time. Prints deadline misses, control-step
     /// percentiles to p99.99, memory (RSS) at the start, a quarter of the way through, its peak

@@ -143,6 +143,22 @@ fn whole_or_partial(rec: &gauntlet_runtime::replay::Recording) -> Exit {
     }
 }
 
+/// The scenario file: `--config`, or `named`'s embedded one (named so in errors).
+fn scenario_file(
+    config: Option<&std::path::Path>,
+    named: &scenarios::Named,
+) -> Result<ScenarioFile> {
+    Ok(match config {
+        Some(p) => ScenarioFile {
+            text: gauntlet_runtime::files::read_text(p)
+                .with_context(|| format!("reading scenario {}", p.display()))?,
+            origin: p.display().to_string(),
+            path: Some(p.to_owned()),
+        },
+        None => ScenarioFile::embedded(named),
+    })
+}
+
 /// A run's status: success, failure, or stopped on request.
 fn run_status(success: bool, interrupted: bool) -> Exit {
     match (success, interrupted) {
@@ -183,16 +199,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 emit(named.file)?;
                 return Ok(Exit::Success);
             }
-            // The scenario file: `--config`, or the embedded one (named so in errors).
-            let file = match &config {
-                Some(p) => ScenarioFile {
-                    text: gauntlet_runtime::files::read_text(p)
-                        .with_context(|| format!("reading scenario {}", p.display()))?,
-                    origin: p.display().to_string(),
-                    path: Some(p.clone()),
-                },
-                None => ScenarioFile::embedded(named),
-            };
+            let file = scenario_file(config.as_deref(), named)?;
             let faults = gauntlet_runtime::Faults(
                 fault
                     .iter()
@@ -469,6 +476,64 @@ fn run(cli: Cli) -> Result<Exit> {
             };
             crate::robots::fake_ur(&o, &stop, &mut std::io::stdout().lock())?;
             return Ok(Exit::Success);
+        }
+        Command::Sweep {
+            scenario,
+            seeds,
+            config,
+            jobs,
+            csv,
+            json,
+            min_rate,
+        } => {
+            if !(min_rate.is_finite() && (0.0..=1.0).contains(&min_rate)) {
+                anyhow::bail!("--min-rate {min_rate}: a rate from 0 to 1");
+            }
+            let (kind, named) = scenarios::named(&scenario)?;
+            let file = scenario_file(config.as_deref(), named)?;
+            let seeds = gauntlet_lab::sweep::parse_seeds(&seeds)?;
+            let jobs = match jobs {
+                Some(0) => anyhow::bail!("--jobs 0: at least one"),
+                Some(n) => n,
+                None => std::thread::available_parallelism().map_or(1, usize::from),
+            };
+            let bar = std::io::stderr().is_terminal().then(|| {
+                let b = ProgressBar::new(seeds.len() as u64);
+                b.set_style(
+                    ProgressStyle::with_template("{bar:30} {pos}/{len} seeds, {eta} left")
+                        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                );
+                b
+            });
+            let o = gauntlet_lab::sweep::SweepOptions {
+                kind,
+                named,
+                file,
+                seeds,
+                jobs,
+            };
+            let s = gauntlet_lab::sweep::sweep(&o, |done, _| {
+                if let Some(b) = &bar {
+                    b.set_position(done as u64);
+                }
+            })?;
+            if let Some(b) = bar {
+                b.finish_and_clear();
+            }
+            if let Some(path) = &csv {
+                write_file(path, gauntlet_lab::sweep::csv(&s)?)?;
+                eprintln!("{} rows written to {}", s.rows.len(), path.display());
+            }
+            emit(&if json {
+                serde_json::to_string_pretty(&s)? + "\n"
+            } else {
+                gauntlet_lab::sweep::text(&s)
+            })?;
+            return Ok(if s.success_rate < min_rate {
+                Exit::Failed
+            } else {
+                Exit::Success
+            });
         }
         Command::Soak {
             minutes,

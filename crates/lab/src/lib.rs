@@ -4,4 +4,5 @@ pub mod autograsp;
 pub mod experiment;
 pub mod mine;
 pub mod soak;
+pub mod sweep;
 pub mod tools;

@@ -502,3 +502,72 @@ fn exit_statuses_are_the_documented_ones() {
     assert!(err.contains("/nonexistent-dir/r.html"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_sweep_gives_the_same_row_for_a_seed_whatever_the_threads_and_fails_below_its_rate() {
+    let dir = std::env::temp_dir().join(format!("gauntlet-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    // Seed 000's scenario cut to 20 s: too short to finish, so every seed fails the same way.
+    let path = dir.join("short.toml");
+    let text = gauntlet_scenarios::config::with_values(
+        gauntlet_scenarios::config::DEFAULT_SCENARIO,
+        "embedded",
+        &[("time_limit_s", 20.0)],
+    )
+    .expect("a time limit");
+    std::fs::write(&path, text).expect("write");
+    let config = path.to_str().expect("utf-8");
+    let sweep = |jobs: &str| {
+        let (code, out, err) = gauntlet(
+            &[
+                "sweep",
+                "glove-fuzzy-ur3e",
+                "--config",
+                config,
+                "--seeds",
+                "3..5",
+                "--jobs",
+                jobs,
+                "--json",
+            ],
+            "",
+        );
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<serde_json::Value>(&out).expect("JSON")
+    };
+    let (one, two) = (sweep("1"), sweep("2"));
+    assert_eq!(one["rows"], two["rows"]);
+    assert_eq!(one["runs"], 3);
+    let seeds: Vec<u64> = one["rows"]
+        .as_array()
+        .expect("rows")
+        .iter()
+        .map(|r| r["seed"].as_u64().expect("seed"))
+        .collect();
+    assert_eq!(seeds, [3, 4, 5]);
+    assert_eq!(one["successes"], 0);
+    assert_eq!(
+        one["causes"].as_array().expect("causes").len(),
+        1,
+        "{}",
+        one["causes"]
+    );
+    let (code, out, _) = gauntlet(
+        &[
+            "sweep",
+            "glove-fuzzy-ur3e",
+            "--config",
+            config,
+            "--seeds",
+            "3",
+            "--min-rate",
+            "0.5",
+        ],
+        "",
+    );
+    assert_eq!(code, 1, "below the rate: {out}");
+    assert!(out.contains("succeeded           0 of 1"), "{out}");
+    let (code, _, err) = gauntlet(&["sweep", "glove-fuzzy-ur3e", "--seeds", "9..2"], "");
+    assert_eq!(code, 4);
+    assert!(err.contains("9..2"), "{err}");
+}

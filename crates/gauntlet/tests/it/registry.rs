@@ -66,7 +66,9 @@ fn every_registered_scenario_runs_records_replays_inspects_and_reports() {
 
         let rec = Recording::open(&path).expect("opens");
         let of = scenarios::kind_of(&rec).expect("a known kind");
-        assert!(std::ptr::addr_eq(of, kind), "{}", named.name);
+        // Kinds are told apart by what their recordings say (they are unit structs: their
+        // addresses may coincide).
+        assert_eq!(of.recorded_as(), kind.recorded_as(), "{}", named.name);
         let r = of.replay(&rec).expect("replays");
         assert!(
             r.reproduced(),
@@ -160,10 +162,6 @@ fn recordings_made_before_the_registry_replay_bit_for_bit() {
         kinds.push(kind);
     }
     // The three kinds there were then (a kind added since has its own recordings).
-    let distinct = kinds
-        .iter()
-        .enumerate()
-        .filter(|(i, k)| !kinds[..*i].iter().any(|j| std::ptr::addr_eq(*j, **k)))
-        .count();
-    assert_eq!(distinct, 3);
+    let distinct: std::collections::BTreeSet<_> = kinds.iter().map(|k| k.recorded_as()).collect();
+    assert_eq!(distinct.len(), 3, "{distinct:?}");
 }
