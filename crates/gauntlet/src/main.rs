@@ -4,6 +4,8 @@
 //! interactive calibration. The scenarios, the readers of recordings and the offline tools are
 //! libraries: `gauntlet-scenarios`, `gauntlet-view`, `gauntlet-lab`.
 
+// Its doc comments are the commands' `--help` text, not rustdoc Markdown.
+#[allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 mod args;
 mod calibrate;
 mod devices;
