@@ -226,8 +226,13 @@ fn run(cli: Cli) -> Result<Exit> {
                     .drivers(),
                 None => scenarios::ArmDrivers::default(),
             };
-            let mut opts = RunOptions {
-                record: None,
+            let record = match record {
+                Some(p) => Some(p),
+                None if no_record => None,
+                None => Some(text::default_recording(&kind.recording_stem(&file, named)?)),
+            };
+            let opts = RunOptions {
+                record,
                 live,
                 controller: controller.map(Into::into),
                 seed,
@@ -235,11 +240,6 @@ fn run(cli: Cli) -> Result<Exit> {
                 stop: stop.clone(),
                 faults,
                 arms,
-            };
-            opts.record = match record {
-                Some(p) => Some(p),
-                None if no_record => None,
-                None => Some(text::default_recording(&kind.recording_stem(&file, named)?)),
             };
             let mut bar = Bar(None);
             let ran = kind.run(&file, opts, &mut bar)?;

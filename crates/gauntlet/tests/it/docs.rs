@@ -241,3 +241,15 @@ fn every_gauntlet_command_line_in_the_docs_parses() {
     assert!(n > 50, "only {n} command lines found");
     assert!(bad.is_empty(), "{} of {n}:\n{}", bad.len(), bad.join("\n"));
 }
+
+#[test]
+fn the_book_lists_the_scenarios_as_run_list_does() {
+    let page = std::fs::read_to_string(root().join("docs/scenarios/README.md")).expect("readable");
+    let start = page.find("$ gauntlet run --list\n").expect("the listing") + 22;
+    let shown = &page[start..start + page[start..].find("```").expect("its end")];
+    let out = Command::new(env!("CARGO_BIN_EXE_gauntlet"))
+        .args(["run", "--list"])
+        .output()
+        .expect("runs");
+    assert_eq!(shown, String::from_utf8_lossy(&out.stdout));
+}
