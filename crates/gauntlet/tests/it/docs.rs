@@ -42,32 +42,34 @@ fn anchor(heading: &str) -> String {
         .collect()
 }
 
-/// The anchors of a page's headings (outside code blocks).
-fn anchors(text: &str) -> Vec<String> {
+/// A page's lines, each with whether it is inside a fenced code block (the fences themselves
+/// left out).
+fn lines(text: &str) -> Vec<(bool, &str)> {
     let mut fence = false;
     let mut out = Vec::new();
     for line in text.lines() {
         if line.starts_with("```") {
             fence = !fence;
-        } else if !fence && line.starts_with('#') {
-            out.push(anchor(line.trim_start_matches('#')));
+        } else {
+            out.push((fence, line));
         }
     }
     out
 }
 
+/// The anchors of a page's headings (outside code blocks).
+fn anchors(text: &str) -> Vec<String> {
+    lines(text)
+        .into_iter()
+        .filter(|(code, l)| !code && l.starts_with('#'))
+        .map(|(_, l)| anchor(l.trim_start_matches('#')))
+        .collect()
+}
+
 /// `[text](target)` links, outside code.
 fn links(text: &str) -> Vec<String> {
     let mut out = Vec::new();
-    let mut fence = false;
-    for line in text.lines() {
-        if line.starts_with("```") {
-            fence = !fence;
-            continue;
-        }
-        if fence {
-            continue;
-        }
+    for (_, line) in lines(text).into_iter().filter(|(code, _)| !code) {
         let mut rest = line;
         while let Some(i) = rest.find("](") {
             let after = &rest[i + 2..];
@@ -150,13 +152,8 @@ fn words(line: &str) -> Vec<String> {
 /// redirection, `&&`, `;` or a comment.
 fn command_lines(text: &str) -> Vec<String> {
     let mut candidates = Vec::new();
-    let mut fence = false;
-    for line in text.lines() {
-        if line.starts_with("```") {
-            fence = !fence;
-            continue;
-        }
-        if fence {
+    for (code, line) in lines(text) {
+        if code {
             candidates.push(line.trim().to_owned());
         } else {
             for (k, span) in line.split('`').enumerate() {
