@@ -29,16 +29,20 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 struct Bar(Option<ProgressBar>);
 
+/// A progress bar of `len` steps drawn as `template` says, when stderr is a terminal.
+fn progress_bar(len: usize, template: &str) -> Option<ProgressBar> {
+    std::io::stderr().is_terminal().then(|| {
+        let bar = ProgressBar::new(len as u64);
+        bar.set_style(
+            ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar
+    })
+}
+
 impl Progress for Bar {
     fn start(&mut self, steps: usize) {
-        if std::io::stderr().is_terminal() {
-            let bar = ProgressBar::new(steps as u64);
-            bar.set_style(
-                ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
-                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
-            );
-            self.0 = Some(bar);
-        }
+        self.0 = progress_bar(steps, "{bar:30} {pos}/{len} {msg}");
     }
 
     fn update(&mut self, index: usize, what: &str, t: f64) {
@@ -499,14 +503,7 @@ fn run(cli: Cli) -> Result<Exit> {
                 Some(n) => n,
                 None => std::thread::available_parallelism().map_or(1, usize::from),
             };
-            let bar = std::io::stderr().is_terminal().then(|| {
-                let b = ProgressBar::new(seeds.len() as u64);
-                b.set_style(
-                    ProgressStyle::with_template("{bar:30} {pos}/{len} seeds, {eta} left")
-                        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-                );
-                b
-            });
+            let bar = progress_bar(seeds.len(), "{bar:30} {pos}/{len} seeds, {eta} left");
             let o = gauntlet_lab::sweep::SweepOptions {
                 kind,
                 named,

@@ -9,10 +9,6 @@ use std::path::Path;
 use gauntlet_record::{Contents, Damage, FORMAT_VERSION, NotMcap};
 use serde::Serialize;
 
-/// The kind of a recording made before recordings named their kind (seed 000's scenario was
-/// then the only one).
-pub const KIND_OF_UNNAMED: &str = "glove-fuzzy-ur3e";
-
 /// Why a recording cannot be read back, naming the file.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -148,12 +144,13 @@ impl Recording {
         v.get("halt_started_s")?.as_f64()
     }
 
-    /// Which scenario kind made the recording (recordings from before there was more than one
-    /// say nothing: seed 000's).
-    pub fn kind(&self) -> Result<&str, RecordingError> {
-        let m = self.gauntlet_metadata()?;
-        Ok(m.get("scenario_kind")
-            .map_or(KIND_OF_UNNAMED, String::as_str))
+    /// Which scenario kind made the recording, as it says (`None`: a recording from before
+    /// recordings named their kind; the scenarios' registry knows which that was).
+    pub fn kind(&self) -> Result<Option<&str>, RecordingError> {
+        Ok(self
+            .gauntlet_metadata()?
+            .get("scenario_kind")
+            .map(String::as_str))
     }
 
     /// Refuse a recording of another format version, naming both.
@@ -212,11 +209,11 @@ pub struct ReplayReport {
 }
 
 impl ReplayReport {
-    /// An empty report for `rec`.
-    pub fn new(rec: &Recording) -> Result<Self, RecordingError> {
+    /// An empty report for `rec`, a recording of scenario kind `kind`.
+    pub fn new(rec: &Recording, kind: &str) -> Result<Self, RecordingError> {
         Ok(Self {
             recorded_by: rec.get("version").unwrap_or("?").to_owned(),
-            scenario: rec.kind()?.to_owned(),
+            scenario: kind.to_owned(),
             samples: 0,
             commands: 0,
             identical: 0,

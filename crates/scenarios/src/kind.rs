@@ -75,7 +75,7 @@ pub struct Ran {
 }
 
 /// One kind of scenario: its named scenarios, how it runs, replays and reports. Registered
-/// once, in [`super::KINDS`]; every command that lists, runs, replays, inspects or reports a
+/// once, in [`super::KINDS`]; every command that lists, runs, replays, reports or sweeps a
 /// scenario reads it from there.
 pub trait ScenarioKind: Sync {
     /// The `scenario_kind` values its recordings carry.

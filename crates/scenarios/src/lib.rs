@@ -19,7 +19,7 @@ pub use kind::{Asked, Named, Ran, RunOptions, ScenarioFile, ScenarioKind};
 pub(crate) use kind::{ran, run_on_runtime};
 
 /// Every scenario kind. A new kind is its folder and one line here; everything that lists,
-/// runs, replays, inspects or reports scenarios reads this list.
+/// runs, replays, reports or sweeps scenarios reads this list.
 pub static KINDS: &[&dyn ScenarioKind] =
     &[&glove_fuzzy_ur3e::Kind, &dual_arm::Kind, &arm_hand::Kind];
 
@@ -45,12 +45,21 @@ pub fn named(name: &str) -> Result<(&'static dyn ScenarioKind, &'static Named), 
     })
 }
 
+/// The kind of a recording made before recordings named their kind (seed 000's scenario was
+/// then the only one).
+pub const KIND_OF_UNNAMED: &str = "glove-fuzzy-ur3e";
+
+/// The kind `rec` says it is a recording of (or [`KIND_OF_UNNAMED`]).
+pub fn recorded_kind(rec: &gauntlet_runtime::replay::Recording) -> Result<&str, ScenarioError> {
+    Ok(rec.kind()?.unwrap_or(KIND_OF_UNNAMED))
+}
+
 /// The kind that made `rec`, or an error naming the kind it records and those this Gauntlet
 /// knows.
 pub fn kind_of(
     rec: &gauntlet_runtime::replay::Recording,
 ) -> Result<&'static dyn ScenarioKind, ScenarioError> {
-    let kind = rec.kind()?;
+    let kind = recorded_kind(rec)?;
     KINDS
         .iter()
         .copied()

@@ -19,11 +19,7 @@ fn names_and_recorded_kinds_are_unique_and_the_default_is_seed_000() {
     assert_eq!(kinds.len(), unique_kinds.len(), "{kinds:?}");
     assert_eq!(default_scenario().name, glove_fuzzy_ur3e::NAME);
     // Recordings from before kinds were named are seed 000's.
-    assert!(
-        KINDS[0]
-            .recorded_as()
-            .contains(&gauntlet_runtime::replay::KIND_OF_UNNAMED)
-    );
+    assert!(KINDS[0].recorded_as().contains(&KIND_OF_UNNAMED));
     assert!(named("no-such-scenario").is_err());
     for n in &names {
         assert_eq!(named(n).expect("registered").1.name, *n);

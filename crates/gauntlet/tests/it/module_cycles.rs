@@ -220,15 +220,11 @@ fn resolve(
         first => {
             let mut child = from.clone();
             child.push(first.to_owned());
-            if c.modules.contains_key(&child) {
-                from.clone()
-            } else if let Some(target) = exports.get(from).and_then(|e| e.get(first)) {
-                // A name this module imported (`use foo::Bar;` then `Bar::…`) is not a path.
-                let _ = target;
-                return None;
-            } else {
+            // A child module, or else an outside crate or a name imported here: not a path.
+            if !c.modules.contains_key(&child) {
                 return None;
             }
+            from.clone()
         }
     };
     let rest = if matches!(path[0].as_str(), "crate" | "super" | "self") {

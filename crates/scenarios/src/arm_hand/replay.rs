@@ -142,7 +142,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
         arm,
         hand,
         halt_at: rec.halt_started_s(),
-        report: ReplayReport::new(rec)?,
+        report: ReplayReport::new(rec, crate::recorded_kind(rec)?)?,
     };
     let mut a = assemble_inputs(
         &s,

@@ -86,7 +86,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     // The tick whose hand torques have been computed (both hands' at once, as the run does).
     let mut controlled_at = None;
     let mut pending: [Option<TrackerSample>; 2] = [None, None];
-    let mut report = ReplayReport::new(rec)?;
+    let mut report = ReplayReport::new(rec, crate::recorded_kind(rec)?)?;
     // A run stopped early braked its arms from here on.
     let halt = rec.halt_started_s().unwrap_or(f64::INFINITY);
     for e in events {

@@ -49,9 +49,9 @@ impl ScenarioKind for Kind {
         Ok(())
     }
 
-    /// The file's own `name`.
+    /// The file's own `name`, from its TOML alone (the files it names are read once, by the run).
     fn recording_stem(&self, file: &ScenarioFile, _named: &Named) -> Result<String> {
-        Ok(load(file)?.scenario.name)
+        Ok(GloveScenario::parse(&file.text, &file.origin)?.name)
     }
 
     fn run(

@@ -72,7 +72,7 @@ pub fn replay(rec: &Recording) -> Result<ReplayReport> {
     if let Some(e) = bad {
         bail!("{}: {e}", rec.origin);
     }
-    let mut report = ReplayReport::new(rec)?;
+    let mut report = ReplayReport::new(rec, crate::recorded_kind(rec)?)?;
     let halt = rec.halt_started_s();
     match kind {
         ControllerKind::Fuzzy => {
